@@ -1,0 +1,65 @@
+"""ftdesign: fault-tolerant kinematic design of robot manipulators.
+
+Reference implementation of B. Xie and A. A. Maciejewski, "Kinematic Design of Optimally
+Fault Tolerant Robots for Different Joint Failure Probabilities", IEEE Robotics and
+Automation Letters 3(2), 2018, and beyond.
+
+Joints are numbered from 0 in this Python API and from 1 in the CLI and JSON output.
+Spatial Jacobian rows are ``[v; omega]``, linear velocity first.
+"""
+
+from __future__ import annotations
+
+from .isotropic import (
+    IsotropicDesign,
+    isotropic_design,
+    isotropic_frame,
+    isotropic_jacobian,
+    isotropic_jacobian_eq18,
+)
+from .measures import (
+    FaultToleranceAnalysis,
+    analyze_jacobian,
+    failure_set_weights,
+    failure_sets,
+    fault_tolerance,
+    manipulability,
+    null_space,
+    post_failure_sigma_min,
+    post_failure_singular_values,
+    reduced_jacobian,
+    reduced_manipulability,
+    relative_manipulability,
+    singular_values,
+    weights_from_probabilities,
+    worst_case,
+)
+from .nullspace import optimal_fault_tolerance, optimal_null_space_row_norms, optimal_null_vector
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "FaultToleranceAnalysis",
+    "IsotropicDesign",
+    "analyze_jacobian",
+    "failure_set_weights",
+    "failure_sets",
+    "fault_tolerance",
+    "isotropic_design",
+    "isotropic_frame",
+    "isotropic_jacobian",
+    "isotropic_jacobian_eq18",
+    "manipulability",
+    "null_space",
+    "optimal_fault_tolerance",
+    "optimal_null_space_row_norms",
+    "optimal_null_vector",
+    "post_failure_sigma_min",
+    "post_failure_singular_values",
+    "reduced_jacobian",
+    "reduced_manipulability",
+    "relative_manipulability",
+    "singular_values",
+    "weights_from_probabilities",
+    "worst_case",
+]

@@ -1,0 +1,267 @@
+"""Validating converters, one per input kind.
+
+Each checker converts its argument to a float array, validates it and returns it. A bad
+input raises :class:`ValueError` or :class:`TypeError` with a message that names the
+argument, says what was expected and shows what was received.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = [
+    "check_jacobian",
+    "check_vector",
+    "check_probabilities",
+    "check_weights",
+    "check_sigma",
+    "check_failures",
+    "check_task_dim",
+    "check_joint_angles",
+    "check_transform",
+    "short_repr",
+]
+
+
+def short_repr(value: object, limit: int = 60) -> str:
+    """Return a compact one-line representation of ``value`` for error messages."""
+    try:
+        arr = np.asarray(value)
+        if arr.dtype.kind in "biufc" and arr.size <= 12:
+            text = np.array2string(arr, separator=", ", precision=4, max_line_width=10_000)
+        elif arr.dtype.kind in "biufc":
+            text = f"array of shape {arr.shape}"
+        else:
+            text = repr(value)
+    except Exception:  # pragma: no cover - repr of exotic objects
+        text = repr(value)
+    text = " ".join(text.split())
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _as_float_array(value: ArrayLike, name: str) -> NDArray[np.float64]:
+    if isinstance(value, (str, bytes)):
+        raise TypeError(f"{name} must be a numeric array, got a string {short_repr(value)}")
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise TypeError(
+            f"{name} must be a numeric array, got {short_repr(value)} ({exc})"
+        ) from None
+    if not np.all(np.isfinite(arr)):
+        bad = "NaN" if np.any(np.isnan(arr)) else "inf"
+        raise ValueError(f"{name} must be finite, got {bad} in {short_repr(arr)}")
+    return arr
+
+
+def check_vector(v: ArrayLike, n: int | None = None, name: str = "vector") -> NDArray[np.float64]:
+    """Validate a finite, non-empty 1-D float vector (of length ``n`` when given)."""
+    arr = _as_float_array(v, name)
+    if arr.ndim != 1 or arr.size == 0:
+        raise ValueError(f"{name} must be a non-empty 1-D sequence, got shape {arr.shape}")
+    if n is not None and arr.size != n:
+        raise ValueError(f"{name} must have {n} values, got {arr.size}: {short_repr(arr)}")
+    return arr
+
+
+def check_jacobian(
+    J: ArrayLike, name: str = "J", *, redundant: bool = True, batched: bool = True
+) -> NDArray[np.float64]:
+    """Validate a Jacobian or a stack of Jacobians.
+
+    Parameters
+    ----------
+    J : array_like, shape (..., m, n)
+        Jacobian(s). Rows are task coordinates, columns are joints.
+    name : str
+        Argument name used in error messages.
+    redundant : bool
+        If true (default), require ``m < n`` (at least one degree of redundancy).
+    batched : bool
+        If false, require exactly two dimensions.
+
+    Returns
+    -------
+    ndarray, shape (..., m, n)
+        ``J`` as a float array.
+
+    Raises
+    ------
+    TypeError
+        If ``J`` is not numeric.
+    ValueError
+        If ``J`` holds NaN or inf, has fewer than two dimensions, or ``m >= n``.
+
+    Examples
+    --------
+    >>> check_jacobian([[1.0, 0.0, 1.0], [0.0, 1.0, 1.0]]).shape
+    (2, 3)
+    """
+    arr = _as_float_array(J, name)
+    if arr.ndim < 2 or (not batched and arr.ndim != 2):
+        want = "shape (m, n)" if not batched else "shape (..., m, n)"
+        raise ValueError(f"{name} must have {want}, got an array of shape {arr.shape}")
+    m, n = arr.shape[-2:]
+    if m < 1 or n < 1:
+        raise ValueError(f"{name} must have at least one row and one column, got shape {arr.shape}")
+    if redundant and m >= n:
+        raise ValueError(
+            f"{name} must have fewer rows than columns (m < n, a redundant robot), "
+            f"got m={m}, n={n}"
+        )
+    return arr
+
+
+def check_probabilities(
+    p: ArrayLike, n: int | None = None, name: str = "probabilities"
+) -> NDArray[np.float64]:
+    """Validate joint failure probabilities.
+
+    Parameters
+    ----------
+    p : array_like, shape (n,)
+        Failure probability of each joint, each in [0, 1], not all zero.
+    n : int, optional
+        Required number of joints.
+    name : str
+        Argument name used in error messages.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+
+    Examples
+    --------
+    >>> check_probabilities([0.1, 0.2, 0.1], n=3)
+    array([0.1, 0.2, 0.1])
+    """
+    arr = _as_float_array(p, name)
+    if arr.ndim != 1 or arr.size == 0:
+        raise ValueError(f"{name} must be a non-empty 1-D sequence, got shape {arr.shape}")
+    if n is not None and arr.size != n:
+        raise ValueError(
+            f"{name} must have one value per joint ({n}), got {arr.size}: {short_repr(arr)}"
+        )
+    if np.any(arr < 0) or not np.any(arr > 0):
+        raise ValueError(f"{name} must be non-negative and not all zero, got {short_repr(arr)}")
+    if np.any(arr > 1):
+        raise ValueError(f"{name} must each be at most 1, got {short_repr(arr)}")
+    return arr
+
+
+def check_weights(w: ArrayLike, n: int | None = None, name: str = "weights") -> NDArray[np.float64]:
+    """Validate non-negative weights, not all zero (any scale).
+
+    Parameters
+    ----------
+    w : array_like, shape (n,)
+    n : int, optional
+        Required length.
+    name : str
+        Argument name used in error messages.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+    """
+    arr = _as_float_array(w, name)
+    if arr.ndim != 1 or arr.size == 0:
+        raise ValueError(f"{name} must be a non-empty 1-D sequence, got shape {arr.shape}")
+    if n is not None and arr.size != n:
+        raise ValueError(f"{name} must have {n} values, got {arr.size}: {short_repr(arr)}")
+    if np.any(arr < 0) or not np.any(arr > 0):
+        raise ValueError(f"{name} must be non-negative and not all zero, got {short_repr(arr)}")
+    return arr
+
+
+def check_sigma(sigma: float, name: str = "sigma") -> float:
+    """Validate a positive finite singular value.
+
+    Examples
+    --------
+    >>> check_sigma(2)
+    2.0
+    """
+    if isinstance(sigma, (bool, str, bytes)):
+        raise TypeError(f"{name} must be a positive number, got {sigma!r}")
+    try:
+        value = float(sigma)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be a positive number, got {sigma!r}") from None
+    if not np.isfinite(value) or value <= 0:
+        raise ValueError(f"{name} must be a positive finite number, got {value!r}")
+    return value
+
+
+def check_failures(k: int, n: int, m: int | None = None, name: str = "failures") -> int:
+    """Validate a number of simultaneous joint failures ``1 <= k <= n - m``.
+
+    Parameters
+    ----------
+    k : int
+        Number of joints that lock at once.
+    n : int
+        Number of joints.
+    m : int, optional
+        Task dimension; when given, ``k`` may not exceed the degree of redundancy ``n - m``.
+    """
+    if isinstance(k, bool) or not isinstance(k, (int, np.integer)):
+        raise TypeError(f"{name} must be an integer, got {k!r}")
+    upper = n - m if m is not None else n - 1
+    if not 1 <= k <= upper:
+        what = f"the degree of redundancy n - m = {upper}" if m is not None else f"n - 1 = {upper}"
+        raise ValueError(f"{name} must be between 1 and {what}, got {k}")
+    return int(k)
+
+
+def check_task_dim(m: int, n: int | None = None, name: str = "task_dim") -> int:
+    """Validate a task-space dimension ``m >= 1`` (and ``m < n`` when ``n`` is given)."""
+    if isinstance(m, bool) or not isinstance(m, (int, np.integer)):
+        raise TypeError(f"{name} must be an integer, got {m!r}")
+    if m < 1:
+        raise ValueError(f"{name} must be at least 1, got {m}")
+    if n is not None and m >= n:
+        raise ValueError(f"{name} must be smaller than the number of joints {n}, got {m}")
+    return int(m)
+
+
+def check_joint_angles(
+    q: ArrayLike, n: int | None = None, name: str = "q"
+) -> NDArray[np.float64]:
+    """Validate joint angles of shape (..., n), in radians."""
+    arr = _as_float_array(q, name)
+    if arr.ndim < 1:
+        raise ValueError(f"{name} must have shape (..., n), got a scalar")
+    if n is not None and arr.shape[-1] != n:
+        raise ValueError(
+            f"{name} must have {n} joint values in its last axis, got shape {arr.shape}"
+        )
+    return arr
+
+
+def check_transform(T: ArrayLike | None, name: str = "transform") -> NDArray[np.float64]:
+    """Validate a 4x4 homogeneous rigid transform; ``None`` gives the identity."""
+    if T is None:
+        return np.eye(4)
+    arr = _as_float_array(T, name)
+    if arr.shape != (4, 4):
+        raise ValueError(f"{name} must be a 4x4 homogeneous transform, got shape {arr.shape}")
+    R = arr[:3, :3]
+    if not np.allclose(R @ R.T, np.eye(3), atol=1e-9) or np.linalg.det(R) < 0:
+        raise ValueError(f"{name} must have a rotation in its upper-left 3x3 block")
+    if not np.allclose(arr[3], [0.0, 0.0, 0.0, 1.0], atol=1e-12):
+        raise ValueError(f"{name} must have last row [0, 0, 0, 1], got {short_repr(arr[3])}")
+    return arr
+
+
+def as_int_tuple(values: Sequence[int], name: str) -> tuple[int, ...]:
+    """Convert a sequence of integers to a tuple, rejecting non-integers."""
+    out = []
+    for v in values:
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
+            raise TypeError(f"{name} must hold integers, got {v!r}")
+        out.append(int(v))
+    return tuple(out)

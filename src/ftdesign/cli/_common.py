@@ -1,0 +1,156 @@
+"""Shared pieces of the CLI: variadic options, error handling, JSON output, progress."""
+
+from __future__ import annotations
+
+import contextlib
+import sys
+from collections.abc import Iterator
+from typing import Any
+
+import click
+
+from ..io import dumps_json
+from ..progress import ProgressCallback
+
+__all__ = [
+    "VariadicOption",
+    "UsageFailure",
+    "emit_json",
+    "progress_bar",
+    "floats",
+    "ints",
+    "console",
+]
+
+
+class UsageFailure(click.ClickException):
+    """A user error: printed as one line on stderr, exit code 2."""
+
+    exit_code = 2
+
+    def show(self, file: Any = None) -> None:  # one line, no usage dump
+        click.echo(f"ftdesign: error: {self.format_message()}", err=True)
+
+
+class VariadicOption(click.Option):
+    """An option that takes one or more space-separated values: ``--probabilities 1 1 1``.
+
+    The values end at the next token that starts with ``--`` (negative numbers such as
+    ``-0.5`` are values, not options).
+    """
+
+    def __init__(self, *args: Any, **kwargs: Any):
+        kwargs.setdefault("multiple", False)
+        super().__init__(*args, **kwargs)
+        self._previous_parser_process = None
+        self._eat_all_parser = None
+
+    def add_to_parser(self, parser: Any, ctx: click.Context) -> Any:
+        def parser_process(value: Any, state: Any) -> None:
+            values = [value]
+            while state.rargs:
+                nxt = state.rargs[0]
+                if nxt.startswith("--") or (nxt.startswith("-") and not _is_number(nxt)):
+                    break
+                values.append(state.rargs.pop(0))
+            self._previous_parser_process(tuple(values), state)
+
+        retval = super().add_to_parser(parser, ctx)
+        for name in self.opts:
+            our_parser = parser._long_opt.get(name) or parser._short_opt.get(name)
+            if our_parser:
+                self._eat_all_parser = our_parser
+                self._previous_parser_process = our_parser.process
+                our_parser.process = parser_process
+                break
+        return retval
+
+    def type_cast_value(self, ctx: click.Context, value: Any) -> Any:
+        if value is None or value == ():
+            return None
+        if isinstance(value, str):
+            value = (value,)
+        return tuple(value)
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def floats(values: tuple[str, ...] | None, name: str) -> list[float] | None:
+    """Parse a tuple of strings from a :class:`VariadicOption` as floats."""
+    if values is None:
+        return None
+    out = []
+    for v in values:
+        try:
+            out.append(float(v))
+        except ValueError:
+            raise UsageFailure(f"{name} must be numbers, got {v!r}") from None
+    return out
+
+
+def ints(values: tuple[str, ...] | None, name: str) -> list[int] | None:
+    """Parse a tuple of strings from a :class:`VariadicOption` as integers."""
+    if values is None:
+        return None
+    out = []
+    for v in values:
+        try:
+            out.append(int(v))
+        except ValueError:
+            raise UsageFailure(f"{name} must be integers, got {v!r}") from None
+    return out
+
+
+def emit_json(doc: Any) -> None:
+    """Print one JSON document on stdout."""
+    click.echo(dumps_json(doc))
+
+
+def console() -> Any:
+    """A rich console on stdout."""
+    from rich.console import Console
+
+    return Console()
+
+
+@contextlib.contextmanager
+def progress_bar(description: str, enabled: bool | None = None) -> Iterator[ProgressCallback]:
+    """A rich progress bar on stderr, yielded as a ``progress(done, total)`` callback.
+
+    The bar shows only when stderr is a terminal (or ``enabled`` is true).
+    """
+    from rich.console import Console
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    show = sys.stderr.isatty() if enabled is None else enabled
+    if not show:
+        yield lambda done, total: None
+        return
+    with Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        TimeRemainingColumn(),
+        console=Console(stderr=True),
+        transient=False,
+    ) as bar:
+        task = bar.add_task(description, total=None)
+
+        def update(done: int, total: int) -> None:
+            bar.update(task, completed=done, total=total)
+
+        yield update

@@ -1,0 +1,567 @@
+"""Fault-tolerance measures of a Jacobian (Section II of Xie & Maciejewski 2018).
+
+A locked joint removes its column from the Jacobian (eq. 2). The dexterity left after a
+failure is measured by the smallest singular value of the reduced Jacobian, and the
+fault tolerance of eq. (3) weights those values by the normalized joint failure
+probabilities of eq. (4).
+
+For ``k`` simultaneous failures each failure set ``S`` (a ``k``-subset of the joints) is
+weighted by the product of its joints' failure probabilities, normalized over all sets of
+size ``k``::
+
+    w_S = prod_{i in S} p_i / sum_{|T| = k} prod_{i in T} p_i
+
+This is the probability that exactly the joints of ``S`` fail given that exactly ``k``
+joints fail, when joints fail independently and each probability is small (the odds
+``p / (1 - p)`` are then close to ``p``). For ``k = 1`` it reduces to eq. (4).
+
+All functions take stacks of Jacobians of shape ``(..., m, n)``. Singular values after a
+failure come from the eigenvalues of the ``m x m`` Gram matrix ``J J^T - sum_S j_i j_i^T``,
+which is several times faster than an SVD of each reduced Jacobian; any value whose square
+falls below ``RTOL_GRAM_REFINE`` times the largest eigenvalue of ``J J^T`` is recomputed
+from an SVD of the reduced Jacobian, so small singular values keep full accuracy.
+
+References
+----------
+B. Xie and A. A. Maciejewski, "Kinematic Design of Optimally Fault Tolerant Robots for
+Different Joint Failure Probabilities", IEEE RA-L 3(2), 2018.
+
+R. G. Roberts and A. A. Maciejewski, "A local measure of fault tolerance for kinematically
+redundant manipulators", IEEE Trans. Robot. Autom. 12(4), 1996.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from itertools import combinations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .checks import check_failures, check_jacobian, check_probabilities
+from .tolerances import RTOL_GRAM_REFINE
+
+__all__ = [
+    "FaultToleranceAnalysis",
+    "analyze_jacobian",
+    "failure_sets",
+    "failure_set_weights",
+    "weights_from_probabilities",
+    "reduced_jacobian",
+    "singular_values",
+    "null_space",
+    "post_failure_singular_values",
+    "post_failure_sigma_min",
+    "fault_tolerance",
+    "worst_case",
+    "reduced_manipulability",
+    "relative_manipulability",
+    "manipulability",
+]
+
+#: Number of float64 values a chunk of the batched computation may hold at once (~64 MB).
+_CHUNK_VALUES = 8_000_000
+
+
+def weights_from_probabilities(probabilities: ArrayLike) -> NDArray[np.float64]:
+    """Normalized weights ``w_i = p_i / sum p`` of eq. (4).
+
+    Parameters
+    ----------
+    probabilities : array_like, shape (n,)
+        Joint failure probabilities, each in [0, 1], not all zero.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        Weights summing to one.
+
+    Examples
+    --------
+    >>> weights_from_probabilities([0.1, 0.1, 0.2])
+    array([0.25, 0.25, 0.5 ])
+    """
+    p = check_probabilities(probabilities)
+    return p / p.sum()
+
+
+@lru_cache(maxsize=128)
+def _failure_sets_cached(n: int, k: int) -> NDArray[np.intp]:
+    sets = np.array(list(combinations(range(n), k)), dtype=np.intp).reshape(-1, k)
+    sets.setflags(write=False)
+    return sets
+
+
+def failure_sets(n: int, k: int = 1) -> NDArray[np.intp]:
+    """All sets of ``k`` joints out of ``n``, 0-based, in lexicographic order.
+
+    Parameters
+    ----------
+    n : int
+        Number of joints.
+    k : int
+        Number of simultaneous failures, ``1 <= k <= n - 1``.
+
+    Returns
+    -------
+    ndarray of int, shape (C(n, k), k)
+
+    Examples
+    --------
+    >>> failure_sets(3, 2).tolist()
+    [[0, 1], [0, 2], [1, 2]]
+    """
+    k = check_failures(k, n)
+    return _failure_sets_cached(int(n), k)
+
+
+def failure_set_weights(
+    probabilities: ArrayLike | None, n: int, k: int = 1
+) -> NDArray[np.float64]:
+    """Weight of each ``k``-joint failure set (see the module docstring).
+
+    Parameters
+    ----------
+    probabilities : array_like, shape (n,), or None
+        Joint failure probabilities; ``None`` means all joints equally likely to fail.
+    n : int
+        Number of joints.
+    k : int
+        Number of simultaneous failures.
+
+    Returns
+    -------
+    ndarray, shape (C(n, k),)
+        Non-negative weights summing to one, in the order of :func:`failure_sets`.
+
+    Raises
+    ------
+    ValueError
+        If no ``k``-set has a non-zero probability (fewer than ``k`` joints can fail).
+
+    Examples
+    --------
+    >>> failure_set_weights([0.5, 0.5, 0.0], 3, 1)
+    array([0.5, 0.5, 0. ])
+    >>> failure_set_weights(None, 4, 2).round(4).tolist()
+    [0.1667, 0.1667, 0.1667, 0.1667, 0.1667, 0.1667]
+    """
+    sets = failure_sets(n, k)
+    if probabilities is None:
+        return np.full(len(sets), 1.0 / len(sets))
+    p = check_probabilities(probabilities, n)
+    prod = np.prod(p[sets], axis=1)
+    total = prod.sum()
+    if total <= 0:
+        raise ValueError(
+            f"probabilities must leave at least {k} joints with a non-zero failure "
+            f"probability for {k} simultaneous failures, got {p.tolist()}"
+        )
+    return prod / total
+
+
+def reduced_jacobian(J: ArrayLike, failed: int | ArrayLike) -> NDArray[np.float64]:
+    """The Jacobian after the joints in ``failed`` lock: their columns removed (eq. 2).
+
+    Parameters
+    ----------
+    J : array_like, shape (..., m, n)
+    failed : int or sequence of int
+        0-based indices of the locked joints.
+
+    Returns
+    -------
+    ndarray, shape (..., m, n - len(failed))
+
+    Examples
+    --------
+    >>> reduced_jacobian([[1.0, 2.0, 3.0]], 1)
+    array([[1., 3.]])
+    """
+    J = check_jacobian(J, redundant=False)
+    n = J.shape[-1]
+    idx = np.atleast_1d(np.asarray(failed))
+    if idx.dtype.kind not in "iu" or idx.ndim != 1:
+        raise TypeError(f"failed must be an int or a 1-D sequence of ints, got {failed!r}")
+    if np.any(idx < 0) or np.any(idx >= n) or len(np.unique(idx)) != len(idx):
+        raise ValueError(
+            f"failed must hold distinct joint indices in [0, {n - 1}], got {idx.tolist()}"
+        )
+    keep = np.setdiff1d(np.arange(n), idx)
+    return J[..., keep]
+
+
+def singular_values(J: ArrayLike) -> NDArray[np.float64]:
+    """Singular values of ``J``, in descending order.
+
+    Parameters
+    ----------
+    J : array_like, shape (..., m, n)
+
+    Returns
+    -------
+    ndarray, shape (..., min(m, n))
+    """
+    J = check_jacobian(J, redundant=False)
+    return np.linalg.svd(J, compute_uv=False)
+
+
+def manipulability(J: ArrayLike) -> NDArray[np.float64]:
+    """Yoshikawa manipulability ``sqrt(det(J J^T))``, the product of the singular values.
+
+    Parameters
+    ----------
+    J : array_like, shape (..., m, n)
+
+    Returns
+    -------
+    ndarray, shape (...)
+    """
+    return np.prod(singular_values(J), axis=-1)
+
+
+def null_space(J: ArrayLike) -> NDArray[np.float64]:
+    """Orthonormal null-space basis of ``J``.
+
+    The basis spans the orthogonal complement of the ``m`` dominant right singular vectors,
+    which is the null space whenever ``J`` has full row rank (a rank-deficient ``J`` has a
+    larger null space: check :func:`singular_values`). For one degree of redundancy the
+    sign is fixed so that the largest-magnitude component is positive.
+
+    Parameters
+    ----------
+    J : array_like, shape (..., m, n)
+        Jacobian(s) with ``m < n``.
+
+    Returns
+    -------
+    ndarray, shape (..., n, n - m)
+        Orthonormal columns.
+
+    Examples
+    --------
+    >>> null_space([[1.0, -1.0]]).round(6).ravel().tolist()
+    [0.707107, 0.707107]
+    """
+    J = check_jacobian(J)
+    m, n = J.shape[-2:]
+    _, _, vh = np.linalg.svd(J, full_matrices=True)
+    N = np.swapaxes(vh[..., m:, :], -1, -2).copy()
+    if n - m == 1:
+        v = N[..., 0]
+        idx = np.argmax(np.abs(v), axis=-1)
+        sign = np.sign(np.take_along_axis(v, idx[..., None], axis=-1))
+        sign[sign == 0] = 1.0
+        N *= sign[..., None]
+    return N
+
+
+def _chunk_size(per_item: int) -> int:
+    return max(1, _CHUNK_VALUES // max(per_item, 1))
+
+
+def _post_failure_sv_flat(J: NDArray[np.float64], sets: NDArray[np.intp]) -> NDArray[np.float64]:
+    """Singular values after each failure set, ascending, for a flat stack ``(B, m, n)``."""
+    B, m, n = J.shape
+    s = len(sets)
+    out = np.empty((B, s, m))
+    per_item = n * m * m + 2 * s * m * m
+    step = _chunk_size(per_item)
+    for start in range(0, B, step):
+        Jc = J[start : start + step]
+        G = Jc @ np.swapaxes(Jc, -1, -2)  # (b, m, m)
+        outer = np.einsum("bin,bjn->bnij", Jc, Jc)  # (b, n, m, m)
+        Gs = G[:, None] - outer[:, sets].sum(axis=2)  # (b, s, m, m)
+        lam = np.linalg.eigvalsh(Gs)  # ascending
+        scale = np.linalg.eigvalsh(G)[:, -1]  # largest eigenvalue of J J^T
+        refine = lam[..., 0] < RTOL_GRAM_REFINE * scale[:, None]
+        sv = np.sqrt(np.clip(lam, 0.0, None))
+        if np.any(refine):
+            bi, si = np.nonzero(refine)
+            keep = np.ones((s, n), dtype=bool)
+            keep[np.arange(s)[:, None], sets] = False
+            cols = np.stack([np.flatnonzero(row) for row in keep])  # (s, n - k)
+            Jr = np.take_along_axis(Jc[bi], cols[si][:, None, :], axis=-1)
+            svr = np.linalg.svd(Jr, compute_uv=False)  # descending, length min(m, n-k)
+            full = np.zeros((len(bi), m))
+            full[:, m - svr.shape[-1] :] = svr[:, ::-1]
+            sv[bi, si] = full
+        out[start : start + len(Jc)] = sv
+    return out
+
+
+def post_failure_singular_values(J: ArrayLike, failures: int = 1) -> NDArray[np.float64]:
+    """All singular values of each reduced Jacobian.
+
+    Parameters
+    ----------
+    J : array_like, shape (..., m, n)
+    failures : int
+        Number ``k`` of simultaneous failures, ``1 <= k <= n - m``.
+
+    Returns
+    -------
+    ndarray, shape (..., C(n, k), m)
+        Singular values in descending order for each failure set of :func:`failure_sets`.
+
+    Examples
+    --------
+    >>> J = [[1.0, 0.0, 1.0], [0.0, 1.0, 1.0]]
+    >>> post_failure_singular_values(J)[2].round(6).tolist()
+    [1.0, 1.0]
+    """
+    J = check_jacobian(J)
+    m, n = J.shape[-2:]
+    k = check_failures(failures, n, m)
+    sets = failure_sets(n, k)
+    lead = J.shape[:-2]
+    flat = J.reshape(-1, m, n)
+    sv = _post_failure_sv_flat(flat, sets)[..., ::-1]
+    return sv.reshape(*lead, len(sets), m)
+
+
+def post_failure_sigma_min(J: ArrayLike, failures: int = 1) -> NDArray[np.float64]:
+    """Smallest singular value after each failure set (``^f sigma_m`` of eq. 3).
+
+    Parameters
+    ----------
+    J : array_like, shape (..., m, n)
+    failures : int
+        Number ``k`` of simultaneous failures.
+
+    Returns
+    -------
+    ndarray, shape (..., C(n, k))
+
+    Examples
+    --------
+    >>> post_failure_sigma_min([[1.0, 0.0, 1.0], [0.0, 1.0, 1.0]]).round(6).tolist()
+    [0.618034, 0.618034, 1.0]
+    """
+    return post_failure_singular_values(J, failures)[..., -1]
+
+
+def fault_tolerance(
+    J: ArrayLike, probabilities: ArrayLike | None = None, failures: int = 1
+) -> NDArray[np.float64]:
+    """Fault-tolerance measure ``F = sum_S w_S sigma_min(J without S)`` (eq. 3).
+
+    Parameters
+    ----------
+    J : array_like, shape (..., m, n)
+    probabilities : array_like, shape (n,), optional
+        Joint failure probabilities; default all equal.
+    failures : int
+        Number of simultaneous failures; the set weights are described in the module
+        docstring.
+
+    Returns
+    -------
+    ndarray, shape (...)
+
+    Examples
+    --------
+    >>> float(fault_tolerance([[1.0, 0.0, 1.0], [0.0, 1.0, 1.0]], [0.0, 0.0, 1.0]))
+    1.0
+    """
+    J = check_jacobian(J)
+    w = failure_set_weights(probabilities, J.shape[-1], failures)
+    return post_failure_sigma_min(J, failures) @ w
+
+
+def worst_case(J: ArrayLike, failures: int = 1) -> NDArray[np.float64]:
+    """Worst case: the minimum over all failure sets of the post-failure ``sigma_min``.
+
+    Parameters
+    ----------
+    J : array_like, shape (..., m, n)
+    failures : int
+
+    Returns
+    -------
+    ndarray, shape (...)
+    """
+    return post_failure_sigma_min(J, failures).min(axis=-1)
+
+
+def reduced_manipulability(J: ArrayLike, failures: int = 1) -> NDArray[np.float64]:
+    """Reduced manipulability ``sqrt(det(^S J ^S J^T))`` after each failure set.
+
+    After Roberts & Maciejewski (1996). For an isotropic ``J`` with one degree of
+    redundancy it equals ``sigma^m |n_i|`` (eq. 6).
+
+    Parameters
+    ----------
+    J : array_like, shape (..., m, n)
+    failures : int
+
+    Returns
+    -------
+    ndarray, shape (..., C(n, k))
+    """
+    return np.prod(post_failure_singular_values(J, failures), axis=-1)
+
+
+def relative_manipulability(J: ArrayLike, failures: int = 1) -> NDArray[np.float64]:
+    """Reduced manipulability divided by the pre-failure manipulability.
+
+    Parameters
+    ----------
+    J : array_like, shape (..., m, n)
+    failures : int
+
+    Returns
+    -------
+    ndarray, shape (..., C(n, k))
+        Values in [0, 1]; ``nan`` where ``J`` itself is singular.
+    """
+    J = check_jacobian(J)
+    pre = manipulability(J)
+    red = reduced_manipulability(J, failures)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(pre[..., None] > 0, red / pre[..., None], np.nan)
+
+
+@dataclass(frozen=True)
+class FaultToleranceAnalysis:
+    """Fault-tolerance analysis of one Jacobian, or of a stack of them.
+
+    Attributes
+    ----------
+    jacobian : ndarray, shape (..., m, n)
+    probabilities : ndarray, shape (n,)
+        Joint failure probabilities used (all equal when none were given).
+    failures : int
+        Number of simultaneous failures ``k``.
+    failure_sets : ndarray of int, shape (s, k)
+        0-based joint indices of each failure set, ``s = C(n, k)``.
+    set_weights : ndarray, shape (s,)
+        Weight of each failure set (sums to one).
+    singular_values : ndarray, shape (..., m)
+        Singular values of ``J``, descending.
+    null_space : ndarray, shape (..., n, n - m)
+        Orthonormal null-space basis of ``J``.
+    post_failure_singular_values : ndarray, shape (..., s, m)
+    post_failure_sigma_min : ndarray, shape (..., s)
+    fault_tolerance : ndarray, shape (...)
+    worst_case : ndarray, shape (...)
+    reduced_manipulability : ndarray, shape (..., s)
+    relative_manipulability : ndarray, shape (..., s)
+    """
+
+    jacobian: NDArray[np.float64]
+    probabilities: NDArray[np.float64]
+    failures: int
+    failure_sets: NDArray[np.intp]
+    set_weights: NDArray[np.float64]
+    singular_values: NDArray[np.float64]
+    null_space: NDArray[np.float64]
+    post_failure_singular_values: NDArray[np.float64]
+    post_failure_sigma_min: NDArray[np.float64]
+    fault_tolerance: NDArray[np.float64]
+    worst_case: NDArray[np.float64]
+    reduced_manipulability: NDArray[np.float64]
+    relative_manipulability: NDArray[np.float64]
+
+    @property
+    def null_space_row_norms(self) -> NDArray[np.float64]:
+        """Row norms of the null-space basis, shape (..., n) (eq. 12 and 27)."""
+        return np.linalg.norm(self.null_space, axis=-1)
+
+    def to_dict(self) -> dict:
+        """JSON-ready dictionary for a single Jacobian; joints numbered from 1."""
+        if self.jacobian.ndim != 2:
+            raise ValueError("to_dict needs the analysis of a single Jacobian")
+        return {
+            "jacobian": self.jacobian.tolist(),
+            "probabilities": self.probabilities.tolist(),
+            "failures_k": self.failures,
+            "singular_values": self.singular_values.tolist(),
+            "rank": int(np.sum(self.singular_values > 1e-12 * max(self.singular_values[0], 1e-300))),
+            "null_space": self.null_space.tolist(),
+            "null_space_row_norms": self.null_space_row_norms.tolist(),
+            "failures": [
+                {
+                    "joints": [int(j) + 1 for j in s],
+                    "weight": float(w),
+                    "sigma_min": float(sm),
+                    "singular_values": sv.tolist(),
+                    "reduced_manipulability": float(rm),
+                    "relative_manipulability": float(rr),
+                }
+                for s, w, sm, sv, rm, rr in zip(
+                    self.failure_sets,
+                    self.set_weights,
+                    self.post_failure_sigma_min,
+                    self.post_failure_singular_values,
+                    self.reduced_manipulability,
+                    self.relative_manipulability,
+                    strict=True,
+                )
+            ],
+            "fault_tolerance": float(self.fault_tolerance),
+            "worst_case": float(self.worst_case),
+        }
+
+
+def analyze_jacobian(
+    J: ArrayLike, probabilities: ArrayLike | None = None, failures: int = 1
+) -> FaultToleranceAnalysis:
+    """Full fault-tolerance analysis of ``J`` (Section II).
+
+    Parameters
+    ----------
+    J : array_like, shape (..., m, n)
+        Jacobian(s), ``m < n``.
+    probabilities : array_like, shape (n,), optional
+        Joint failure probabilities; default all equal.
+    failures : int
+        Number of simultaneous failures, ``1 <= k <= n - m``.
+
+    Returns
+    -------
+    FaultToleranceAnalysis
+
+    Examples
+    --------
+    >>> from ftdesign import isotropic_jacobian
+    >>> J = isotropic_jacobian(2, [1, 1, 1])
+    >>> a = analyze_jacobian(J)
+    >>> a.post_failure_sigma_min.round(6).tolist()
+    [0.57735, 0.57735, 0.57735]
+    >>> round(float(a.fault_tolerance), 6)
+    0.57735
+    """
+    J = check_jacobian(J)
+    m, n = J.shape[-2:]
+    k = check_failures(failures, n, m)
+    p = (
+        np.full(n, 1.0 / n)
+        if probabilities is None
+        else check_probabilities(probabilities, n)
+    )
+    sets = failure_sets(n, k)
+    wS = failure_set_weights(p, n, k)
+    sv_post = post_failure_singular_values(J, k)
+    smin = sv_post[..., -1]
+    sv = np.linalg.svd(J, compute_uv=False)
+    red = np.prod(sv_post, axis=-1)
+    pre = np.prod(sv, axis=-1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rel = np.where(pre[..., None] > 0, red / pre[..., None], np.nan)
+    return FaultToleranceAnalysis(
+        jacobian=J,
+        probabilities=p,
+        failures=k,
+        failure_sets=sets,
+        set_weights=wS,
+        singular_values=sv,
+        null_space=null_space(J),
+        post_failure_singular_values=sv_post,
+        post_failure_sigma_min=smin,
+        fault_tolerance=smin @ wS,
+        worst_case=smin.min(axis=-1),
+        reduced_manipulability=red,
+        relative_manipulability=rel,
+    )

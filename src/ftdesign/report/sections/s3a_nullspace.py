@@ -1,0 +1,109 @@
+"""Sections II and III.A: the measure, the optimal null space and isotropic Jacobians."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...isotropic import isotropic_design
+from ...measures import analyze_jacobian, post_failure_singular_values, singular_values
+from ...nullspace import optimal_null_space_row_norms
+from ...paper_data import EQ24_JACOBIAN, EQ24_WEIGHTS, FIG1_PROBABILITIES, SIGMA_7R
+from ..core import ReportContext, ResultRow, SectionResult, row_close
+
+SECTION_ID = "III.A"
+TITLE = "Optimal null spaces and isotropic Jacobians (Sections II, III.A, III.D.1)"
+ORDER = 20
+
+#: Exact constructions are compared to machine precision.
+ATOL_EXACT = 1e-12
+#: Eq. (24) and its weights are printed to two digits (footnote 1): half a unit in the
+#: last digit is the rounding error of each printed entry.
+HALF_UNIT = 0.005
+#: Weyl: rounding each of the 42 entries by at most HALF_UNIT moves every singular value
+#: by at most the Frobenius norm of the rounding error, HALF_UNIT * sqrt(42).
+ATOL_SV_PRINTED = HALF_UNIT * np.sqrt(42)
+#: The norm of a 3-vector moves by at most HALF_UNIT * sqrt(3) under that rounding.
+ATOL_OMEGA_PRINTED = HALF_UNIT * np.sqrt(3)
+
+
+def run(ctx: ReportContext) -> SectionResult:
+    rows: list[ResultRow] = []
+    # Eq. (15) and (18) for the four planar 3R cases of Fig. 1.
+    for i, (case, p) in enumerate(FIG1_PROBABILITIES.items()):
+        d = isotropic_design(2, p)
+        w = np.asarray(p) / np.sum(p)
+        rows.append(row_close(
+            "III.A", "eq. (15), Fig. 1", f"planar 3R, {case}: post-failure sigma_min = w/||w||",
+            w / np.linalg.norm(w), post_failure_singular_values(d.jacobian)[:, -1], ATOL_EXACT,
+        ))
+        rows.append(row_close(
+            "III.A", "eq. (18)", f"planar 3R, {case}: singular values of J (isotropic)",
+            [1.0, 1.0], singular_values(d.jacobian), ATOL_EXACT,
+        ))
+        ctx.progress(i + 1, 7)
+    # Fig. 2: spatial 4R, equal probabilities.
+    d4 = isotropic_design(3, [0.25] * 4)
+    sv4 = post_failure_singular_values(d4.jacobian)
+    rows.append(row_close(
+        "III.B.2", "Fig. 2(a)", "3x4 isotropic J, equal p: singular values after each failure",
+        np.tile([1.0, 1.0, 0.5], (4, 1)), sv4, ATOL_EXACT, paper_text="(1.00, 1.00, 0.50) for all 4",
+    ))
+    ctx.progress(5, 7)
+    # Eq. (24): analyze the printed 7R Jacobian.
+    a = analyze_jacobian(EQ24_JACOBIAN, EQ24_WEIGHTS)
+    n_hat = a.null_space[:, 0]
+    implied = n_hat / n_hat.sum()
+    rows.append(row_close(
+        "III.C", "eq. (24), footnote 1",
+        "weights implied by the null vector of printed J (normalized to sum 1)",
+        EQ24_WEIGHTS, implied, HALF_UNIT, digits=3,
+    ))
+    rows.append(row_close(
+        "III.C", "eq. (21), (24)", "singular values of printed J vs sqrt(7/3)",
+        np.full(6, SIGMA_7R), a.singular_values, ATOL_SV_PRINTED, digits=4,
+    ))
+    omega = np.linalg.norm(EQ24_JACOBIAN[3:], axis=0)
+    rows.append(row_close(
+        "III.C", "eq. (20)", "printed J: ||omega_i|| = 1 (revolute columns)",
+        np.ones(7), omega, ATOL_OMEGA_PRINTED, digits=3,
+    ))
+    ctx.progress(6, 7)
+    # Eq. (29): multiple degrees of redundancy with clamping.
+    w = np.array([0.5, 0.1, 0.1, 0.1, 0.1, 0.1])
+    nu = optimal_null_space_row_norms(w, 2)
+    d = isotropic_design(4, w)
+    rows.append(row_close(
+        "III.D.1", "eq. (29)", "4x6, w=[.5,.1,.1,.1,.1,.1]: clamped row norms of null space",
+        [1.0] + [np.sqrt(1 / 5)] * 5, nu, ATOL_EXACT,
+        paper_text="[1, sqrt(1/5) x 5]",
+    ))
+    rows.append(row_close(
+        "III.D.1", "eq. (27)", "4x6: post-failure sigma_min = sigma ||n_i|| of built J",
+        nu, post_failure_singular_values(d.jacobian)[:, -1], ATOL_EXACT,
+    ))
+    ctx.progress(7, 7)
+    text = f"""
+The fault-tolerance measure of eq. (3) weights the smallest singular value left after each
+locked-joint failure by the normalized failure probabilities of eq. (4). For an isotropic
+Jacobian the post-failure sigma_min of joint i is sigma times the norm of row i of the
+null-space basis (eq. 12, 27), so the optimum is the null vector w/||w|| of eq. (15), or
+the clamped row norms of eq. (29) for several degrees of redundancy.
+
+ftdesign builds the Jacobian of eq. (18) (in the corrected form of the reading notes) for
+one degree of redundancy and an exact Givens (Chan-Li) construction for several; both are
+compared here to machine precision (abs {ATOL_EXACT:g}).
+
+The printed Jacobian of eq. (24) and its weights have two-digit entries (footnote 1), so
+they are compared to their rounding error: the weights implied by the null vector of the
+printed Jacobian, {np.array2string(implied, precision=4)}, must round to the printed
+weights (abs {HALF_UNIT:g}); its singular values may differ from sqrt(7/3) by at most the
+Frobenius norm of the rounding error, {ATOL_SV_PRINTED:.4f} (Weyl's inequality), and each
+joint-axis norm from one by at most {ATOL_OMEGA_PRINTED:.4f}. Compared directly, the null
+vector {np.array2string(n_hat, precision=3)} differs from w/||w|| =
+{np.array2string(EQ24_WEIGHTS / np.linalg.norm(EQ24_WEIGHTS), precision=3)} by
+{np.max(np.abs(n_hat - EQ24_WEIGHTS / np.linalg.norm(EQ24_WEIGHTS))):.4f}, within the
+{np.max(np.abs(n_hat - EQ24_WEIGHTS / np.linalg.norm(EQ24_WEIGHTS))):.4f} that the
+weights' own rounding allows (about 0.013 for entries near 0.38).
+"""
+    return SectionResult(SECTION_ID, TITLE, text=text, rows=rows,
+                         parameters={"atol_exact": ATOL_EXACT, "half_unit": HALF_UNIT})
