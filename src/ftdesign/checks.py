@@ -30,8 +30,8 @@ def short_repr(value: object, limit: int = 60) -> str:
     """Return a compact one-line representation of ``value`` for error messages."""
     try:
         arr = np.asarray(value)
-        if arr.dtype.kind in "biufc" and arr.size <= 12:
-            text = np.array2string(arr, separator=", ", precision=4, max_line_width=10_000)
+        if arr.dtype.kind in "biuf" and arr.size <= 12:
+            text = _format_nested(arr)
         elif arr.dtype.kind in "biufc":
             text = f"array of shape {arr.shape}"
         else:
@@ -40,6 +40,12 @@ def short_repr(value: object, limit: int = 60) -> str:
         text = repr(value)
     text = " ".join(text.split())
     return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _format_nested(arr: np.ndarray) -> str:
+    if arr.ndim == 0:
+        return f"{float(arr):.4g}"
+    return "[" + ", ".join(_format_nested(a) for a in arr) + "]"
 
 
 def _as_float_array(value: ArrayLike, name: str) -> NDArray[np.float64]:

@@ -103,8 +103,8 @@ def isotropic_frame(
 
     Examples
     --------
-    >>> F, N = isotropic_frame(2, [0.5, 0.5, 0.5, 0.5, 1.0])
-    >>> bool(np.allclose(F @ F.T, np.eye(2)))
+    >>> F, N = isotropic_frame(3, [0.5, 0.5, 0.5, 0.5, 1.0])
+    >>> bool(np.allclose(F @ F.T, np.eye(3)))
     True
     >>> np.linalg.norm(N, axis=1).round(12).tolist()
     [0.5, 0.5, 0.5, 0.5, 1.0]

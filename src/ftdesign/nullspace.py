@@ -77,6 +77,7 @@ def optimal_null_space_row_norms(weights: ArrayLike, redundancy: int = 1) -> NDA
     [1.0, 0.57735, 0.57735, 0.57735]
     """
     w = check_weights(weights)
+    w = w / w.max()  # scale-free; avoids underflow of w**2 for tiny weights
     n = w.size
     if isinstance(redundancy, bool) or not isinstance(redundancy, (int, np.integer)):
         raise TypeError(f"redundancy must be an integer, got {redundancy!r}")
@@ -88,9 +89,10 @@ def optimal_null_space_row_norms(weights: ArrayLike, redundancy: int = 1) -> NDA
     while True:
         free = ~clamped & (w > 0)
         budget = r - clamped.sum()
-        if not np.any(free) or budget <= 0:
+        sum_sq = np.sum(w[free] ** 2)
+        if sum_sq == 0 or budget <= 0:
             break
-        scale = np.sqrt(budget / np.sum(w[free] ** 2))
+        scale = np.sqrt(budget / sum_sq)
         trial = scale * w
         over = free & (trial > 1.0)
         if not np.any(over):
@@ -100,8 +102,8 @@ def optimal_null_space_row_norms(weights: ArrayLike, redundancy: int = 1) -> NDA
     norms[clamped] = 1.0
     left = r - np.sum(norms**2)
     if left > 1e-12:
-        zero = ~clamped & (w == 0)
-        norms[zero] = np.sqrt(left / zero.sum())
+        rest = norms == 0
+        norms[rest] = np.sqrt(left / rest.sum())
     return norms
 
 
