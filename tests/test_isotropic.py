@@ -14,7 +14,6 @@ from ftdesign.tolerances import ATOL_ISOTROPY, ATOL_NULL_SPACE
 
 from .strategies import random_isotropic, task_and_probabilities
 
-
 # --- closed forms -----------------------------------------------------------------------
 
 def test_eq18_equal_planar_3r_by_hand():

@@ -40,7 +40,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .checks import check_failures, check_jacobian, check_probabilities
-from .tolerances import RTOL_GRAM_REFINE
+from .tolerances import RTOL_GRAM_REFINE, RTOL_RANK
 
 __all__ = [
     "FaultToleranceAnalysis",
@@ -478,7 +478,7 @@ class FaultToleranceAnalysis:
             "probabilities": self.probabilities.tolist(),
             "failures_k": self.failures,
             "singular_values": self.singular_values.tolist(),
-            "rank": int(np.sum(self.singular_values > 1e-12 * max(self.singular_values[0], 1e-300))),
+            "rank": int(np.sum(self.singular_values > RTOL_RANK * self.singular_values[0])),
             "null_space": self.null_space.tolist(),
             "null_space_row_norms": self.null_space_row_norms.tolist(),
             "failures": [

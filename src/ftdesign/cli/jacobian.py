@@ -47,5 +47,6 @@ def jacobian(task_dim: int, probabilities: tuple[str, ...], sigma: float, as_jso
         out.print(str(d.jacobian), markup=False)
         out.print(f"weights:                {np.array2string(d.weights, precision=4)}")
         out.print(f"null-space row norms:   {np.array2string(d.row_norms, precision=6)}")
-        out.print(f"post-failure sigma_min: {np.array2string(d.post_failure_sigma_min, precision=6)}")
+        post = np.array2string(d.post_failure_sigma_min, precision=6)
+        out.print(f"post-failure sigma_min: {post}")
     out.print(f"fault tolerance F = {d.fault_tolerance:.6g}")
