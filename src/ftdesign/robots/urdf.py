@@ -154,7 +154,8 @@ class UrdfChain:
             out = np.empty((len(flat), 6, self.n))
             ref = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
             for b, qb in enumerate(flat):
-                out[b] = pin.computeFrameJacobian(self.model, data, qb, fid, ref)
+                out[b] = np.reshape(pin.computeFrameJacobian(self.model, data, qb, fid, ref),
+                                    (6, self.n))
             return out.reshape(*lead, 6, self.n)
         out = np.empty((len(flat), 4, 4))
         for b, qb in enumerate(flat):
