@@ -227,7 +227,7 @@ def load_urdf(
     ... <joint name="f" type="fixed"><parent link="b"/><child link="tip"/>
     ...   <origin xyz="1 0 0"/></joint></robot>'''
     >>> chain = load_urdf(urdf, "tip", text=True)
-    >>> chain.joint_names, chain.jacobian([0.0])[:, 0].round(12).tolist()
+    >>> chain.joint_names, (chain.jacobian([0.0])[:, 0].round(12) + 0.0).tolist()
     (('j1',), [0.0, 1.0, 0.0, 0.0, 0.0, 1.0])
     """
     pin = _pinocchio()
