@@ -3,17 +3,29 @@
 Each paper section is a module in :mod:`ftdesign.report.sections` exposing ``SECTION_ID``,
 ``TITLE``, ``ORDER`` and ``run(ctx) -> SectionResult``; :func:`build_report` discovers them,
 runs them and writes ``report.md``, ``report.html`` and ``results.json``.
+:mod:`ftdesign.report.coverage` maps the rows and figures to the paper's published results
+and :func:`lint_figure` flags unreadable figures.
 """
 
-from .core import FigureRef, ReportContext, ResultRow, SectionResult, row_close
-from .build import build_report, discover_sections
+from .build import MODES, build_report, discover_sections, select_sections
+from .core import FigureRef, Report, ReportContext, ResultRow, SectionResult, row_close
+from .coverage import PAPER_FIGURES, PUBLISHED_RESULTS, CoverageEntry, coverage
+from .figure_lint import lint_figure
 
 __all__ = [
     "FigureRef",
+    "Report",
     "ReportContext",
     "ResultRow",
     "SectionResult",
     "build_report",
     "discover_sections",
+    "select_sections",
     "row_close",
+    "coverage",
+    "CoverageEntry",
+    "PUBLISHED_RESULTS",
+    "PAPER_FIGURES",
+    "lint_figure",
+    "MODES",
 ]

@@ -1,27 +1,68 @@
-"""Run the report sections and write report.md, report.html and results.json."""
+"""Run the report sections and write report.md, report.html and results.json.
+
+The builder only assembles: each section computes its own rows and figures. A section that
+raises does not stop the report; it shows as one failing row with its traceback.
+"""
 
 from __future__ import annotations
 
-import base64
-import html
 import importlib
+import math
+import os
 import pkgutil
 import platform
+import re
 import time
+import traceback
 from collections.abc import Callable, Sequence
 from dataclasses import asdict
+from datetime import datetime, timezone
+from importlib import metadata
 from pathlib import Path
 from types import ModuleType
 from typing import Any
 
 from ..io import write_json_atomic, write_text_atomic
-from .core import Mode, ReportContext, SectionResult
+from .core import Mode, Report, ReportContext, ResultRow, SectionResult
+from .coverage import coverage, section_matches
+from .render_html import render_html
+from .render_md import render_markdown
 
-__all__ = ["discover_sections", "build_report", "select_sections"]
+__all__ = [
+    "discover_sections",
+    "select_sections",
+    "run_sections",
+    "build_report",
+    "render_markdown",
+    "render_html",
+    "MODES",
+]
+
+#: The report modes: ``quick`` (CI), ``default`` (the README's command, under 2 minutes)
+#: and ``full`` (the paper's resolutions).
+MODES: tuple[str, ...] = ("quick", "default", "full")
+
+#: Packages whose versions the environment table lists (when installed).
+ENVIRONMENT_PACKAGES = (
+    "ftdesign", "numpy", "scipy", "matplotlib", "click", "rich",
+    "roboticstoolbox-python", "spatialmath-python", "pin", "dask",
+)
+
+#: A passing row's gap may exceed its stated absolute tolerance by this relative slack
+#: (the rounding of the comparison itself) before the builder flags the verdict.
+RTOL_VERDICT = 1e-9
+
+_ABS_TOLERANCE = re.compile(r"^\s*abs\s+([0-9.eE+-]+)\s*$")
+
+SectionProgress = Callable[[str, int, int], Callable[[int, int], None]]
+SectionDone = Callable[[SectionResult, int, int], None]
 
 
 def discover_sections() -> list[ModuleType]:
-    """Section modules of :mod:`ftdesign.report.sections`, in paper order."""
+    """Section modules of :mod:`ftdesign.report.sections`, in paper order.
+
+    A module counts when it defines ``SECTION_ID`` and ``run``; it is sorted by ``ORDER``.
+    """
     from . import sections
 
     mods = []
@@ -31,44 +72,121 @@ def discover_sections() -> list[ModuleType]:
         mod = importlib.import_module(f"{sections.__name__}.{info.name}")
         if hasattr(mod, "SECTION_ID") and hasattr(mod, "run"):
             mods.append(mod)
-    return sorted(mods, key=lambda m: m.ORDER)
+    return sorted(mods, key=lambda m: (getattr(m, "ORDER", 1000), m.SECTION_ID))
 
 
 def select_sections(mods: Sequence[ModuleType], only: Sequence[str] | None) -> list[ModuleType]:
-    """Sections whose id equals or starts with one of ``only`` (all when empty)."""
+    """Sections whose id equals, contains or is contained in one of ``only``.
+
+    ``III`` selects every section of III; ``III.B.1`` selects the module ``III.B``. All
+    sections when ``only`` is empty.
+
+    Raises
+    ------
+    ValueError
+        If an entry of ``only`` matches no section.
+    """
     if not only:
         return list(mods)
     ids = [m.SECTION_ID for m in mods]
-
-    def match(sid: str, o: str) -> bool:
-        return sid == o or sid.startswith(o + ".") or o.startswith(sid + ".")
-
-    chosen = [m for m in mods if any(match(m.SECTION_ID, o) for o in only)]
-    unknown = [o for o in only if not any(match(i, o) for i in ids)]
+    chosen = [m for m in mods if any(section_matches(m.SECTION_ID, o) for o in only)]
+    unknown = [o for o in only if not any(section_matches(i, o) for i in ids)]
     if unknown:
-        raise ValueError(f"--only must name report sections ({', '.join(ids)}), got {unknown}")
+        raise ValueError(f"--only must name report sections ({', '.join(ids)}), got "
+                         f"{', '.join(unknown)}")
     return chosen
 
 
-def _environment(mode: Mode, seed: int, seconds: float) -> dict[str, Any]:
-    import matplotlib
-    import numpy
-    import scipy
+def _crashed(mod: ModuleType, exc: BaseException) -> SectionResult:
+    sid = str(mod.SECTION_ID)
+    msg = f"{type(exc).__name__}: {' '.join(str(exc).split())}"
+    row = ResultRow(sid, "(whole section)", "section runs to completion", "runs",
+                    f"raised {msg}", "no exception", False, None)
+    tb = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
+    return SectionResult(sid, str(getattr(mod, "TITLE", sid)), rows=[row], error=tb)
 
-    from .. import __version__
 
-    return {
-        "ftdesign": __version__,
-        "python": platform.python_version(),
-        "numpy": numpy.__version__,
-        "scipy": scipy.__version__,
-        "matplotlib": matplotlib.__version__,
-        "platform": platform.platform(),
+def _inconsistent(res: SectionResult) -> list[ResultRow]:
+    """Failing rows for rows that passed although their gap exceeds their tolerance."""
+    out = []
+    for r in res.rows:
+        if not r.passed:
+            continue
+        m = _ABS_TOLERANCE.match(r.tolerance)
+        bad_gap = r.gap is not None and not math.isfinite(r.gap)
+        if m and r.gap is not None and math.isfinite(r.gap):
+            tol = float(m.group(1))
+            bad_gap = r.gap > tol * (1 + RTOL_VERDICT)
+        if bad_gap:
+            out.append(ResultRow(r.section, r.where, f"verdict of '{r.item}'",
+                                 f"gap <= {r.tolerance}", f"passed with gap {r.gap:.3g}",
+                                 r.tolerance, False, r.gap))
+    return out
+
+
+def _check_result(mod: ModuleType, res: Any) -> SectionResult:
+    if not isinstance(res, SectionResult):
+        raise TypeError(f"section {mod.SECTION_ID} run() must return a SectionResult, got "
+                        f"{type(res).__name__}")
+    bad = [type(r).__name__ for r in res.rows if not isinstance(r, ResultRow)]
+    if bad:
+        raise TypeError(f"section {mod.SECTION_ID} rows must be ResultRow, got {bad}")
+    return res
+
+
+def run_sections(
+    mods: Sequence[ModuleType],
+    out_dir: Path,
+    mode: Mode,
+    seed: int,
+    section_progress: SectionProgress | None = None,
+    section_done: SectionDone | None = None,
+) -> list[SectionResult]:
+    """Run each section module, timing it and turning an exception into a failing row."""
+    results = []
+    for i, mod in enumerate(mods):
+        ctx = ReportContext(out_dir=out_dir, mode=mode, seed=seed)
+        if section_progress is not None:
+            ctx.progress = section_progress(mod.SECTION_ID, i, len(mods))
+        ts = time.perf_counter()
+        try:
+            res = _check_result(mod, mod.run(ctx))
+        except Exception as exc:  # shown as a failing row with its traceback
+            res = _crashed(mod, exc)
+        res.seconds = time.perf_counter() - ts
+        res.rows.extend(_inconsistent(res))
+        results.append(res)
+        if section_done is not None:
+            section_done(res, i, len(mods))
+    return results
+
+
+def _versions() -> dict[str, str]:
+    out = {}
+    for name in ENVIRONMENT_PACKAGES:
+        try:
+            out[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            out[name] = "not installed"
+    return out
+
+
+def _environment(mode: Mode, seed: int, seconds: float, only: Sequence[str] | None,
+                 command: str | None, results: Sequence[SectionResult]) -> dict[str, Any]:
+    env: dict[str, Any] = {
+        "command": command or "",
         "mode": mode,
         "seed": seed,
-        "seconds": round(seconds, 2),
-        "date": time.strftime("%Y-%m-%d %H:%M:%S %Z"),
+        "only": ", ".join(only) if only else "all sections",
+        "run time (s)": round(seconds, 2),
+        "section run times (s)": {r.section: round(r.seconds, 2) for r in results},
+        "date (UTC)": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M:%S"),
+        "python": platform.python_version(),
+        "platform": platform.platform(),
+        "cpu count": os.cpu_count(),
     }
+    env.update(_versions())
+    return env
 
 
 def build_report(
@@ -76,9 +194,14 @@ def build_report(
     mode: Mode = "default",
     seed: int = 0,
     only: Sequence[str] | None = None,
-    section_progress: Callable[[str, int, int], Callable[[int, int], None]] | None = None,
+    section_progress: SectionProgress | None = None,
+    section_done: SectionDone | None = None,
+    command: str | None = None,
 ) -> dict[str, Any]:
     """Run the selected sections and write the report files.
+
+    Writes ``report.html`` (self-contained, figures embedded), ``report.md``,
+    ``results.json`` and, through the sections, ``figures/*.png`` and ``figures/*.svg``.
 
     Parameters
     ----------
@@ -86,38 +209,49 @@ def build_report(
         Output folder (created).
     mode : {"quick", "default", "full"}
     seed : int
+        Seed handed to every section.
     only : sequence of str, optional
         Section ids (or prefixes such as ``"III"``) to run.
     section_progress : callable, optional
-        ``section_progress(section_id, index, count)`` returns the progress callback to
-        hand to that section.
+        ``section_progress(section_id, index, count)`` returns the ``progress(done,
+        total)`` callback handed to that section.
+    section_done : callable, optional
+        ``section_done(result, index, count)`` is called after each section.
+    command : str, optional
+        The command line, recorded in the environment table.
 
     Returns
     -------
     dict
-        The ``results.json`` document: ``rows``, ``sections``, ``environment`` and
-        ``passed``.
+        The ``results.json`` document: ``passed``, ``rows``, ``coverage``, ``sections``
+        and ``environment``. ``passed`` is false when a row fails or a published result
+        of the selected sections is missing.
+
+    Raises
+    ------
+    ValueError
+        For an unknown mode or an ``only`` entry that names no section.
+    TypeError
+        If ``seed`` is not an integer.
     """
+    if mode not in MODES:
+        raise ValueError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int):
+        raise TypeError(f"seed must be an integer, got {seed!r}")
+    only = [str(o) for o in only] if only else None
+    mods = select_sections(discover_sections(), only)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    mods = select_sections(discover_sections(), only)
     t0 = time.perf_counter()
-    results: list[SectionResult] = []
-    for i, mod in enumerate(mods):
-        cb = section_progress(mod.SECTION_ID, i, len(mods)) if section_progress else None
-        ctx = ReportContext(out_dir=out, mode=mode, seed=seed)
-        if cb is not None:
-            ctx.progress = cb
-        ts = time.perf_counter()
-        res = mod.run(ctx)
-        res.seconds = time.perf_counter() - ts
-        results.append(res)
-    seconds = time.perf_counter() - t0
-    env = _environment(mode, seed, seconds)
+    results = run_sections(mods, out, mode, seed, section_progress, section_done)
+    env = _environment(mode, seed, time.perf_counter() - t0, only, command, results)
     rows = [r for res in results for r in res.rows]
+    figures = [f for res in results for f in res.figures]
+    report = Report(tuple(results), tuple(coverage(rows, figures, only)), env)
     doc = {
-        "passed": all(r.passed for r in rows),
+        "passed": report.passed,
         "rows": [asdict(r) for r in rows],
+        "coverage": [{**asdict(e), "ok": e.ok} for e in report.coverage],
         "sections": [
             {
                 "section": res.section,
@@ -126,131 +260,13 @@ def build_report(
                 "parameters": res.parameters,
                 "figures": [asdict(f) for f in res.figures],
                 "rows": len(res.rows),
+                "error": res.error,
             }
             for res in results
         ],
         "environment": env,
     }
     write_json_atomic(out / "results.json", doc)
-    write_text_atomic(out / "report.md", render_markdown(results, env))
-    write_text_atomic(out / "report.html", render_html(results, env, out))
+    write_text_atomic(out / "report.md", render_markdown(report))
+    write_text_atomic(out / "report.html", render_html(report, out))
     return doc
-
-
-def _status(passed: bool) -> str:
-    return "pass" if passed else "FAIL"
-
-
-def _gap(g: float | None) -> str:
-    return "" if g is None else f"{g:.2e}"
-
-
-def render_markdown(results: Sequence[SectionResult], env: dict[str, Any]) -> str:
-    """The report as Markdown."""
-    lines = [
-        "# ftdesign reproduction of Xie & Maciejewski (2018)",
-        "",
-        "B. Xie and A. A. Maciejewski, \"Kinematic Design of Optimally Fault Tolerant Robots "
-        "for Different Joint Failure Probabilities\", IEEE RA-L 3(2), 2018.",
-        "",
-        "## Summary",
-        "",
-        "| section | where | item | paper | ftdesign | tolerance | gap | status |",
-        "|---|---|---|---|---|---|---|---|",
-    ]
-    for res in results:
-        for r in res.rows:
-            lines.append(
-                f"| {r.section} | {r.where} | {r.item} | {r.paper} | {r.computed} | "
-                f"{r.tolerance} | {_gap(r.gap)} | {_status(r.passed)} |"
-            )
-    for res in results:
-        lines += ["", f"## {res.section}: {res.title}", "", res.text.strip(), ""]
-        for f in res.figures:
-            lines += [f"![{f.caption}]({f.png})", "", f"*{f.caption}*", ""]
-    lines += ["", "## Environment", "", "| key | value |", "|---|---|"]
-    lines += [f"| {k} | {v} |" for k, v in env.items()]
-    return "\n".join(lines) + "\n"
-
-
-def _md_inline(text: str) -> str:
-    """Tiny Markdown subset for section texts: paragraphs, `code` and **bold**."""
-    import re
-
-    out = []
-    for para in [p.strip() for p in text.strip().split("\n\n") if p.strip()]:
-        h = html.escape(para)
-        h = re.sub(r"`([^`]+)`", r"<code>\1</code>", h)
-        h = re.sub(r"\*\*([^*]+)\*\*", r"<strong>\1</strong>", h)
-        if all(line.lstrip().startswith("- ") for line in para.splitlines()):
-            items = "".join(f"<li>{line.lstrip()[2:]}</li>" for line in h.splitlines())
-            out.append(f"<ul>{items}</ul>")
-        else:
-            out.append(f"<p>{h}</p>")
-    return "\n".join(out)
-
-
-def render_html(results: Sequence[SectionResult], env: dict[str, Any], out: Path) -> str:
-    """The report as one self-contained HTML page (figures embedded as base64 PNG)."""
-    rows_html = []
-    for res in results:
-        for r in res.rows:
-            cls = "pass" if r.passed else "fail"
-            rows_html.append(
-                f"<tr class='{cls}'><td>{html.escape(r.section)}</td><td>{html.escape(r.where)}"
-                f"</td><td>{html.escape(r.item)}</td><td>{html.escape(r.paper)}</td>"
-                f"<td>{html.escape(r.computed)}</td><td>{html.escape(r.tolerance)}</td>"
-                f"<td>{_gap(r.gap)}</td><td class='status'>{_status(r.passed)}</td></tr>"
-            )
-    sections_html = []
-    for res in results:
-        figs = []
-        for f in res.figures:
-            data = base64.b64encode((out / f.png).read_bytes()).decode("ascii")
-            figs.append(
-                f"<figure><img alt='{html.escape(f.caption)}' src='data:image/png;base64,{data}'>"
-                f"<figcaption>{html.escape(f.caption)}</figcaption></figure>"
-            )
-        sections_html.append(
-            f"<section id='sec-{html.escape(res.section)}'><h2>{html.escape(res.section)}: "
-            f"{html.escape(res.title)}</h2>{_md_inline(res.text)}{''.join(figs)}</section>"
-        )
-    env_html = "".join(
-        f"<tr><th>{html.escape(str(k))}</th><td>{html.escape(str(v))}</td></tr>"
-        for k, v in env.items()
-    )
-    n_fail = sum(1 for res in results for r in res.rows if not r.passed)
-    n_rows = sum(len(res.rows) for res in results)
-    verdict = (f"All {n_rows} results reproduced." if n_fail == 0
-               else f"{n_fail} of {n_rows} results do NOT match.")
-    return f"""<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8">
-<meta name="viewport" content="width=device-width, initial-scale=1">
-<title>ftdesign: reproduction of Xie &amp; Maciejewski 2018</title>
-<style>
-body {{ font-family: system-ui, -apple-system, "Segoe UI", sans-serif; max-width: 1100px;
-       margin: 2em auto; padding: 0 1em; color: #222; line-height: 1.45; }}
-table {{ border-collapse: collapse; width: 100%; font-size: 0.9em; margin: 1em 0; }}
-th, td {{ border: 1px solid #ccc; padding: 4px 6px; text-align: left; vertical-align: top; }}
-thead th {{ background: #f0f0f0; }}
-tr.pass td.status {{ color: #11772d; font-weight: bold; }}
-tr.fail td {{ background: #fde8e8; }}
-tr.fail td.status {{ color: #b00020; font-weight: bold; }}
-figure {{ margin: 1.5em 0; }} figure img {{ max-width: 100%; border: 1px solid #eee; }}
-figcaption {{ font-size: 0.9em; color: #555; }}
-code {{ background: #f5f5f5; padding: 0 3px; }}
-.verdict {{ font-size: 1.1em; font-weight: bold; }}
-</style></head><body>
-<h1>Reproduction of Xie &amp; Maciejewski (2018)</h1>
-<p>B. Xie and A. A. Maciejewski, "Kinematic Design of Optimally Fault Tolerant Robots for
-Different Joint Failure Probabilities", IEEE Robotics and Automation Letters 3(2), 2018.
-Generated by ftdesign {html.escape(str(env.get('ftdesign')))}.</p>
-<p class="verdict">{verdict}</p>
-<h2>Summary</h2>
-<table id="summary"><thead><tr><th>section</th><th>where</th><th>item</th><th>paper</th>
-<th>ftdesign</th><th>tolerance</th><th>gap</th><th>status</th></tr></thead>
-<tbody>{''.join(rows_html)}</tbody></table>
-{''.join(sections_html)}
-<h2>Environment</h2><table id="environment">{env_html}</table>
-</body></html>
-"""

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -14,7 +15,16 @@ from ..progress import ProgressCallback, no_progress
 
 Mode = Literal["quick", "default", "full"]
 
-__all__ = ["ResultRow", "FigureRef", "SectionResult", "ReportContext", "row_close", "Mode"]
+#: Resolution of the PNG figures (the HTML report embeds them at this size).
+FIGURE_DPI = 130
+
+#: A figure name is a file stem: no folders, no hidden files.
+_FIGURE_NAME = re.compile(r"[^./\\][^/\\]*")
+
+__all__ = [
+    "ResultRow", "FigureRef", "SectionResult", "ReportContext", "Report", "row_close", "Mode",
+    "FIGURE_DPI",
+]
 
 
 @dataclass(frozen=True)
@@ -52,17 +62,54 @@ class ResultRow:
 
 @dataclass(frozen=True)
 class FigureRef:
-    """A figure written by a section: PNG and SVG files relative to the report folder."""
+    """A figure written by a section: PNG and SVG files relative to the report folder.
+
+    Attributes
+    ----------
+    name : str
+        File stem, unique within the report.
+    caption : str
+        Caption shown under the figure.
+    png, svg : str
+        Paths of the two files, relative to the report folder.
+    where : str
+        The paper figure it reproduces, e.g. ``"Fig. 4"`` (empty if none); the coverage
+        table of the report uses it.
+    warnings : tuple of str
+        Readability problems found by :func:`ftdesign.report.figure_lint.lint_figure`
+        (missing axis labels, title or legend, overlapping text); shown in the report.
+    """
 
     name: str
     caption: str
     png: str
     svg: str
+    where: str = ""
+    warnings: tuple[str, ...] = ()
 
 
 @dataclass
 class SectionResult:
-    """What one section contributes: explanation, result rows and figures."""
+    """What one section contributes: explanation, result rows and figures.
+
+    Attributes
+    ----------
+    section, title : str
+        Section id (e.g. ``"III.B"``) and heading.
+    text : str
+        Short explanation; paragraphs separated by blank lines, ``code``, **bold** and
+        ``- `` bullet lists are rendered.
+    rows : list of ResultRow
+    figures : list of FigureRef
+    parameters : dict
+        Parameters that produced the section (grid sizes, sample counts, ...); shown in
+        the report and written to ``results.json``.
+    seconds : float
+        Run time, filled in by the report builder.
+    error : str or None
+        Traceback when the section raised, filled in by the report builder; such a
+        section carries one failing row saying so.
+    """
 
     section: str
     title: str
@@ -71,6 +118,7 @@ class SectionResult:
     figures: list[FigureRef] = field(default_factory=list)
     parameters: dict[str, Any] = field(default_factory=dict)
     seconds: float = 0.0
+    error: str | None = None
 
 
 @dataclass
@@ -99,19 +147,42 @@ class ReportContext:
     def figure_dir(self) -> Path:
         return self.out_dir / "figures"
 
-    def save_figure(self, fig: Any, name: str, caption: str) -> FigureRef:
-        """Save a matplotlib figure as PNG and SVG and return its reference."""
-        from ..io import atomic_path
+    def save_figure(self, fig: Any, name: str, caption: str, where: str = "") -> FigureRef:
+        """Save a matplotlib figure as PNG and SVG and return its reference.
 
+        Parameters
+        ----------
+        fig : matplotlib.figure.Figure
+        name : str
+            File stem (no ``/``, not starting with ``.``), unique within the report.
+        caption : str
+            Caption shown under the figure.
+        where : str, optional
+            The paper figure reproduced, e.g. ``"Fig. 5(b)"``; the report's coverage table
+            uses it (it falls back on ``Fig. N`` in the caption).
+
+        Returns
+        -------
+        FigureRef
+            With the readability warnings of
+            :func:`~ftdesign.report.figure_lint.lint_figure`.
+        """
+        from ..io import atomic_path
+        from .figure_lint import lint_figure
+
+        if not isinstance(name, str) or not _FIGURE_NAME.fullmatch(name):
+            raise ValueError(f"figure name must be a file stem without '/' or a leading '.', "
+                             f"got {name!r}")
         self.figure_dir.mkdir(parents=True, exist_ok=True)
         paths = {}
         for ext in ("png", "svg"):
             target = self.figure_dir / f"{name}.{ext}"
             with atomic_path(target) as tmp:
-                fig.savefig(tmp, format=ext, dpi=130 if ext == "png" else None,
+                fig.savefig(tmp, format=ext, dpi=FIGURE_DPI if ext == "png" else None,
                             bbox_inches="tight")
-            paths[ext] = str(target.relative_to(self.out_dir))
-        return FigureRef(name=name, caption=caption, png=paths["png"], svg=paths["svg"])
+            paths[ext] = str(target.relative_to(self.out_dir).as_posix())
+        return FigureRef(name=name, caption=caption, png=paths["png"], svg=paths["svg"],
+                         where=where, warnings=tuple(lint_figure(fig)))
 
 
 def _fmt(value: ArrayLike, digits: int = 4) -> str:
@@ -156,3 +227,47 @@ def row_close(
 def rows_all_passed(rows: Sequence[ResultRow]) -> bool:
     """True when every row passed."""
     return all(r.passed for r in rows)
+
+
+@dataclass(frozen=True)
+class Report:
+    """A finished report: what the renderers of report.md and report.html receive.
+
+    Attributes
+    ----------
+    sections : tuple of SectionResult
+        In paper order.
+    coverage : tuple of CoverageEntry
+        See :func:`ftdesign.report.coverage.coverage`.
+    environment : dict
+        Versions, mode, seed, run time, command.
+    """
+
+    sections: tuple[SectionResult, ...]
+    coverage: tuple[Any, ...]
+    environment: dict[str, Any]
+
+    @property
+    def rows(self) -> list[ResultRow]:
+        """All rows, in the order of the summary table."""
+        return [r for s in self.sections for r in s.rows]
+
+    @property
+    def figures(self) -> list[FigureRef]:
+        """All figures, in order."""
+        return [f for s in self.sections for f in s.figures]
+
+    @property
+    def n_failed(self) -> int:
+        """Number of failing rows."""
+        return sum(not r.passed for r in self.rows)
+
+    @property
+    def n_uncovered(self) -> int:
+        """Published results and figures that are failing or missing."""
+        return sum(not e.ok for e in self.coverage)
+
+    @property
+    def passed(self) -> bool:
+        """Every row passed and every published result in scope is covered and passed."""
+        return self.n_failed == 0 and self.n_uncovered == 0

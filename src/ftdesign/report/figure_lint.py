@@ -1,0 +1,191 @@
+"""Readability checks of report figures: labels, titles, legends and overlapping text.
+
+The report shows every warning under its figure, so a figure that a reader cannot read is
+visible as such. The checks are heuristics on a drawn figure and never modify it.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+__all__ = ["lint_figure", "OVERLAP_FRACTION"]
+
+#: Two text boxes overlap when their intersection exceeds this fraction of the smaller box.
+OVERLAP_FRACTION = 0.15
+#: Boxes are shrunk by this many pixels before testing, so touching boxes do not count.
+OVERLAP_MARGIN_PX = 1.0
+#: At most this many overlapping pairs are listed (then a count of the rest).
+MAX_OVERLAPS_LISTED = 3
+#: A legend is expected when an axes has at least this many labelled artists.
+LEGEND_MIN_LABELS = 2
+
+
+def _renderer(fig: Any) -> Any:
+    canvas = fig.canvas
+    if not hasattr(canvas, "get_renderer"):
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+        canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    return canvas.get_renderer()
+
+
+def _text(t: Any) -> str:
+    return t.get_text().strip() if t is not None and t.get_visible() else ""
+
+
+def _titles(ax: Any) -> list[str]:
+    return [ax.get_title(loc).strip() for loc in ("left", "center", "right")]
+
+
+def _has_axis_label(fig: Any, ax: Any, axis: str) -> bool:
+    if getattr(ax, f"get_{axis}label")().strip():
+        return True
+    sup = getattr(fig, f"get_sup{axis}label", None)
+    if axis in "xy" and sup is not None and sup().strip():
+        return True
+    shared = getattr(ax, f"get_shared_{axis}_axes", None)
+    if shared is not None:
+        for sib in shared().get_siblings(ax):
+            if sib is not ax and getattr(sib, f"get_{axis}label")().strip():
+                return True
+    return False
+
+
+def _axis_on(ax: Any) -> bool:
+    # 3-D axes draw their own panes and keep the switch of ``set_axis_off`` elsewhere.
+    return bool(getattr(ax, "_axis3don", True)) if ax.name == "3d" else bool(ax.axison)
+
+
+def _label_warnings(fig: Any, ax: Any, where: str) -> list[str]:
+    if ax.get_label() == "<colorbar>":
+        if not (ax.get_xlabel().strip() or ax.get_ylabel().strip()):
+            return [f"{where}: colorbar has no label"]
+        return []
+    if not _axis_on(ax) or ax.name == "polar":
+        return []
+    axes = ("x", "y", "z") if ax.name == "3d" else ("x", "y")
+    return [f"{where}: no {a}-axis label" for a in axes if not _has_axis_label(fig, ax, a)]
+
+
+def _legend_warnings(fig: Any, ax: Any, where: str) -> list[str]:
+    _, labels = ax.get_legend_handles_labels()
+    if len(labels) >= LEGEND_MIN_LABELS and ax.get_legend() is None and not fig.legends:
+        return [f"{where}: {len(labels)} labelled curves but no legend"]
+    return []
+
+
+def _visible_ticklabels(ax: Any) -> list[Any]:
+    """Tick labels actually drawn: visible, non-empty, at a tick inside the view limits."""
+    out = []
+    for axis_name in ("x", "y", "z"):
+        axis = getattr(ax, f"{axis_name}axis", None)
+        if axis is None or not axis.get_visible():
+            continue
+        lo, hi = sorted(float(v) for v in axis.get_view_interval())
+        eps = 1e-9 * max(hi - lo, 1e-300)
+        for tick in axis.get_major_ticks() + axis.get_minor_ticks():
+            if not (lo - eps <= float(tick.get_loc()) <= hi + eps):
+                continue
+            out += [lab for lab in (tick.label1, tick.label2) if _text(lab)]
+    return out
+
+
+def _texts(fig: Any, renderer: Any) -> list[tuple[str, Any]]:
+    texts = [("figure text", t) for t in fig.texts if _text(t)]
+    for leg in fig.legends:
+        texts += [("legend", t) for t in leg.get_texts() if _text(t)]
+    for i, ax in enumerate(fig.get_axes()):
+        if not ax.get_visible():
+            continue
+        tag = f"axes {i + 1}"
+        cands = [ax.title, *ax.texts]
+        for axis_name in ("x", "y", "z"):
+            axis = getattr(ax, f"{axis_name}axis", None)
+            if axis is not None and axis.get_visible():
+                cands.append(axis.get_label())
+        texts += [(tag, t) for t in cands if _text(t)]
+        if _axis_on(ax):
+            texts += [(f"{tag} tick", t) for t in _visible_ticklabels(ax)]
+        leg = ax.get_legend()
+        if leg is not None and leg.get_visible():
+            texts += [(f"{tag} legend", t) for t in leg.get_texts() if _text(t)]
+            if _text(leg.get_title()):
+                texts.append((f"{tag} legend", leg.get_title()))
+    return texts
+
+
+def _overlap_warnings(fig: Any, renderer: Any) -> list[str]:
+    texts = _texts(fig, renderer)
+    if len(texts) < 2:
+        return []
+    boxes = np.array([[b.x0, b.y0, b.x1, b.y1] for b in
+                      (t.get_window_extent(renderer) for _, t in texts)], dtype=float)
+    boxes[:, :2] += OVERLAP_MARGIN_PX
+    boxes[:, 2:] -= OVERLAP_MARGIN_PX
+    w = np.clip(np.minimum(boxes[:, None, 2], boxes[None, :, 2])
+                - np.maximum(boxes[:, None, 0], boxes[None, :, 0]), 0, None)
+    h = np.clip(np.minimum(boxes[:, None, 3], boxes[None, :, 3])
+                - np.maximum(boxes[:, None, 1], boxes[None, :, 1]), 0, None)
+    area = np.clip(boxes[:, 2] - boxes[:, 0], 0, None) * np.clip(boxes[:, 3] - boxes[:, 1], 0,
+                                                                  None)
+    smaller = np.minimum(area[:, None], area[None, :])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        frac = np.where(smaller > 0, w * h / smaller, 0.0)
+    i_idx, j_idx = np.nonzero(np.triu(frac > OVERLAP_FRACTION, k=1))
+    out = []
+    for i, j in zip(i_idx[:MAX_OVERLAPS_LISTED], j_idx[:MAX_OVERLAPS_LISTED], strict=True):
+        (ti, a), (tj, b) = texts[i], texts[j]
+        out.append(f"overlapping text: {ti} {a.get_text().strip()!r} and {tj} "
+                   f"{b.get_text().strip()!r}")
+    if len(i_idx) > MAX_OVERLAPS_LISTED:
+        out.append(f"... and {len(i_idx) - MAX_OVERLAPS_LISTED} more overlapping text pairs")
+    return out
+
+
+def lint_figure(fig: Any) -> list[str]:
+    """Readability warnings for a matplotlib figure (empty when it looks fine).
+
+    Checks that the figure has a title (suptitle or axes title), that every visible axes
+    has axis labels (a label on an axes sharing that axis, or a figure-level
+    ``supxlabel``/``supylabel``, also counts; axes drawn with ``axis("off")`` and polar
+    axes are exempt), that colorbars are labelled, that axes with two or more labelled
+    artists have a legend, and that no two drawn texts overlap by more than
+    :data:`OVERLAP_FRACTION` of the smaller one.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+
+    Returns
+    -------
+    list of str
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> fig = Figure()
+    >>> ax = fig.subplots()
+    >>> _ = ax.plot([0, 1], [0, 1], label="a"); _ = ax.plot([0, 1], [1, 0], label="b")
+    >>> lint_figure(fig)  # doctest: +NORMALIZE_WHITESPACE
+    ['figure has no title', 'axes 1: no x-axis label', 'axes 1: no y-axis label',
+     'axes 1: 2 labelled curves but no legend']
+    """
+    try:
+        renderer = _renderer(fig)
+        axes = [ax for ax in fig.get_axes() if ax.get_visible()]
+        if not axes:
+            return ["figure has no axes"]
+        out = []
+        suptitle = fig.get_suptitle().strip() if hasattr(fig, "get_suptitle") else ""
+        if not suptitle and not any(any(_titles(ax)) for ax in axes):
+            out.append("figure has no title")
+        for i, ax in enumerate(fig.get_axes()):
+            if ax.get_visible():
+                out += _label_warnings(fig, ax, f"axes {i + 1}")
+                out += _legend_warnings(fig, ax, f"axes {i + 1}")
+        return out + _overlap_warnings(fig, renderer)
+    except Exception as exc:  # a broken check must show, not stop the report
+        return [f"figure check failed: {type(exc).__name__}: {exc}"]
