@@ -1,0 +1,357 @@
+"""Optimal isotropic Jacobians for ``k`` simultaneous joint failures (Section III.D.2).
+
+With two or more simultaneous failures the post-failure ``sigma_min`` depends on the
+angles between the null-space rows of the failed joints, not only on their norms, so eq.
+(15) has no counterpart. :func:`design_multiple_failures` maximizes the objective of
+:class:`~ftdesign.multifailure.objective.FailureObjective` over isotropic Jacobians
+``J = sigma Q`` (``Q`` with orthonormal rows: a point of a Stiefel manifold, so there is
+no penalty on ``J J^T - I``) by Riemannian L-BFGS
+(:func:`~ftdesign.multifailure.stiefel.maximize_on_stiefel`) from seeded random starts,
+following the smoothing width ``mu`` down to :data:`MU_FINAL`. The closed-form cases of
+:mod:`ftdesign.multifailure.closed_form` are returned directly.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..checks import check_failures, check_jacobian, check_probabilities, check_sigma, check_task_dim
+from ..measures import failure_set_weights, failure_sets, post_failure_sigma_min
+from ..progress import ProgressCallback, no_progress
+from ..tolerances import ATOL_ISOTROPY
+from .closed_form import closed_form_design
+from .objective import FailureObjective, check_objective_kind
+from .stiefel import maximize_on_stiefel, random_stiefel
+
+__all__ = [
+    "MU_SCHEDULE",
+    "MU_FINAL",
+    "DEFAULT_STARTS",
+    "MultiFailureDesign",
+    "design_multiple_failures",
+    "optimize_isotropic_jacobians",
+    "objective_value",
+]
+
+#: Smoothing widths followed by the optimizer, each stage warm-started from the last.
+MU_SCHEDULE = tuple(10.0 ** -e for e in range(2, 10))
+#: The last smoothing width: the smoothed objective is within ``MU_FINAL log(count)``.
+MU_FINAL = MU_SCHEDULE[-1]
+#: Random starts when none are asked for.
+DEFAULT_STARTS = 16
+#: L-BFGS iterations allowed per smoothing stage.
+MAXITER_STAGE = 1000
+#: Starts optimized together in one batch (bounds the memory of the batched arrays).
+BATCH = 64
+
+
+@dataclass(frozen=True)
+class MultiFailureDesign:
+    """An isotropic Jacobian designed for ``k`` simultaneous joint failures.
+
+    Attributes
+    ----------
+    jacobian : ndarray, shape (m, n)
+        ``J J^T = sigma^2 I``.
+    sigma : float
+    probabilities : ndarray, shape (n,)
+        Joint failure probabilities (all equal when none were given).
+    failures : int
+        Number ``k`` of simultaneous failures.
+    failure_sets : ndarray of int, shape (C(n, k), k)
+        0-based joints of every failure set (:func:`ftdesign.measures.failure_sets`).
+    set_weights : ndarray, shape (C(n, k),)
+        Weight of each set (:func:`ftdesign.measures.failure_set_weights`).
+    post_failure_sigma_min : ndarray, shape (C(n, k),)
+        Smallest singular value after each set, from
+        :func:`ftdesign.measures.post_failure_sigma_min` (not from the optimizer's formula).
+    objective_kind : {"weighted", "worst"}
+    objective : float
+        ``sum_S w_S sigma_min(S)`` or ``min_{S: w_S > 0} sigma_min(S)``.
+    weighted, worst : float
+        Both objectives of ``jacobian``, whichever was optimized.
+    method : str
+        ``"closed form: <rule>"`` or ``"optimized"``.
+    starts : int
+        Random starts (0 for a closed form).
+    seed : int or None
+    start_objectives : ndarray, shape (starts,)
+        Exact objective reached from each start, in start order.
+    """
+
+    jacobian: NDArray[np.float64]
+    sigma: float
+    probabilities: NDArray[np.float64]
+    failures: int
+    failure_sets: NDArray[np.intp]
+    set_weights: NDArray[np.float64]
+    post_failure_sigma_min: NDArray[np.float64]
+    objective_kind: str
+    objective: float
+    weighted: float
+    worst: float
+    method: str
+    starts: int
+    seed: int | None
+    start_objectives: NDArray[np.float64]
+
+    def to_dict(self) -> dict:
+        """JSON-ready dictionary; joints numbered from 1."""
+        return {
+            "jacobian": self.jacobian.tolist(),
+            "sigma": self.sigma,
+            "probabilities": self.probabilities.tolist(),
+            "failures_k": self.failures,
+            "failures": [
+                {"joints": [int(j) + 1 for j in s], "weight": float(w), "sigma_min": float(v)}
+                for s, w, v in zip(self.failure_sets, self.set_weights,
+                                   self.post_failure_sigma_min, strict=True)
+            ],
+            "objective": {
+                "kind": self.objective_kind,
+                "value": self.objective,
+                "weighted": self.weighted,
+                "worst": self.worst,
+                "method": self.method,
+                "starts": self.starts,
+                "seed": self.seed,
+                "start_values": self.start_objectives.tolist(),
+            },
+        }
+
+
+def objective_value(
+    J: ArrayLike, probabilities: ArrayLike | None = None, failures: int = 2,
+    objective: str = "weighted",
+) -> NDArray[np.float64]:
+    """The ``k``-failure objective of any Jacobian(s), from the post-failure ``sigma_min``.
+
+    Parameters
+    ----------
+    J : array_like, shape (..., m, n)
+    probabilities : array_like, shape (n,), optional
+        Joint failure probabilities; default all equal.
+    failures : int
+    objective : {"weighted", "worst"}
+        Weighted sum over the failure sets, or the minimum over the sets with ``w_S > 0``.
+
+    Returns
+    -------
+    ndarray, shape (...)
+
+    Examples
+    --------
+    >>> from ftdesign.multifailure import roberts_maciejewski_4r
+    >>> round(float(objective_value(roberts_maciejewski_4r(), None, 2, "worst")), 6)
+    0.382683
+    """
+    J = check_jacobian(J)
+    kind = check_objective_kind(objective)
+    w = failure_set_weights(probabilities, J.shape[-1], failures)
+    smin = post_failure_sigma_min(J, failures)
+    if kind == "weighted":
+        return smin @ w
+    return np.where(w > 0, smin, np.inf).min(axis=-1)
+
+
+def _optimize_frames(obj: FailureObjective, X0: NDArray[np.float64],
+                     progress: ProgressCallback, done: int, total: int) -> NDArray[np.float64]:
+    X = X0
+    schedule = (MU_SCHEDULE[0],) if obj.kind == "weighted" and obj.failures == 1 else MU_SCHEDULE
+    for mu in schedule:
+        X = maximize_on_stiefel(lambda Y, mu=mu: obj.smoothed(Y, mu), X,
+                                maxiter=MAXITER_STAGE).X
+        done += 1
+        progress(done, total)
+    return X
+
+
+def _stages(obj: FailureObjective) -> int:
+    return 1 if obj.kind == "weighted" and obj.failures == 1 else len(MU_SCHEDULE)
+
+
+def optimize_isotropic_jacobians(
+    J0: ArrayLike,
+    probabilities: ArrayLike | None = None,
+    failures: int = 2,
+    objective: str = "weighted",
+    progress: ProgressCallback | None = None,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Locally optimize a stack of isotropic Jacobians for ``k`` simultaneous failures.
+
+    Each start is improved independently (batched Riemannian L-BFGS with smoothing
+    continuation); the singular value ``sigma`` of each start is kept.
+
+    Parameters
+    ----------
+    J0 : array_like, shape (B, m, n)
+        Starting isotropic Jacobians (``J J^T = sigma^2 I`` for one ``sigma`` per start).
+    probabilities : array_like, shape (n,), optional
+        Joint failure probabilities; default all equal.
+    failures : int
+    objective : {"weighted", "worst"}
+    progress : callable, optional
+        ``progress(done, total)`` after every smoothing stage of every batch.
+
+    Returns
+    -------
+    J : ndarray, shape (B, m, n)
+        Locally optimal isotropic Jacobians (task frame fixed as in
+        :meth:`FailureObjective.jacobian`).
+    values : ndarray, shape (B,)
+        Their exact objectives.
+
+    Raises
+    ------
+    ValueError
+        If a start is not isotropic.
+    """
+    J0 = check_jacobian(J0)
+    if J0.ndim != 3:
+        raise ValueError(f"J0 must have shape (B, m, n), got {J0.shape}")
+    m, n = J0.shape[-2:]
+    sig = np.linalg.svd(J0, compute_uv=False)
+    sigma = sig.mean(axis=-1)
+    if np.any(np.abs(sig - sigma[:, None]) > ATOL_ISOTROPY * np.maximum(1.0, sigma[:, None])):
+        raise ValueError("J0 must hold isotropic Jacobians (all singular values equal)")
+    if np.any(sigma <= 0):
+        raise ValueError("J0 must hold non-zero Jacobians")
+    obj = FailureObjective.from_problem(m, probabilities, failures, objective, n=n)
+    X0 = obj.frame_of(J0)
+    X = _run_batches(obj, X0, progress or no_progress)
+    J = sigma[:, None, None] * obj.jacobian(X)
+    return J, objective_value(J, probabilities, obj.failures, obj.kind)
+
+
+def _run_batches(obj: FailureObjective, X0: NDArray[np.float64],
+                 progress: ProgressCallback) -> NDArray[np.float64]:
+    B = X0.shape[0]
+    nb = -(-B // BATCH)
+    total = nb * _stages(obj)
+    out = np.empty_like(X0)
+    for i in range(nb):
+        sl = slice(i * BATCH, min(B, (i + 1) * BATCH))
+        out[sl] = _optimize_frames(obj, X0[sl], progress, i * _stages(obj), total)
+    return out
+
+
+def design_multiple_failures(
+    task_dim: int,
+    probabilities: ArrayLike | None = None,
+    failures: int = 2,
+    objective: str = "weighted",
+    sigma: float = 1.0,
+    *,
+    n: int | None = None,
+    starts: int | None = None,
+    seed: int | np.random.Generator = 0,
+    closed_form: bool = True,
+    progress: ProgressCallback | None = None,
+) -> MultiFailureDesign:
+    """Isotropic Jacobian maximizing the ``k``-failure fault tolerance.
+
+    Parameters
+    ----------
+    task_dim : int
+        Task dimension ``m`` (2 planar positioning, 3 spatial positioning, 6 spatial).
+    probabilities : array_like, shape (n,), optional
+        Joint failure probabilities; default all equal (then give ``n``). Failure set
+        ``S`` has weight ``prod_{i in S} p_i`` normalized over the ``k``-sets
+        (:func:`ftdesign.measures.failure_set_weights`).
+    failures : int
+        Number ``k`` of simultaneous failures, ``1 <= k <= n - m``.
+    objective : {"weighted", "worst"}
+        ``"weighted"``: maximize ``sum_S w_S sigma_min(S)`` (eq. 3 over ``k``-sets);
+        ``"worst"``: maximize ``min_S sigma_min(S)`` over the sets with ``w_S > 0``.
+    sigma : float
+        Singular value of the isotropic Jacobian.
+    n : int, optional
+        Number of joints, needed only when ``probabilities`` is None.
+    starts : int, optional
+        Random starts of the optimizer (default :data:`DEFAULT_STARTS`).
+    seed : int or numpy.random.Generator
+        Seed of the random starts; the result is deterministic for a given seed.
+    closed_form : bool
+        Return the exact optimum when a closed form applies (default). ``False`` always
+        runs the optimizer, e.g. to check it against the closed forms.
+    progress : callable, optional
+        ``progress(done, total)`` after every smoothing stage.
+
+    Returns
+    -------
+    MultiFailureDesign
+
+    Examples
+    --------
+    >>> d = design_multiple_failures(2, [1, 1, 1, 1], failures=2, starts=4)
+    >>> round(d.objective, 6), d.method
+    (0.490825, 'optimized')
+    >>> d = design_multiple_failures(2, [1, 0, 1, 0], failures=2)
+    >>> d.post_failure_sigma_min[1].round(12), d.method
+    (np.float64(1.0), 'closed form: certain failures')
+    """
+    if probabilities is None:
+        if n is None:
+            raise ValueError("give n (the number of joints) when probabilities is None")
+        p = np.full(int(n), 1.0 / int(n))
+    else:
+        p = check_probabilities(probabilities)
+        if n is not None and n != p.size:
+            raise ValueError(f"n must equal len(probabilities) = {p.size}, got {n}")
+    n = p.size
+    m = check_task_dim(task_dim, n)
+    k = check_failures(failures, n, m)
+    kind = check_objective_kind(objective)
+    s = check_sigma(sigma)
+    nstarts = DEFAULT_STARTS if starts is None else starts
+    if isinstance(nstarts, bool) or not isinstance(nstarts, (int, np.integer)):
+        raise TypeError(f"starts must be a positive integer, got {starts!r}")
+    if nstarts < 1:
+        raise ValueError(f"starts must be a positive integer, got {nstarts}")
+    progress = progress or no_progress
+    cf = closed_form_design(m, p, k, kind, s) if closed_form else None
+    if cf is not None:
+        progress(1, 1)
+        return _design(cf.jacobian, s, p, k, kind, f"closed form: {cf.rule}", 0, None,
+                       np.empty(0))
+    if isinstance(seed, np.random.Generator):
+        rng, seed_out = seed, None
+    else:
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+            raise TypeError(f"seed must be an integer or a numpy Generator, got {seed!r}")
+        rng, seed_out = np.random.default_rng(int(seed)), int(seed)
+    obj = FailureObjective.from_problem(m, p, k, kind)
+    X0 = random_stiefel(n, obj.frame_dim, int(nstarts), rng)
+    X = _run_batches(obj, X0, progress)
+    values = obj.value(X)
+    best = int(np.argmax(values))  # first of the best: deterministic
+    J = s * obj.jacobian(X[best : best + 1])[0]
+    return _design(J, s, p, k, kind, "optimized", int(nstarts), seed_out, s * values)
+
+
+def _design(J, sigma, p, k, kind, method, starts, seed, start_values) -> MultiFailureDesign:
+    n = J.shape[-1]
+    w = failure_set_weights(p, n, k)
+    smin = post_failure_sigma_min(J, k)
+    weighted = float(smin @ w)
+    worst = float(np.min(smin[w > 0]))
+    return MultiFailureDesign(
+        jacobian=J,
+        sigma=sigma,
+        probabilities=p,
+        failures=k,
+        failure_sets=failure_sets(n, k),
+        set_weights=w,
+        post_failure_sigma_min=smin,
+        objective_kind=kind,
+        objective=weighted if kind == "weighted" else worst,
+        weighted=weighted,
+        worst=worst,
+        method=method,
+        starts=starts,
+        seed=seed,
+        start_objectives=np.asarray(start_values, dtype=float),
+    )
