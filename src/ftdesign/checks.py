@@ -22,6 +22,7 @@ __all__ = [
     "check_task_dim",
     "check_joint_angles",
     "check_transform",
+    "check_revolute_jacobian",
     "short_repr",
 ]
 
@@ -271,3 +272,57 @@ def as_int_tuple(values: Sequence[int], name: str) -> tuple[int, ...]:
             raise TypeError(f"{name} must hold integers, got {v!r}")
         out.append(int(v))
     return tuple(out)
+
+
+#: A spatial Jacobian column is revolute when ``| ||omega|| - 1 |`` and ``|v . omega|`` are
+#: at most this (the realization itself is verified to ``ATOL_REALIZATION``).
+ATOL_REVOLUTE = 1e-9
+
+
+def check_revolute_jacobian(
+    J: ArrayLike, name: str = "J", atol: float = ATOL_REVOLUTE
+) -> NDArray[np.float64]:
+    """Validate a ``6 x n`` spatial Jacobian whose columns are revolute joints.
+
+    Rows are ``[v; omega]``. Column ``i`` is revolute when ``||omega_i|| = 1`` and
+    ``v_i . omega_i = 0`` to ``atol``; it then fixes the joint axis as a line.
+
+    Parameters
+    ----------
+    J : array_like, shape (6, n)
+    name : str
+        Argument name used in error messages.
+    atol : float
+        Absolute tolerance of both conditions.
+
+    Returns
+    -------
+    ndarray, shape (6, n)
+
+    Raises
+    ------
+    ValueError
+        Naming the first non-revolute column, 1-based.
+
+    Examples
+    --------
+    >>> check_revolute_jacobian([[0.0], [1.0], [0.0], [0.0], [0.0], [1.0]]).shape
+    (6, 1)
+    """
+    arr = check_jacobian(J, name, redundant=False, batched=False)
+    if arr.shape[0] != 6:
+        raise ValueError(f"{name} must have 6 rows [v; omega], got shape {arr.shape}")
+    norms = np.linalg.norm(arr[3:], axis=0)
+    dots = np.einsum("in,in->n", arr[:3], arr[3:])
+    for i in range(arr.shape[1]):
+        if abs(norms[i] - 1.0) > atol:
+            raise ValueError(
+                f"{name} column {i + 1} is not revolute: ||omega|| must be 1 "
+                f"(to {atol:g}), got {norms[i]:.12g}"
+            )
+        if abs(dots[i]) > atol:
+            raise ValueError(
+                f"{name} column {i + 1} is not revolute: v must be orthogonal to omega "
+                f"(to {atol:g}), got v . omega = {dots[i]:.3g}"
+            )
+    return arr

@@ -1,0 +1,127 @@
+"""The result of a realization: a robot, its design configuration and its verification."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..kinematics import DHRobot, geometric_jacobian
+from ..tolerances import ATOL_REALIZATION
+
+__all__ = ["RobotDesign", "RealizationError", "KINDS", "TASK_ROWS", "verified_design"]
+
+#: Task rows of :func:`ftdesign.kinematics.geometric_jacobian` for each robot kind.
+TASK_ROWS = {"planar": (0, 1), "positioning": (0, 1, 2), "spatial": (0, 1, 2, 3, 4, 5)}
+KINDS = tuple(TASK_ROWS)
+
+
+class RealizationError(ValueError):
+    """A generated robot does not reproduce its target Jacobian to ``ATOL_REALIZATION``."""
+
+
+def _readonly(a: Any) -> NDArray[np.float64]:
+    arr = np.array(a, dtype=float)
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class RobotDesign:
+    """A robot that realizes a target Jacobian at its design configuration.
+
+    Attributes
+    ----------
+    kind : {"planar", "positioning", "spatial"}
+    robot : DHRobot
+        Standard DH table, base and tool.
+    q : ndarray, shape (n,)
+        Design configuration, rad.
+    jacobian : ndarray, shape (m, n)
+        The target Jacobian.
+    task_rows : tuple of int
+        Rows of :func:`~ftdesign.kinematics.geometric_jacobian` that form the task:
+        ``(0, 1)`` planar (vx, vy), ``(0, 1, 2)`` positioning, ``(0, ..., 5)`` spatial.
+    verification_error : float
+        ``max |geometric_jacobian(robot, q)[task_rows] - jacobian|``; at most
+        ``ATOL_REALIZATION`` (1e-9), which :func:`verified_design` enforces.
+    link_lengths : ndarray, shape (n,), or None
+        Planar only: ``l_i = ||j_i - j_{i+1}||``, ``l_n = ||j_n||``.
+    """
+
+    kind: str
+    robot: DHRobot
+    q: NDArray[np.float64]
+    jacobian: NDArray[np.float64]
+    task_rows: tuple[int, ...]
+    verification_error: float
+    link_lengths: NDArray[np.float64] | None = None
+
+    def __post_init__(self) -> None:
+        if self.kind not in TASK_ROWS:
+            raise ValueError(f"kind must be one of {', '.join(KINDS)}, got {self.kind!r}")
+        object.__setattr__(self, "q", _readonly(self.q))
+        object.__setattr__(self, "jacobian", _readonly(self.jacobian))
+        object.__setattr__(self, "task_rows", tuple(int(r) for r in self.task_rows))
+        if self.link_lengths is not None:
+            object.__setattr__(self, "link_lengths", _readonly(self.link_lengths))
+
+    @property
+    def n(self) -> int:
+        """Number of joints."""
+        return self.robot.n
+
+    @property
+    def full_jacobian(self) -> NDArray[np.float64]:
+        """The robot's complete 6 x n geometric Jacobian at ``q``."""
+        return geometric_jacobian(self.robot, self.q)
+
+    @property
+    def realized_jacobian(self) -> NDArray[np.float64]:
+        """The task rows of :attr:`full_jacobian` (equal to :attr:`jacobian` to 1e-9)."""
+        return self.full_jacobian[list(self.task_rows)]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready record: ``robot`` (the kind), ``jacobian``, ``dh``, ``q``, ``base``,
+        ``tool``, ``link_lengths`` (planar only), ``task_rows``, ``verification_error``."""
+        doc: dict[str, Any] = {
+            "robot": self.kind,
+            "jacobian": self.jacobian.tolist(),
+            "dh": [lk.to_dict() for lk in self.robot.links],
+            "q": self.q.tolist(),
+            "base": self.robot.base.tolist(),
+            "tool": self.robot.tool.tolist(),
+        }
+        if self.link_lengths is not None:
+            doc["link_lengths"] = self.link_lengths.tolist()
+        doc["task_rows"] = list(self.task_rows)
+        doc["verification_error"] = self.verification_error
+        return doc
+
+
+def verified_design(
+    kind: str,
+    robot: DHRobot,
+    q: NDArray[np.float64],
+    jacobian: NDArray[np.float64],
+    link_lengths: NDArray[np.float64] | None = None,
+    atol: float = ATOL_REALIZATION,
+) -> RobotDesign:
+    """Build a :class:`RobotDesign` after checking that ``robot`` realizes ``jacobian``.
+
+    Raises
+    ------
+    RealizationError
+        If ``max |geometric_jacobian(robot, q)[task_rows] - jacobian| > atol``.
+    """
+    rows = TASK_ROWS[kind]
+    got = geometric_jacobian(robot, q)[list(rows)]
+    err = float(np.max(np.abs(got - jacobian))) if jacobian.size else 0.0
+    if not err <= atol:
+        raise RealizationError(
+            f"the generated {kind} robot reproduces the target Jacobian only to {err:.3g} "
+            f"(required {atol:g}); the axes may be nearly parallel or the input ill-conditioned"
+        )
+    return RobotDesign(kind, robot, q, jacobian, rows, err, link_lengths)

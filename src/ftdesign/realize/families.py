@@ -1,0 +1,227 @@
+"""Families of robots from one Jacobian: column sign flips and joint reorders.
+
+Flipping the sign of column ``i`` (``J -> J diag(s)``) keeps ``J J^T``, hence isotropy,
+and flips only the sign of null-space entry ``i``, so the null-space magnitudes (and every
+post-failure singular value) are unchanged. Permuting the columns together with their
+weights keeps both too. Each member is a different robot: the 7! robots of Xie and
+Maciejewski (2017) are the orderings of one 7R Jacobian.
+
+Convention: ``signs`` apply to the original columns, then ``order`` permutes them:
+``J' = (J diag(s))[:, order]`` and ``w' = w[order]``, so new joint ``k`` is original joint
+``order[k]`` (0-based here, 1-based in the CLI).
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..checks import check_jacobian, check_weights
+from ..progress import ProgressCallback, no_progress
+from ._design import KINDS, RobotDesign
+from .planar import realize_planar
+from .positioning import realize_positioning
+from .spatial import realize_spatial
+
+__all__ = [
+    "FamilyMember",
+    "apply_signs_and_order",
+    "check_order",
+    "check_signs",
+    "planar_designs",
+    "realize",
+]
+
+#: Two planar designs are the same when link lengths, relative joint angles and weights
+#: agree to this many decimals.
+DECIMALS_DISTINCT = 9
+
+
+def check_signs(signs: ArrayLike | None, n: int, name: str = "signs") -> NDArray[np.float64]:
+    """Validate a sign pattern of ``n`` values, each +1 or -1; ``None`` gives all +1."""
+    if signs is None:
+        return np.ones(n)
+    s = np.asarray(signs)
+    if s.dtype.kind not in "iuf" or s.ndim != 1:
+        raise TypeError(f"{name} must be a 1-D sequence of +1 and -1, got {signs!r}")
+    if s.size != n:
+        raise ValueError(f"{name} must have one value per joint ({n}), got {s.size}")
+    if not np.all(np.isin(s, (-1, 1))):
+        raise ValueError(f"{name} must each be +1 or -1, got {s.tolist()}")
+    return s.astype(float)
+
+
+def check_order(order: ArrayLike | None, n: int, name: str = "order") -> NDArray[np.intp]:
+    """Validate a 0-based joint order (a permutation of ``0..n-1``); ``None`` is identity."""
+    if order is None:
+        return np.arange(n)
+    o = np.asarray(order)
+    if o.dtype.kind not in "iu" or o.ndim != 1:
+        raise TypeError(f"{name} must be a 1-D sequence of joint indices, got {order!r}")
+    if o.size != n or not np.array_equal(np.sort(o), np.arange(n)):
+        raise ValueError(f"{name} must be a permutation of 0..{n - 1}, got {o.tolist()}")
+    return o.astype(np.intp)
+
+
+def apply_signs_and_order(
+    J: ArrayLike,
+    weights: ArrayLike | None = None,
+    signs: ArrayLike | None = None,
+    order: ArrayLike | None = None,
+) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+    """Family member ``J' = (J diag(s))[:, order]`` with weights ``w[order]``.
+
+    Parameters
+    ----------
+    J : array_like, shape (m, n)
+    weights : array_like, shape (n,), optional
+    signs : array_like, shape (n,), optional
+        +1 or -1 per original column.
+    order : array_like of int, shape (n,), optional
+        0-based: new joint ``k`` is original joint ``order[k]``.
+
+    Returns
+    -------
+    J2 : ndarray, shape (m, n)
+    w2 : ndarray, shape (n,), or None
+
+    Examples
+    --------
+    >>> J2, w2 = apply_signs_and_order([[1.0, 2.0, 3.0]], [0.2, 0.3, 0.5], [1, -1, 1], [2, 0, 1])
+    >>> J2.tolist(), w2.tolist()
+    ([[3.0, 1.0, -2.0]], [0.5, 0.2, 0.3])
+    """
+    J = check_jacobian(J, redundant=False, batched=False)
+    n = J.shape[1]
+    s = check_signs(signs, n)
+    o = check_order(order, n)
+    w = None if weights is None else check_weights(weights, n)[o]
+    return (J * s)[:, o], w
+
+
+_REALIZERS: dict[str, Callable[..., RobotDesign]] = {
+    "planar": realize_planar,
+    "positioning": realize_positioning,
+    "spatial": realize_spatial,
+}
+
+
+def realize(
+    kind: str,
+    J: ArrayLike,
+    signs: ArrayLike | None = None,
+    order: ArrayLike | None = None,
+    **options,
+) -> RobotDesign:
+    """Realize the family member of ``J`` given by ``signs`` and ``order``.
+
+    Parameters
+    ----------
+    kind : {"planar", "positioning", "spatial"}
+    J : array_like, shape (m, n)
+    signs, order : see :func:`apply_signs_and_order`
+    **options
+        Passed to :func:`realize_planar`, :func:`realize_positioning` or
+        :func:`realize_spatial`.
+
+    Returns
+    -------
+    RobotDesign
+        Its ``jacobian`` is the transformed ``J'``.
+    """
+    if kind not in _REALIZERS:
+        raise ValueError(f"kind must be one of {', '.join(KINDS)}, got {kind!r}")
+    J2, _ = apply_signs_and_order(J, None, signs, order)
+    return _REALIZERS[kind](J2, **options)
+
+
+@dataclass(frozen=True, eq=False)
+class FamilyMember:
+    """One robot of a family: the sign pattern and joint order that produced it.
+
+    Attributes
+    ----------
+    signs : tuple of int
+        +1/-1 per original column.
+    order : tuple of int
+        0-based: new joint ``k`` is original joint ``order[k]``.
+    weights : ndarray, shape (n,), or None
+        Failure weights in the new joint order.
+    design : RobotDesign
+    """
+
+    signs: tuple[int, ...]
+    order: tuple[int, ...]
+    weights: NDArray[np.float64] | None
+    design: RobotDesign
+
+
+def _key(design: RobotDesign, w: NDArray[np.float64] | None) -> tuple:
+    rel = np.angle(np.exp(1j * design.q[1:]))  # wrap to (-pi, pi]
+    parts = [design.link_lengths, rel] + ([] if w is None else [w])
+    return tuple(tuple(np.round(p, DECIMALS_DISTINCT) + 0.0) for p in parts)
+
+
+def planar_designs(
+    J: ArrayLike,
+    weights: ArrayLike | None = None,
+    *,
+    reorder: bool = True,
+    progress: ProgressCallback = no_progress,
+) -> tuple[FamilyMember, ...]:
+    """The distinct planar robots obtained from ``J`` by sign flips and joint reorders.
+
+    Flipping every sign rotates the robot by 180 degrees (a congruent robot), so the
+    first original column keeps sign +1. Two members are the same design when their link
+    lengths, relative joint angles ``q[1:]`` and weights (in joint order) agree to
+    ``DECIMALS_DISTINCT`` decimals; the first one found is kept. Mirror images count as
+    distinct.
+
+    Parameters
+    ----------
+    J : array_like, shape (2, n)
+    weights : array_like, shape (n,), optional
+        Failure weights of the original joints; they travel with reordered joints and
+        take part in the distinctness test.
+    reorder : bool
+        Also enumerate the ``n!`` joint orders (default); else only the ``2^(n-1)`` sign
+        patterns.
+    progress : callable
+        ``progress(done, total)``.
+
+    Returns
+    -------
+    tuple of FamilyMember
+        At most ``2^(n-1) n!`` members (``2^(n-1)`` without reordering).
+
+    Examples
+    --------
+    >>> from ftdesign import isotropic_jacobian
+    >>> members = planar_designs(isotropic_jacobian(2, [1, 1, 1]), reorder=False)
+    >>> [m.design.link_lengths.round(4).tolist() for m in members][:2]
+    [[1.4142, 1.4142, 0.8165], [1.4142, 0.8165, 0.8165]]
+    """
+    J = check_jacobian(J, redundant=False, batched=False)
+    if J.shape[0] != 2:
+        raise ValueError(f"J must have 2 rows (x, y) for a planar robot, got shape {J.shape}")
+    n = J.shape[1]
+    w = None if weights is None else check_weights(weights, n)
+    orders = list(itertools.permutations(range(n))) if reorder else [tuple(range(n))]
+    sign_patterns = [(1, *rest) for rest in itertools.product((1, -1), repeat=n - 1)]
+    total = len(orders) * len(sign_patterns)
+    seen: dict[tuple, FamilyMember] = {}
+    done = 0
+    for order in orders:
+        for signs in sign_patterns:
+            J2, w2 = apply_signs_and_order(J, w, signs, order)
+            design = realize_planar(J2)
+            key = _key(design, w2)
+            if key not in seen:
+                seen[key] = FamilyMember(tuple(signs), tuple(order), w2, design)
+            done += 1
+        progress(done, total)
+    return tuple(seen.values())
