@@ -2,28 +2,98 @@
 
 from __future__ import annotations
 
-import click
+from pathlib import Path
+from typing import Any
 
-from ..io import load_jacobian
+import click
+import numpy as np
+
+from ..io import atomic_path, load_jacobian, load_matrix
 from ..measures import analyze_jacobian
-from ._common import UsageFailure, VariadicOption, console, emit_json, floats
+from ._common import UsageFailure, VariadicOption, console, emit_json, floats, progress_bar
+
+#: Configurations sampled when neither --samples nor --configurations is given.
+DEFAULT_SAMPLES = 2000
 
 
 @click.command("analyze")
 @click.option("--jacobian", "jacobian_file", type=click.Path(dir_okay=False),
               help="Jacobian file: .json (list of rows, or object with key 'jacobian'), "
                    ".csv or .npy.")
+@click.option("--urdf", "urdf_file", type=click.Path(dir_okay=False),
+              help="Robot URDF file (needs pinocchio, extra 'urdf'); give --ee too.")
+@click.option("--ee", "ee_frame", help="End-effector frame (URDF link or joint name).")
+@click.option("--dh", "dh_file", type=click.Path(dir_okay=False),
+              help="Robot DH table: .json (DHRobot document, links may hold 'qlim') or .csv "
+                   "(header a,alpha,d[,offset,qmin,qmax]); standard DH, SI units, radians.")
+@click.option("--task", type=click.Choice(["full", "position", "planar"]), default="full",
+              show_default=True, help="Task rows: full [v; omega] (6), position x,y,z (3), "
+                                      "planar x,y (2).")
+@click.option("--task-mask", "task_mask",
+              help="Custom task rows instead of --task: names from x,y,z,rx,ry,rz "
+                   "(e.g. x,y,rz) or six 0/1 values (e.g. 110001).")
+@click.option("--length-scale", "length_scale", type=float, default=1.0, show_default=True,
+              help="Characteristic length L in m: linear rows are divided by L.")
 @click.option("--probabilities", cls=VariadicOption,
               help="Joint failure probabilities P1 ... Pn (default: all equal).")
+@click.option("--mtbf", cls=VariadicOption,
+              help="Per-joint MTBF M1 ... Mn (with --mission-time): p = 1 - exp(-T/M).")
+@click.option("--failure-rates", "failure_rates", cls=VariadicOption,
+              help="Per-joint failure rates L1 ... Ln (with --mission-time): p = 1 - exp(-L T).")
+@click.option("--mission-time", "mission_time", type=float,
+              help="Mission time T, in the time unit of --mtbf or --failure-rates.")
+@click.option("--samples", type=int,
+              help=f"Random configurations within the joint limits [default: {DEFAULT_SAMPLES}].")
+@click.option("--seed", type=int, default=0, show_default=True,
+              help="Seed of the sampled configurations and optimizer starts.")
+@click.option("--configurations", "configurations_file", type=click.Path(dir_okay=False),
+              help="Configurations to analyse instead of sampling: .csv, .npy (or .json), "
+                   "one per row, radians (m for prismatic joints).")
+@click.option("--optimize-pose", "optimize_pose", cls=VariadicOption,
+              help="Optimize the configuration at this end-effector target: X Y Z (position "
+                   "held) or X Y Z ROLL PITCH YAW (pose held; URDF rpy, rad).")
+@click.option("--starts", type=int, default=16, show_default=True,
+              help="Random optimizer starts of --optimize-pose (besides the best sample).")
+@click.option("--threshold", type=float,
+              help="Post-failure sigma_min threshold of the failure-tolerant workspace fraction.")
+@click.option("--top", type=int, default=5, show_default=True,
+              help="Number of best configurations reported.")
 @click.option("--failures", type=int, default=1, show_default=True,
               help="Number of simultaneous joint failures k (1 <= k <= n - m).")
+@click.option("--plot", "plot_dir", type=click.Path(file_okay=False),
+              help="Write figures (PNG) of the robot analysis to this folder.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
-def analyze(jacobian_file: str | None, probabilities: tuple[str, ...] | None, failures: int,
-            as_json: bool) -> None:
+def analyze(jacobian_file: str | None, urdf_file: str | None, ee_frame: str | None,
+            dh_file: str | None, task: str, task_mask: str | None, length_scale: float,
+            probabilities: tuple[str, ...] | None, mtbf: tuple[str, ...] | None,
+            failure_rates: tuple[str, ...] | None, mission_time: float | None,
+            samples: int | None, seed: int, configurations_file: str | None,
+            optimize_pose: tuple[str, ...] | None, starts: int, threshold: float | None,
+            top: int, failures: int, plot_dir: str | None, as_json: bool) -> None:
     """Fault tolerance of a Jacobian (Section II): post-failure sigma_min for every failure
-    set, the measure F of eq. (3), the worst case and the reduced manipulabilities."""
+    set, the measure F of eq. (3), the worst case and the reduced manipulabilities.
+
+    With --urdf FILE --ee FRAME or --dh FILE: the same for a robot across its workspace
+    (sampled or given configurations), compared with the optimal bound sigma_1 F*(w), and
+    optionally the most fault-tolerant configuration at an end-effector pose."""
+    robot_given = [o for o, v in (("--urdf", urdf_file), ("--dh", dh_file)) if v is not None]
+    if jacobian_file is not None and robot_given:
+        raise UsageFailure(f"give either --jacobian or a robot ({' / '.join(robot_given)}), "
+                           f"not both")
+    if robot_given:
+        _analyze_robot(**locals())
+        return
     if jacobian_file is None:
-        raise UsageFailure("give --jacobian FILE")
+        raise UsageFailure("give --jacobian FILE, or a robot: --urdf FILE --ee FRAME or "
+                           "--dh FILE")
+    robot_only = {"--ee": ee_frame, "--task-mask": task_mask, "--mtbf": mtbf,
+                  "--failure-rates": failure_rates, "--mission-time": mission_time,
+                  "--samples": samples, "--configurations": configurations_file,
+                  "--optimize-pose": optimize_pose, "--threshold": threshold,
+                  "--plot": plot_dir}
+    extra = [k for k, v in robot_only.items() if v is not None]
+    if extra:
+        raise UsageFailure(f"{', '.join(extra)} need a robot (--urdf or --dh), not --jacobian")
     J = load_jacobian(jacobian_file)
     p = floats(probabilities, "--probabilities")
     result = analyze_jacobian(J, p, failures)
@@ -57,3 +127,274 @@ def _print_jacobian_analysis(doc: dict) -> None:
     out.print(table)
     out.print(f"fault tolerance F = {doc['fault_tolerance']:.6g}")
     out.print(f"worst case        = {doc['worst_case']:.6g}")
+
+
+# --------------------------------------------------------------------------- robot path
+
+
+def _load_chain(urdf_file: str | None, ee_frame: str | None, dh_file: str | None) -> Any:
+    if urdf_file is not None and dh_file is not None:
+        raise UsageFailure("give either --urdf or --dh, not both")
+    if urdf_file is not None:
+        if not ee_frame:
+            raise UsageFailure("--urdf needs --ee FRAME, the end-effector frame")
+        from ..robots.urdf import load_urdf
+
+        return load_urdf(urdf_file, ee_frame)
+    if ee_frame is not None:
+        raise UsageFailure("--ee goes with --urdf; a DH table ends at its tool frame")
+    from ..robots.dhfile import load_dh
+
+    return load_dh(dh_file)
+
+
+def _count_check(values: list[float], chain: Any, option: str) -> None:
+    if len(values) != chain.n:
+        names = ", ".join(chain.joint_names[:8]) + (", ..." if chain.n > 8 else "")
+        raise UsageFailure(f"{option} has {len(values)} values but the chain of "
+                           f"{chain.name or 'the robot'} has {chain.n} joints ({names})")
+
+
+def _probabilities(chain: Any, probabilities: tuple[str, ...] | None,
+                   mtbf: tuple[str, ...] | None, failure_rates: tuple[str, ...] | None,
+                   mission_time: float | None) -> tuple[np.ndarray, dict]:
+    from ..checks import check_probabilities
+    from ..robots.reliability import probabilities_from_failure_rates, probabilities_from_mtbf
+
+    given = [o for o, v in (("--probabilities", probabilities), ("--mtbf", mtbf),
+                            ("--failure-rates", failure_rates)) if v is not None]
+    if len(given) > 1:
+        raise UsageFailure(f"give only one of {', '.join(given)}")
+    if mission_time is not None and not (mtbf or failure_rates):
+        raise UsageFailure("--mission-time goes with --mtbf or --failure-rates")
+    if probabilities is not None:
+        p = floats(probabilities, "--probabilities")
+        _count_check(p, chain, "--probabilities")
+        return check_probabilities(p, chain.n), {"kind": "given"}
+    for option, values, fn, key in (("--mtbf", mtbf, probabilities_from_mtbf, "mtbf"),
+                                    ("--failure-rates", failure_rates,
+                                     probabilities_from_failure_rates, "failure_rates")):
+        if values is None:
+            continue
+        v = floats(values, option)
+        _count_check(v, chain, option)
+        if mission_time is None:
+            raise UsageFailure(f"{option} needs --mission-time T (same time unit)")
+        return fn(v, mission_time, chain.n), {"kind": key, key: v, "mission_time": mission_time}
+    return np.full(chain.n, 1.0 / chain.n), {"kind": "equal"}
+
+
+def _configurations(chain: Any, samples: int | None, seed: int,
+                    configurations_file: str | None) -> tuple[np.ndarray, dict]:
+    from ..robots.workspace import sample_configurations
+
+    if configurations_file is not None:
+        if samples is not None:
+            raise UsageFailure("give either --samples or --configurations, not both")
+        q = load_matrix(configurations_file)
+        if q.shape[1] != chain.n:
+            raise UsageFailure(f"{configurations_file}: {q.shape[1]} values per row but the "
+                               f"chain has {chain.n} joints")
+        return q, {"kind": "file", "file": configurations_file, "count": len(q)}
+    count = DEFAULT_SAMPLES if samples is None else samples
+    if count < 1:
+        raise UsageFailure(f"--samples must be at least 1, got {count}")
+    return sample_configurations(chain, count, seed), {"kind": "sampled", "count": count,
+                                                        "seed": seed}
+
+
+def _stats(s: Any) -> dict:
+    return {k: getattr(s, k) for k in ("min", "p05", "p25", "median", "p75", "p95", "max",
+                                       "mean")}
+
+
+def _sample_doc(a: Any, i: int) -> dict:
+    return {"q": a.configurations[i], "fault_tolerance": a.fault_tolerance[i],
+            "worst_case": a.worst_case[i], "post_failure_sigma_min": a.post_failure_sigma_min[i],
+            "bound": a.bound[i], "position": a.positions[i]}
+
+
+def _summary_doc(a: Any, threshold: float | None, top: int) -> dict:
+    s = a.summary(threshold, top)
+    best = []
+    for i in s.best:
+        row = {"sample_index": i, **_sample_doc(a, i), "efficiency": a.efficiency[i]}
+        best.append(row)
+    per_joint = None
+    if s.tolerant_fraction_per_joint is not None:
+        per_joint = [{"joint": j + 1, "fraction": f}
+                     for j, f in enumerate(s.tolerant_fraction_per_joint)]
+    return {
+        "samples": s.samples,
+        "fault_tolerance": _stats(s.fault_tolerance),
+        "worst_case": _stats(s.worst_case),
+        "efficiency": _stats(s.efficiency),
+        "threshold": s.threshold,
+        "joints_considered": [j + 1 for j in s.joints_considered],
+        "tolerant_fraction": s.tolerant_fraction,
+        "tolerant_fraction_per_joint": per_joint,
+        "best": best,
+    }
+
+
+def _analyze_robot(*, urdf_file: str | None, ee_frame: str | None, dh_file: str | None,
+                   task: str, task_mask: str | None, length_scale: float,
+                   probabilities: tuple[str, ...] | None, mtbf: tuple[str, ...] | None,
+                   failure_rates: tuple[str, ...] | None, mission_time: float | None,
+                   samples: int | None, seed: int, configurations_file: str | None,
+                   optimize_pose: tuple[str, ...] | None, starts: int,
+                   threshold: float | None, top: int, failures: int, plot_dir: str | None,
+                   as_json: bool, **_: Any) -> None:
+    from ..nullspace import optimal_fault_tolerance
+    from ..robots.chain import joint_limits_table
+    from ..robots.task import task_space
+    from ..robots.workspace import analyze_workspace
+
+    if failures != 1:
+        raise UsageFailure("the robot analysis covers single joint failures only: "
+                           "--failures must be 1 with --urdf or --dh")
+    if top < 0:
+        raise UsageFailure(f"--top must be non-negative, got {top}")
+    if threshold is not None and not (np.isfinite(threshold) and threshold >= 0):
+        raise UsageFailure(f"--threshold must be a non-negative number, got {threshold}")
+    chain = _load_chain(urdf_file, ee_frame, dh_file)
+    tspace = task_space(task_mask if task_mask is not None else task, length_scale)
+    p, p_source = _probabilities(chain, probabilities, mtbf, failure_rates, mission_time)
+    q, q_source = _configurations(chain, samples, seed, configurations_file)
+    target = floats(optimize_pose, "--optimize-pose")
+    with progress_bar("Jacobians", enabled=None if not as_json else False) as cb:
+        a = analyze_workspace(chain, q, tspace, p, progress=cb)
+    r = chain.n - tspace.m
+    doc: dict[str, Any] = {
+        "robot": {"name": chain.name, "file": urdf_file or dh_file,
+                  "format": "urdf" if urdf_file else "dh", "ee_frame": ee_frame,
+                  "joints": joint_limits_table(chain)},
+        "task": {**tspace.to_dict(), "m": tspace.m, "redundancy": r},
+        "probabilities": p, "probability_source": p_source, "weights": a.weights,
+        "optimal_fault_tolerance_per_sigma": optimal_fault_tolerance(a.weights, 1.0, r),
+        "configurations": q_source,
+        "summary": _summary_doc(a, threshold, top),
+        "samples": [_sample_doc(a, i) for i in range(len(q))],
+    }
+    opt = None
+    if target is not None:
+        from ..robots.optimize import optimize_at_pose
+
+        q0 = None
+        if len(q):  # start from the sample whose end effector is closest to the target
+            dist = np.linalg.norm(a.positions - np.asarray(target[:3]), axis=1)
+            q0 = q[int(np.argmin(dist))]
+        opt = optimize_at_pose(chain, target, tspace, p, q0=q0, starts=starts, seed=seed)
+        doc["optimization"] = {
+            "target": target, "constraint": opt.constraint,
+            "configuration": opt.configuration, "fault_tolerance": opt.fault_tolerance,
+            "start_configuration": opt.start,
+            "start_fault_tolerance": opt.start_fault_tolerance, "gain": opt.gain,
+            "worst_case": opt.worst_case, "post_failure_sigma_min": opt.post_failure_sigma_min,
+            "bound": opt.bound, "efficiency": opt.fault_tolerance / opt.bound,
+            "position_error": opt.position_error, "orientation_error": opt.orientation_error,
+            "starts_at_target": opt.starts_at_target,
+        }
+    if plot_dir is not None:
+        doc["figures"] = _write_figures(Path(plot_dir), a, opt, threshold)
+    if as_json:
+        emit_json(doc)
+        return
+    _print_robot_analysis(doc)
+
+
+def _save(fig: Any, path: Path) -> str:
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png", dpi=130)
+    return str(path)
+
+
+def _map_size(a: Any) -> tuple[float, float]:
+    """Figure size fitting the aspect ratio of the workspace map (plus the colour bar)."""
+    P = a.positions
+    planar = 2 not in a.task.rows
+    u = P[:, 0] if planar else np.hypot(P[:, 0], P[:, 1])
+    v = P[:, 1] if planar else P[:, 2]
+    du, dv = float(np.ptp(u)) or 1.0, float(np.ptp(v)) or 1.0
+    height = 5.4
+    return float(np.clip(height * du / dv + 1.8, 5.0, 11.0)), height
+
+
+def _write_figures(out: Path, a: Any, opt: Any, threshold: float | None) -> list[str]:
+    from matplotlib.figure import Figure
+
+    from ..nullspace import optimal_null_space_row_norms
+    from ..plotting.analysis import (
+        measure_unit,
+        plot_efficiency_histogram,
+        plot_measure_histogram,
+        plot_post_failure_bars,
+        plot_workspace_map,
+    )
+
+    files = []
+    fig = Figure(figsize=(12.0, 4.4), layout="constrained")
+    ax1, ax2 = fig.subplots(1, 2)
+    plot_measure_histogram(a, ax=ax1, threshold=threshold)
+    plot_efficiency_histogram(a, ax=ax2)
+    files.append(_save(fig, out / "measure_histogram.png"))
+    fig = Figure(figsize=_map_size(a), layout="constrained")
+    plot_workspace_map(a, ax=fig.add_subplot())
+    files.append(_save(fig, out / "workspace_map.png"))
+    best = int(a.best(1)[0])
+    r = a.configurations.shape[1] - a.task.m
+    norms = optimal_null_space_row_norms(a.weights, r)
+    series = {f"best sample (#{best}, F = {a.fault_tolerance[best]:.3g})":
+              a.post_failure_sigma_min[best]}
+    optimal = a.singular_values[best, 0] * norms
+    if opt is not None:
+        series[f"optimized at target (F = {opt.fault_tolerance:.3g})"] = opt.post_failure_sigma_min
+    fig = Figure(figsize=(8.0, 4.6), layout="constrained")
+    plot_post_failure_bars(series, ax=fig.add_subplot(), optimal=optimal, weights=a.weights,
+                           unit=measure_unit(a.task))
+    files.append(_save(fig, out / "post_failure_sigma_min.png"))
+    return files
+
+
+def _print_robot_analysis(doc: dict) -> None:
+    from rich.table import Table
+
+    out = console()
+    rb, tk, s = doc["robot"], doc["task"], doc["summary"]
+    out.print(f"{rb['name'] or 'robot'} ({rb['format']}, {len(rb['joints'])} joints"
+              f"{', end effector ' + rb['ee_frame'] if rb['ee_frame'] else ''}); task "
+              f"{','.join(tk['rows'])} (m = {tk['m']}, redundancy {tk['redundancy']}, "
+              f"L = {tk['length_scale']:g} m)", markup=False)
+    jt = Table(title="joints")
+    for col in ("joint", "name", "lower", "upper", "probability", "weight"):
+        jt.add_column(col, justify="right" if col not in ("name",) else "left")
+    for j, pj, wj in zip(doc["robot"]["joints"], doc["probabilities"], doc["weights"],
+                         strict=True):
+        lim = ["-" if j[k] is None else f"{j[k]:.4g}" for k in ("lower", "upper")]
+        jt.add_row(str(j["joint"]), j["name"], *lim, f"{pj:.4g}", f"{wj:.4f}")
+    out.print(jt)
+    st = Table(title=f"{s['samples']} configurations")
+    st.add_column("measure")
+    for col in ("min", "p05", "median", "p95", "max", "mean"):
+        st.add_column(col, justify="right")
+    for key, label in (("fault_tolerance", "F, eq. (3)"), ("worst_case", "worst case"),
+                       ("efficiency", "F / (sigma_1 F*)")):
+        st.add_row(label, *(f"{s[key][c]:.4g}" for c in ("min", "p05", "median", "p95",
+                                                            "max", "mean")))
+    out.print(st)
+    out.print(f"optimal bound: F <= sigma_1 x {doc['optimal_fault_tolerance_per_sigma']:.4g}")
+    if s["tolerant_fraction"] is not None:
+        out.print(f"failure-tolerant fraction (every single failure keeps sigma_min >= "
+                  f"{s['threshold']:g}): {s['tolerant_fraction']:.4f}")
+    for b in s["best"][:3]:
+        q = ", ".join(f"{x:.4f}" for x in b["q"])
+        out.print(f"best #{b['sample_index']}: F = {b['fault_tolerance']:.4g} "
+                  f"(efficiency {b['efficiency']:.3f}), q = [{q}]", markup=False)
+    if "optimization" in doc:
+        o = doc["optimization"]
+        q = ", ".join(f"{x:.4f}" for x in o["configuration"])
+        out.print(f"optimized at {o['constraint']} target: F = {o['fault_tolerance']:.4g} "
+                  f"(start {o['start_fault_tolerance']:.4g}, gain {o['gain']:.4g}), "
+                  f"q = [{q}]", markup=False)
+    for f in doc.get("figures", []):
+        out.print(f"figure: {f}", markup=False)

@@ -1,0 +1,203 @@
+"""Figures of a robot's fault tolerance across its workspace (:mod:`ftdesign.robots`).
+
+Every function draws on a matplotlib ``Axes`` (a new :class:`matplotlib.figure.Figure` when
+``ax`` is omitted) and returns it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+from matplotlib.figure import Figure
+from numpy.typing import ArrayLike
+
+from ..robots.task import TaskSpace
+from ..robots.workspace import WorkspaceAnalysis, binned_maximum
+
+__all__ = [
+    "measure_unit",
+    "plot_measure_histogram",
+    "plot_efficiency_histogram",
+    "plot_workspace_map",
+    "plot_post_failure_bars",
+]
+
+_MEASURES = {
+    "fault_tolerance": "fault tolerance F",
+    "worst_case": "worst case min_i σ_min",
+    "efficiency": "efficiency F / (σ₁ F*)",
+}
+
+
+def _axes(ax: Any, size: tuple[float, float] = (6.4, 4.4)) -> Any:
+    if ax is not None:
+        return ax
+    fig = Figure(figsize=size, layout="constrained")
+    return fig.add_subplot()
+
+
+def measure_unit(task: TaskSpace) -> str:
+    """Unit of a singular value of the task Jacobian, for axis labels.
+
+    Examples
+    --------
+    >>> from ftdesign.robots import task_space
+    >>> measure_unit(task_space("position"))
+    'm/rad'
+    >>> measure_unit(task_space("full", length_scale=0.5))
+    'linear rows / L, L = 0.5 m'
+    """
+    linear = any(r < 3 for r in task.rows)
+    angular = any(r >= 3 for r in task.rows)
+    if linear and task.length_scale != 1.0:
+        return f"linear rows / L, L = {task.length_scale:g} m"
+    if linear and not angular:
+        return "m/rad"
+    if angular and not linear:
+        return "rad/rad"
+    return "m/rad and rad/rad"
+
+
+def plot_measure_histogram(
+    analysis: WorkspaceAnalysis, ax: Any = None, bins: int = 40,
+    threshold: float | None = None,
+) -> Any:
+    """Histograms of the fault tolerance ``F`` and of the worst case over the samples.
+
+    Parameters
+    ----------
+    analysis : WorkspaceAnalysis
+    ax : matplotlib Axes, optional
+    bins : int
+    threshold : float, optional
+        Drawn as a vertical line (the failure-tolerant workspace threshold).
+    """
+    ax = _axes(ax)
+    F, W = analysis.fault_tolerance, analysis.worst_case
+    hi = float(max(F.max(), W.max(), threshold or 0.0))
+    edges = np.linspace(0.0, hi * 1.02 if hi > 0 else 1.0, bins + 1)
+    ax.hist(W, bins=edges, alpha=0.6, color="tab:orange", label="worst case (min over joints)")
+    ax.hist(F, bins=edges, alpha=0.6, color="tab:blue", label="fault tolerance F, eq. (3)")
+    if threshold is not None:
+        ax.axvline(threshold, color="k", ls="--", lw=1.2, label=f"threshold {threshold:g}")
+    unit = measure_unit(analysis.task)
+    ax.set_xlabel(f"post-failure σ_min measure ({unit})")
+    ax.set_ylabel("samples")
+    ax.set_title(f"Fault tolerance over {len(F)} configurations")
+    ax.legend(loc="upper right", fontsize="small")
+    return ax
+
+
+def plot_efficiency_histogram(analysis: WorkspaceAnalysis, ax: Any = None,
+                              bins: int = 40) -> Any:
+    """Histogram of ``F / (sigma_1 F*)``: how close each sample is to the optimum."""
+    ax = _axes(ax)
+    e = analysis.efficiency
+    e = e[np.isfinite(e)]
+    ax.hist(e, bins=np.linspace(0.0, 1.0, bins + 1), color="tab:green", alpha=0.8)
+    ax.axvline(float(np.median(e)), color="k", ls="--", lw=1.2,
+               label=f"median {np.median(e):.3f}")
+    ax.set_xlim(0.0, 1.0)
+    ax.set_xlabel("efficiency F / (σ₁ F*(w))  (1 = optimally fault tolerant)")
+    ax.set_ylabel("samples")
+    ax.set_title("Distance from the optimal bound σ₁ F*(w)")
+    ax.legend(loc="upper right", fontsize="small")
+    return ax
+
+
+def _plane_coordinates(positions: np.ndarray, plane: str) -> tuple[np.ndarray, str, str]:
+    x, y, z = positions[:, 0], positions[:, 1], positions[:, 2]
+    if plane == "xy":
+        return np.column_stack([x, y]), "x (m)", "y (m)"
+    if plane == "xz":
+        return np.column_stack([x, z]), "x (m)", "z (m)"
+    if plane == "rz":
+        return np.column_stack([np.hypot(x, y), z]), "radius √(x² + y²) (m)", "z (m)"
+    raise ValueError(f"plane must be 'xy', 'xz' or 'rz', got {plane!r}")
+
+
+def plot_workspace_map(
+    analysis: WorkspaceAnalysis, ax: Any = None, plane: str | None = None,
+    bins: int = 30, measure: str = "fault_tolerance",
+) -> Any:
+    """Map of the best measure found at each end-effector position (binned maximum).
+
+    Parameters
+    ----------
+    analysis : WorkspaceAnalysis
+    ax : matplotlib Axes, optional
+    plane : {"xy", "xz", "rz"}, optional
+        Coordinates of the map: ``rz`` is the radius from the base z axis and the height
+        (a section for arms whose first joint turns about z). Default ``xy`` for planar
+        tasks (no z row), else ``rz``.
+    bins : int
+        Cells along each axis.
+    measure : {"fault_tolerance", "worst_case", "efficiency"}
+    """
+    if measure not in _MEASURES:
+        raise ValueError(f"measure must be one of {', '.join(_MEASURES)}, got {measure!r}")
+    if plane is None:
+        plane = "xy" if 2 not in analysis.task.rows else "rz"
+    ax = _axes(ax, (6.4, 5.0))
+    pts, xl, yl = _plane_coordinates(analysis.positions, plane)
+    values = getattr(analysis, measure)
+    grid, xe, ye = binned_maximum(pts, values, bins)
+    mesh = ax.pcolormesh(xe, ye, np.ma.masked_invalid(grid), cmap="viridis", shading="flat")
+    cbar = ax.figure.colorbar(mesh, ax=ax)
+    unit = "" if measure == "efficiency" else f" ({measure_unit(analysis.task)})"
+    cbar.set_label(f"best {_MEASURES[measure]}{unit}")
+    ax.set_xlabel(xl)
+    ax.set_ylabel(yl)
+    ax.set_aspect("equal", adjustable="box")
+    ax.set_title(f"Best {_MEASURES[measure].split(' ')[0]} {_MEASURES[measure].split(' ', 1)[1]}"
+                 f" per position\n({len(values)} samples, blank: none reached)", fontsize="medium")
+    return ax
+
+
+def plot_post_failure_bars(
+    values: Mapping[str, ArrayLike], ax: Any = None,
+    optimal: ArrayLike | None = None, weights: ArrayLike | None = None,
+    joint_labels: Sequence[str] | None = None, unit: str = "",
+) -> Any:
+    """Grouped bars of the post-failure ``sigma_min`` for each joint's failure.
+
+    Parameters
+    ----------
+    values : mapping of str to array_like, shape (n,)
+        One bar series per labelled configuration (e.g. best sample, optimized).
+    ax : matplotlib Axes, optional
+    optimal : array_like, shape (n,), optional
+        Per-joint values of the optimally fault-tolerant isotropic Jacobian with the same
+        ``sigma_1`` (``sigma_1 ||n_i*||``, eq. 12 and 15), drawn as markers.
+    weights : array_like, shape (n,), optional
+        Failure weights, written under the joint labels.
+    joint_labels : sequence of str, optional
+        Default ``joint 1`` ... ``joint n``.
+    unit : str
+        Unit of the values, for the axis label.
+    """
+    ax = _axes(ax, (7.0, 4.4))
+    series = {k: np.asarray(v, dtype=float) for k, v in values.items()}
+    n = len(next(iter(series.values())))
+    x = np.arange(n)
+    width = 0.8 / max(len(series), 1)
+    for i, (label, v) in enumerate(series.items()):
+        ax.bar(x + (i - (len(series) - 1) / 2) * width, v, width, label=label)
+    if optimal is not None:
+        ax.plot(x, np.asarray(optimal, dtype=float), "k_", ms=22, mew=2.5,
+                label="optimum σ₁‖n_i*‖ (isotropic, same σ₁)")
+    labels = list(joint_labels) if joint_labels is not None else [f"joint {i + 1}" for i in x]
+    if weights is not None:
+        w = np.asarray(weights, dtype=float)
+        labels = [f"{lab}\nw={wi:.3f}" for lab, wi in zip(labels, w, strict=True)]
+    ax.set_xticks(x, labels, fontsize="small")
+    ax.set_xlabel("failed (locked) joint")
+    ax.set_ylabel(f"σ_min after the failure{f' ({unit})' if unit else ''}")
+    ax.set_title("Post-failure σ_min for each single joint failure")
+    top = max([float(np.max(v)) for v in series.values()]
+              + ([float(np.max(optimal))] if optimal is not None else []))
+    ax.set_ylim(0.0, 1.4 * top if top > 0 else 1.0)
+    ax.legend(loc="upper center", fontsize="small", ncol=min(3, len(series) + 1))
+    return ax
