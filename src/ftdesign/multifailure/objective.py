@@ -210,7 +210,7 @@ class FailureObjective:
         G : ndarray, shape (B, n, p)
         """
         Xs, H = self._gram(X)
-        lam, V = np.linalg.eigh(H)  # ascending, (B, s, k), (B, s, k, k)
+        lam, V = _eigh_small(H)  # ascending, (B, s, k), (B, s, k, k)
         sv = np.sqrt(np.clip(lam, _FLOOR_EIG, None))
         if self.kind == "weighted":
             if self.failures == 1:
@@ -224,14 +224,19 @@ class FailureObjective:
             f, pi = _softmin(sv.reshape(B, s * k), mu, axis=-1)
             coef = pi.reshape(B, s, k)
         # d sv_j / d H = v_j v_j^T / (2 sv_j); d <M, H> / d X_S = +-2 M X_S.
-        M = np.einsum("bsj,bsij,bslj->bsil", coef / (2.0 * sv), V, V)
-        dXs = 2.0 * M @ Xs
-        if self.frame == "range":
-            dXs = -dXs
-        G = np.zeros_like(X)
-        for i in range(self.failures):  # scatter rows back, repeated joints add up
-            np.add.at(G, (slice(None), self.sets[:, i]), dXs[:, :, i, :])
+        M = (V * (coef / sv)[..., None, :]) @ np.swapaxes(V, -1, -2)
+        dXs = M @ Xs if self.frame == "null" else -(M @ Xs)
+        B, s, k, p = dXs.shape
+        # Scatter the rows back to the joints (a joint in several sets adds up).
+        G = self._incidence @ dXs.reshape(B, s * k, p)
         return f, G
+
+    @property
+    def _incidence(self) -> NDArray[np.float64]:
+        """``E`` of shape ``(n, s k)`` with ``E[j, (S, i)] = 1`` when ``S[i] = j``."""
+        E = np.zeros((self.n, self.sets.size))
+        E[self.sets.ravel(), np.arange(self.sets.size)] = 1.0
+        return E
 
     def jacobian(self, X: ArrayLike) -> NDArray[np.float64]:
         """The ``m x n`` Jacobians with orthonormal rows described by frames ``X``.
@@ -282,6 +287,26 @@ def canonical_task_frame(Q: NDArray[np.float64]) -> NDArray[np.float64]:
     d = np.sign(np.diagonal(R, axis1=-2, axis2=-1))
     d[d == 0] = 1.0
     return d[..., :, None] * (np.swapaxes(U, -1, -2) @ Q)
+
+
+def _eigh_small(H: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Eigen-decomposition of a stack of small symmetric matrices, ascending.
+
+    ``1 x 1`` and ``2 x 2`` stacks use the closed form (``numpy.linalg.eigh`` costs about a
+    microsecond per tiny matrix); larger ones call ``eigh``.
+    """
+    k = H.shape[-1]
+    if k == 1:
+        return H[..., 0], np.ones_like(H)
+    if k > 2:
+        return np.linalg.eigh(H)
+    a, b, c = H[..., 0, 0], H[..., 1, 1], H[..., 0, 1]
+    mean, rad = 0.5 * (a + b), np.hypot(0.5 * (a - b), c)
+    phi = 0.5 * np.arctan2(2.0 * c, a - b)  # (cos phi, sin phi): the larger eigenvalue's
+    cs, sn = np.cos(phi), np.sin(phi)
+    lam = np.stack([mean - rad, mean + rad], axis=-1)
+    V = np.stack([np.stack([-sn, cs], axis=-1), np.stack([cs, sn], axis=-1)], axis=-1)
+    return lam, V
 
 
 def _softmin(values: NDArray[np.float64], mu: float, axis: int):

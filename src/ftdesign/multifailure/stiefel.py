@@ -1,4 +1,4 @@
-"""Batched Riemannian L-BFGS on the Stiefel manifold of orthonormal frames.
+"""Batched Riemannian BFGS and L-BFGS on the Stiefel manifold of orthonormal frames.
 
 A point is an ``n x p`` matrix ``X`` with ``X^T X = I`` (a stack of them, shape
 ``(B, n, p)``, is optimized at once, each member independently). The metric is the one
@@ -9,7 +9,9 @@ positive diagonal, and vectors are transported by projecting them onto the new t
 space. With these the limited-memory BFGS method of Nocedal and Wright (Algorithm 7.4,
 with a backtracking Armijo line search) carries over to the manifold (Absil, Mahony and
 Sepulchre, "Optimization Algorithms on Matrix Manifolds", 2008, Ch. 4 and 8; Huang,
-Gallivan and Absil, SIAM J. Optim. 25(3), 2015).
+Gallivan and Absil, SIAM J. Optim. 25(3), 2015). Small problems keep a dense
+inverse-Hessian approximation (Riemannian BFGS), transported by projecting it from both
+sides; large ones use the limited-memory two-loop recursion.
 
 The fault-tolerance objectives of :mod:`ftdesign.multifailure.objective` are invariant
 under ``X -> X R`` for orthogonal ``R``; for such functions ``X^T G`` is symmetric and
@@ -39,6 +41,8 @@ ARMIJO_C1 = 1e-4
 MAX_BACKTRACKS = 40
 #: Curvature pairs with ``<s, y>`` at or below this times ``||s|| ||y||`` are not stored.
 RTOL_CURVATURE = 1e-12
+#: Largest ``n p`` for which a dense inverse-Hessian approximation is kept per member.
+DENSE_MAX_DIM = 400
 
 #: ``fun(X) -> (values (B,), euclidean_gradients (B, n, p))``; maximized.
 ValueAndGradient = Callable[[NDArray[np.float64]], tuple[NDArray[np.float64], NDArray[np.float64]]]
@@ -153,9 +157,9 @@ def maximize_on_stiefel(
     maxiter: int = 500,
     gtol: float = 1e-10,
     ftol: float = 1e-15,
-    memory: int = 8,
+    memory: int | None = None,
 ) -> StiefelResult:
-    """Maximize ``fun`` from each start of a stack with Riemannian L-BFGS.
+    """Maximize ``fun`` from each start of a stack with Riemannian (L-)BFGS.
 
     Parameters
     ----------
@@ -172,8 +176,11 @@ def maximize_on_stiefel(
     ftol : float
         A member stops when a step increases ``f`` by at most ``ftol * max(1, |f|)``, or
         when its line search finds no increase.
-    memory : int
-        Number of stored curvature pairs.
+    memory : int, optional
+        Number of stored curvature pairs of limited-memory BFGS. ``None`` (default) keeps
+        a dense inverse-Hessian approximation of size ``(n p)^2`` per member when
+        ``n p <= DENSE_MAX_DIM``, and uses ``memory = 10`` otherwise. The dense
+        approximation is transported by projecting it from both sides.
 
     Returns
     -------
@@ -191,13 +198,18 @@ def maximize_on_stiefel(
     """
     X = np.array(X0, dtype=float)
     B, n, p = X.shape
+    dim = n * p
+    if memory is None and dim > DENSE_MAX_DIM:
+        memory = 10
     f, G = fun(X)
     g = project_tangent(X, G)
-    S = np.zeros((B, memory, n, p))
-    Y = np.zeros((B, memory, n, p))
-    rho = np.zeros((B, memory))
-    count = np.zeros(B, dtype=np.intp)  # stored pairs (newest last in a ring)
-    head = np.zeros(B, dtype=np.intp)  # next slot to write
+    if memory is None:
+        H = np.broadcast_to(np.eye(dim), (B, dim, dim)).copy()
+        state = None
+    else:
+        H = None
+        state = _LbfgsMemory(B, memory, n, p)
+    updated = np.zeros(B, dtype=bool)  # has the approximation been scaled yet?
     iters = np.zeros(B, dtype=np.intp)
     active = np.ones(B, dtype=bool)
     converged = np.zeros(B, dtype=bool)
@@ -209,7 +221,10 @@ def maximize_on_stiefel(
         idx = np.flatnonzero(active)
         if idx.size == 0:
             break
-        d = _two_loop(g[idx], S[idx], Y[idx], rho[idx], count[idx], head[idx])
+        if H is not None:
+            d = (H[idx] @ g[idx].reshape(-1, dim, 1)).reshape(-1, n, p)
+        else:
+            d = state.direction(idx, g[idx])
         slope = _inner(g[idx], d)
         bad = ~(slope > 0)
         d[bad] = g[idx][bad]
@@ -238,23 +253,24 @@ def maximize_on_stiefel(
         if acc.size == 0:
             continue
         ia = idx[acc]
+        Xa = Xn[acc]
         gain = fn[acc] - f[ia]
-        gn = project_tangent(Xn[acc], Gn[acc])
-        s = project_tangent(Xn[acc], t[acc, None, None] * d[acc])
-        y = gn - project_tangent(Xn[acc], g[ia])
-        # Transport the stored pairs to the new points.
-        S[ia] = project_tangent(Xn[acc][:, None], S[ia])
-        Y[ia] = project_tangent(Xn[acc][:, None], Y[ia])
-        # Ascent: the curvature pair of -f is (s, -y).
-        sy = -_inner(s, y)
+        gn = project_tangent(Xa, Gn[acc])
+        s = project_tangent(Xa, t[acc, None, None] * d[acc])
+        # Curvature pair of -f: (s, y) with y = -(g_new - transported g_old).
+        y = project_tangent(Xa, g[ia]) - gn
+        sy = _inner(s, y)
         keep = sy > RTOL_CURVATURE * np.sqrt(_inner(s, s) * _inner(y, y))
-        ik = ia[keep]
-        S[ik, head[ik]] = s[keep]
-        Y[ik, head[ik]] = -y[keep]
-        rho[ik, head[ik]] = 1.0 / sy[keep]
-        head[ik] = (head[ik] + 1) % memory
-        count[ik] = np.minimum(count[ik] + 1, memory)
-        X[ia], f[ia], G[ia], g[ia] = Xn[acc], fn[acc], Gn[acc], gn
+        if H is not None:
+            H[ia] = _transport_dense(Xa, H[ia])
+            H[ia[keep]] = _bfgs_update(H[ia[keep]], s[keep].reshape(-1, dim),
+                                       y[keep].reshape(-1, dim), sy[keep],
+                                       first=~updated[ia[keep]])
+        else:
+            state.transport(ia, Xa)
+            state.push(ia[keep], s[keep], y[keep], sy[keep])
+        updated[ia[keep]] = True
+        X[ia], f[ia], G[ia], g[ia] = Xa, fn[acc], Gn[acc], gn
         iters[ia] += 1
         small = gain <= ftol * np.maximum(1.0, np.abs(fn[acc]))
         converged[ia[small]] = True
@@ -262,6 +278,62 @@ def maximize_on_stiefel(
     gnorm = np.sqrt(_inner(g, g))
     return StiefelResult(X=X, value=f, gradient_norm=gnorm, iterations=iters,
                          converged=converged)
+
+
+def _transport_dense(X: NDArray[np.float64], H: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``P H P`` with ``P`` the tangent projection at ``X`` (as a ``(n p) x (n p)`` matrix)."""
+    b, n, p = X.shape
+    dim = n * p
+    cols = project_tangent(X[:, None], H.reshape(b, dim, n, p))  # P applied to rows of H
+    HP = cols.reshape(b, dim, dim)  # H symmetric: rows of H P = P applied to rows of H
+    rows = project_tangent(X[:, None], np.swapaxes(HP, -1, -2).reshape(b, dim, n, p))
+    return rows.reshape(b, dim, dim)
+
+
+def _bfgs_update(H, s, y, sy, first):
+    """Inverse BFGS update ``(I - r s y^T) H (I - r y s^T) + r s s^T``, ``r = 1 / <s, y>``.
+
+    Where ``first`` is true the approximation is first rescaled to ``<s, y> / <y, y>``
+    times itself (Nocedal and Wright, eq. 6.20).
+    """
+    if H.shape[0] == 0:
+        return H
+    yy = np.einsum("bi,bi->b", y, y)
+    scale = np.where(first, sy / yy, 1.0)
+    H = H * scale[:, None, None]
+    r = 1.0 / sy
+    Hy = np.einsum("bij,bj->bi", H, y)
+    yHy = np.einsum("bi,bi->b", y, Hy)
+    # Expanded form of the update, symmetric by construction.
+    H = (H - r[:, None, None] * (s[:, :, None] * Hy[:, None, :] + Hy[:, :, None] * s[:, None, :])
+         + ((r + r * r * yHy)[:, None, None]) * s[:, :, None] * s[:, None, :])
+    return H
+
+
+class _LbfgsMemory:
+    """Ring buffers of curvature pairs of ``-f`` for a stack of L-BFGS members."""
+
+    def __init__(self, B: int, memory: int, n: int, p: int):
+        self.S = np.zeros((B, memory, n, p))
+        self.Y = np.zeros((B, memory, n, p))
+        self.rho = np.zeros((B, memory))
+        self.count = np.zeros(B, dtype=np.intp)
+        self.head = np.zeros(B, dtype=np.intp)
+        self.memory = memory
+
+    def direction(self, idx, g):
+        return _two_loop(g, self.S[idx], self.Y[idx], self.rho[idx], self.count[idx],
+                         self.head[idx])
+
+    def transport(self, idx, X):
+        self.S[idx] = project_tangent(X[:, None], self.S[idx])
+        self.Y[idx] = project_tangent(X[:, None], self.Y[idx])
+
+    def push(self, idx, s, y, sy):
+        h = self.head[idx]
+        self.S[idx, h], self.Y[idx, h], self.rho[idx, h] = s, y, 1.0 / sy
+        self.head[idx] = (h + 1) % self.memory
+        self.count[idx] = np.minimum(self.count[idx] + 1, self.memory)
 
 
 def _two_loop(g, S, Y, rho, count, head):
