@@ -15,7 +15,7 @@ import re
 import time
 import traceback
 from collections.abc import Callable, Sequence
-from dataclasses import asdict
+from dataclasses import asdict, replace
 from datetime import datetime, timezone
 from importlib import metadata
 from pathlib import Path
@@ -23,7 +23,7 @@ from types import ModuleType
 from typing import Any
 
 from ..io import write_json_atomic, write_text_atomic
-from .core import Mode, Report, ReportContext, ResultRow, SectionResult
+from .core import FigureRef, Mode, Report, ReportContext, ResultRow, SectionResult
 from .coverage import coverage, section_matches
 from .render_html import render_html
 from .render_md import render_markdown
@@ -51,6 +51,8 @@ ENVIRONMENT_PACKAGES = (
 #: A passing row's gap may exceed its stated absolute tolerance by this relative slack
 #: (the rounding of the comparison itself) before the builder flags the verdict.
 RTOL_VERDICT = 1e-9
+
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 _ABS_TOLERANCE = re.compile(r"^\s*abs\s+([0-9.eE+-]+)\s*$")
 
@@ -134,6 +136,25 @@ def _check_result(mod: ModuleType, res: Any) -> SectionResult:
     return res
 
 
+def _file_problems(fig: FigureRef, out_dir: Path) -> list[str]:
+    png, svg = out_dir / fig.png, out_dir / fig.svg
+    problems = []
+    if not png.is_file() or png.read_bytes()[:8] != PNG_SIGNATURE:
+        problems.append(f"PNG file {fig.png} is missing or not a PNG")
+    if not svg.is_file():
+        problems.append(f"SVG file {fig.svg} is missing")
+    return problems
+
+
+def _check_figures(res: SectionResult, out_dir: Path) -> None:
+    """Append a warning to every figure whose files are missing (such a figure covers
+    nothing in the coverage table)."""
+    for k, fig in enumerate(res.figures):
+        problems = _file_problems(fig, out_dir)
+        if problems:
+            res.figures[k] = replace(fig, warnings=tuple(fig.warnings) + tuple(problems))
+
+
 def run_sections(
     mods: Sequence[ModuleType],
     out_dir: Path,
@@ -155,6 +176,7 @@ def run_sections(
             res = _crashed(mod, exc)
         res.seconds = time.perf_counter() - ts
         res.rows.extend(_inconsistent(res))
+        _check_figures(res, out_dir)
         results.append(res)
         if section_done is not None:
             section_done(res, i, len(mods))
@@ -246,7 +268,7 @@ def build_report(
     results = run_sections(mods, out, mode, seed, section_progress, section_done)
     env = _environment(mode, seed, time.perf_counter() - t0, only, command, results)
     rows = [r for res in results for r in res.rows]
-    figures = [f for res in results for f in res.figures]
+    figures = [f for res in results for f in res.figures if not _file_problems(f, out)]
     report = Report(tuple(results), tuple(coverage(rows, figures, only)), env)
     doc = {
         "passed": report.passed,

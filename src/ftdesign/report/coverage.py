@@ -42,7 +42,8 @@ def section_matches(section: str, selector: str) -> bool:
 
 
 def _figure_pattern(number: int) -> str:
-    # "Fig. 1", "Fig. 1(a)", "Figs. 1 and 2", "Figs. 4-7", "Figure 5"; not "Fig. 10".
+    # "Fig. 1", "Fig. 1(a)", "Figs. 1 and 2", "Figure 5"; "Figs. 4-7" names 4 and 7 only
+    # (ranges are not expanded); never "Fig. 10" for 1.
     return rf"\bFig(?:ure)?s?\.?\s*(?:\d+\s*(?:,|-|–|and)\s*)*{number}(?!\d)"
 
 

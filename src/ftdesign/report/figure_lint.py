@@ -93,10 +93,11 @@ def _visible_ticklabels(ax: Any) -> list[Any]:
     return out
 
 
-def _texts(fig: Any, renderer: Any) -> list[tuple[str, Any]]:
-    texts = [("figure text", t) for t in fig.texts if _text(t)]
+def _texts(fig: Any, renderer: Any) -> list[tuple[str, Any, Any]]:
+    """(tag, text, owning axes or None) for every drawn text of the figure."""
+    texts = [("figure text", t, None) for t in fig.texts if _text(t)]
     for leg in fig.legends:
-        texts += [("legend", t) for t in leg.get_texts() if _text(t)]
+        texts += [("legend", t, None) for t in leg.get_texts() if _text(t)]
     for i, ax in enumerate(fig.get_axes()):
         if not ax.get_visible():
             continue
@@ -106,43 +107,74 @@ def _texts(fig: Any, renderer: Any) -> list[tuple[str, Any]]:
             axis = getattr(ax, f"{axis_name}axis", None)
             if axis is not None and axis.get_visible():
                 cands.append(axis.get_label())
-        texts += [(tag, t) for t in cands if _text(t)]
+        texts += [(tag, t, ax) for t in cands if _text(t)]
         if _axis_on(ax):
-            texts += [(f"{tag} tick", t) for t in _visible_ticklabels(ax)]
+            texts += [(f"{tag} tick", t, ax) for t in _visible_ticklabels(ax)]
         leg = ax.get_legend()
         if leg is not None and leg.get_visible():
-            texts += [(f"{tag} legend", t) for t in leg.get_texts() if _text(t)]
+            texts += [(f"{tag} legend", t, ax) for t in leg.get_texts() if _text(t)]
             if _text(leg.get_title()):
-                texts.append((f"{tag} legend", leg.get_title()))
+                texts.append((f"{tag} legend", leg.get_title(), ax))
     return texts
+
+
+def _intersection_fraction(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Intersection area of boxes ``a`` (k, 4) and ``b`` (l, 4) over the area of ``a``."""
+    w = np.clip(np.minimum(a[:, None, 2], b[None, :, 2])
+                - np.maximum(a[:, None, 0], b[None, :, 0]), 0, None)
+    h = np.clip(np.minimum(a[:, None, 3], b[None, :, 3])
+                - np.maximum(a[:, None, 1], b[None, :, 1]), 0, None)
+    area = np.clip(a[:, 2] - a[:, 0], 0, None) * np.clip(a[:, 3] - a[:, 1], 0, None)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(area[:, None] > 0, w * h / area[:, None], 0.0)
+
+
+def _listed(found: list[str], what: str) -> list[str]:
+    out = found[:MAX_OVERLAPS_LISTED]
+    if len(found) > MAX_OVERLAPS_LISTED:
+        out.append(f"... and {len(found) - MAX_OVERLAPS_LISTED} more {what}")
+    return out
+
+
+def _intrusion_warnings(fig: Any, renderer: Any, texts: list[tuple[str, Any, Any]],
+                        boxes: np.ndarray) -> list[str]:
+    """Texts of one axes (or of the figure) drawn over the plotting area of another."""
+    axes = [ax for ax in fig.get_axes() if ax.get_visible() and _axis_on(ax)]
+    if not axes or not texts:
+        return []
+    ax_boxes = np.array([[b.x0, b.y0, b.x1, b.y1] for b in
+                         (ax.get_window_extent(renderer) for ax in axes)], dtype=float)
+    frac = _intersection_fraction(boxes, ax_boxes)
+    found = []
+    for i, (tag, t, owner) in enumerate(texts):
+        if owner is None and tag == "figure text":
+            continue  # fig.text is placed by hand, often on purpose inside a panel
+        for k, ax in enumerate(axes):
+            if ax is owner or frac[i, k] <= OVERLAP_FRACTION:
+                continue
+            if owner is not None and ax.get_label() == "<colorbar>" and tag.endswith("legend"):
+                continue
+            found.append(f"text over another panel: {tag} {t.get_text().strip()!r} lies "
+                         f"on axes {fig.get_axes().index(ax) + 1}")
+    return _listed(found, "texts over other panels")
 
 
 def _overlap_warnings(fig: Any, renderer: Any) -> list[str]:
     texts = _texts(fig, renderer)
-    if len(texts) < 2:
+    if not texts:
         return []
     boxes = np.array([[b.x0, b.y0, b.x1, b.y1] for b in
-                      (t.get_window_extent(renderer) for _, t in texts)], dtype=float)
+                      (t.get_window_extent(renderer) for _, t, _ in texts)], dtype=float)
     boxes[:, :2] += OVERLAP_MARGIN_PX
     boxes[:, 2:] -= OVERLAP_MARGIN_PX
-    w = np.clip(np.minimum(boxes[:, None, 2], boxes[None, :, 2])
-                - np.maximum(boxes[:, None, 0], boxes[None, :, 0]), 0, None)
-    h = np.clip(np.minimum(boxes[:, None, 3], boxes[None, :, 3])
-                - np.maximum(boxes[:, None, 1], boxes[None, :, 1]), 0, None)
-    area = np.clip(boxes[:, 2] - boxes[:, 0], 0, None) * np.clip(boxes[:, 3] - boxes[:, 1], 0,
-                                                                  None)
-    smaller = np.minimum(area[:, None], area[None, :])
-    with np.errstate(invalid="ignore", divide="ignore"):
-        frac = np.where(smaller > 0, w * h / smaller, 0.0)
+    frac = _intersection_fraction(boxes, boxes)
+    frac = np.maximum(frac, frac.T)  # over the smaller of the two boxes
     i_idx, j_idx = np.nonzero(np.triu(frac > OVERLAP_FRACTION, k=1))
-    out = []
-    for i, j in zip(i_idx[:MAX_OVERLAPS_LISTED], j_idx[:MAX_OVERLAPS_LISTED], strict=True):
-        (ti, a), (tj, b) = texts[i], texts[j]
-        out.append(f"overlapping text: {ti} {a.get_text().strip()!r} and {tj} "
-                   f"{b.get_text().strip()!r}")
-    if len(i_idx) > MAX_OVERLAPS_LISTED:
-        out.append(f"... and {len(i_idx) - MAX_OVERLAPS_LISTED} more overlapping text pairs")
-    return out
+    found = [f"overlapping text: {texts[i][0]} {texts[i][1].get_text().strip()!r} and "
+             f"{texts[j][0]} {texts[j][1].get_text().strip()!r}"
+             for i, j in zip(i_idx, j_idx, strict=True)]
+    return _listed(found, "overlapping text pairs") + _intrusion_warnings(fig, renderer,
+                                                                           texts, boxes)
 
 
 def lint_figure(fig: Any) -> list[str]:

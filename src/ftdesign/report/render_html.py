@@ -181,7 +181,8 @@ def _figure(f: FigureRef, number: int, out: Path) -> str:
     data = path.read_bytes() if path.is_file() else b""
     size = _png_size(data)
     if size is None:
-        warnings.append(f"PNG file {f.png} is missing or not a PNG")
+        if not any(w.startswith("PNG file") for w in warnings):
+            warnings.append(f"PNG file {f.png} is missing or not a PNG")
         img = ""
     else:
         width = round(size[0] * CSS_PX_PER_INCH / FIGURE_DPI)
@@ -217,8 +218,12 @@ def _section(res: SectionResult, first_row: int, first_fig: int, out: Path) -> s
             f"{_row_cells(r, first_row + k, f'#row-{first_row + k}')}</tr>"
             for k, r in enumerate(res.rows)
         )
-        parts.append(f"<h3>Results</h3><div class='table-wrap'><table class='section-rows'>"
-                     f"{_ROW_HEAD}<tbody>{body}</tbody></table></div>")
+        is_open = " open" if n_pass < len(res.rows) else ""
+        parts.append(f"<details class='rows'{is_open}><summary>Results of this section: "
+                     f"{n_pass} of {len(res.rows)} rows pass (rows {first_row}&ndash;"
+                     f"{first_row + len(res.rows) - 1} of the summary)</summary>"
+                     f"<div class='table-wrap'><table class='section-rows'>"
+                     f"{_ROW_HEAD}<tbody>{body}</tbody></table></div></details>")
     if res.figures:
         figs = "".join(_figure(f, first_fig + k, out) for k, f in enumerate(res.figures))
         parts.append(f"<h3>Figures</h3><div class='figures'>{figs}</div>")
