@@ -126,6 +126,8 @@ def task_space(
         key = spec.strip().lower()
         if key in _PRESETS:
             return TaskSpace(_PRESETS[key], length_scale, key)
+        if len(key) == 6 and set(key) <= {"0", "1"}:  # "110001"
+            return task_space([int(c) for c in key], length_scale)
         names = [s.strip().lower() for s in key.replace(" ", ",").split(",") if s.strip()]
         return _from_names(names, length_scale, original=spec)
     items = list(spec)

@@ -89,6 +89,13 @@ def _urdf_reason(lines: list[str]) -> str:
     return errors[0] if errors else (lines[0] if lines else "")
 
 
+def _frame_index(model: Any, name: str, pin: Any) -> int:
+    """Index of the frame called ``name``; a link wins over a joint of the same name."""
+    matches = [i for i, f in enumerate(model.frames) if f.name == name]
+    links = [i for i in matches if model.frames[i].type == pin.FrameType.BODY]
+    return int((links or matches)[0])
+
+
 @dataclass(frozen=True, eq=False)
 class UrdfChain:
     """The serial chain from a URDF's root to one frame, evaluated with pinocchio.
@@ -259,7 +266,7 @@ def load_urdf(
             f"{label}: end-effector frame {ee_frame!r} does not exist; available link "
             f"frames include {shown} ({len(names)} frames in all)"
         )
-    frame = full.frames[full.getFrameId(ee_frame)]
+    frame = full.frames[_frame_index(full, ee_frame, pin)]
     chain_ids = [int(j) for j in full.supports[frame.parentJoint] if int(j) != 0]
     if not chain_ids:
         raise ValueError(f"{label}: frame {ee_frame!r} is attached to the root; "
@@ -295,5 +302,5 @@ def load_urdf(
     return UrdfChain(
         name=full.name, ee_frame=ee_frame, joint_names=names, joint_types=kinds,
         lower=lower, upper=upper, source=where, model=model,
-        _frame_id=int(model.getFrameId(ee_frame)), _idx_q=idx_q, _unbounded=unbounded,
+        _frame_id=_frame_index(model, ee_frame, pin), _idx_q=idx_q, _unbounded=unbounded,
     )
