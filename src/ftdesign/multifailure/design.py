@@ -98,6 +98,32 @@ class MultiFailureDesign:
     seed: int | None
     start_objectives: NDArray[np.float64]
 
+    def family_member(
+        self, signs: ArrayLike | None = None, order: ArrayLike | None = None
+    ) -> MultiFailureDesign:
+        """The same design with column signs flipped and joints reordered.
+
+        Follows :func:`ftdesign.realize.apply_signs_and_order`: ``J' = (J diag(s))[:,
+        order]``, and new joint ``k`` is original joint ``order[k]`` (0-based) with its
+        failure probability, so every post-failure ``sigma_min`` and the objective are
+        unchanged; the failure sets are renumbered.
+
+        Parameters
+        ----------
+        signs : array_like, shape (n,), optional
+            +1 or -1 per original column.
+        order : array_like of int, shape (n,), optional
+
+        Returns
+        -------
+        MultiFailureDesign
+        """
+        from ..realize import apply_signs_and_order
+
+        J2, p2 = apply_signs_and_order(self.jacobian, self.probabilities, signs, order)
+        return _design(J2, self.sigma, p2, self.failures, self.objective_kind, self.method,
+                       self.starts, self.seed, self.start_objectives)
+
     def to_dict(self) -> dict:
         """JSON-ready dictionary; joints numbered from 1."""
         return {
