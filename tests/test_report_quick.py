@@ -98,7 +98,8 @@ def probe_page(html_path: Path) -> dict[str, int]:
     probe = html_path.with_name(".probe-" + html_path.name)
     probe.write_text(html_path.read_text().replace("</body>", PROBE + "</body>"))
     try:
-        res = _chromium(["--virtual-time-budget=10000", "--dump-dom", probe.as_uri()])
+        res = _chromium([f"--window-size={SCREENSHOT_WIDTH},900", "--virtual-time-budget=10000",
+                         "--dump-dom", probe.as_uri()])
     finally:
         probe.unlink()
     m = re.search(r'<div id="ftdesign-probe"([^>]*)>', res.stdout)

@@ -16,7 +16,7 @@ import time
 import traceback
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, replace
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from importlib import metadata
 from pathlib import Path
 from types import ModuleType
@@ -202,7 +202,7 @@ def _environment(mode: Mode, seed: int, seconds: float, only: Sequence[str] | No
         "only": ", ".join(only) if only else "all sections",
         "run time (s)": round(seconds, 2),
         "section run times (s)": {r.section: round(r.seconds, 2) for r in results},
-        "date (UTC)": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M:%S"),
+        "date (UTC)": datetime.now(UTC).strftime("%Y-%m-%d %H:%M:%S"),
         "python": platform.python_version(),
         "platform": platform.platform(),
         "cpu count": os.cpu_count(),

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from .core import Report
 from ._format import CITATION, DOI, gap_text, status_text, value_text, verdict_text
+from .core import Report
 
 __all__ = ["render_markdown"]
 
