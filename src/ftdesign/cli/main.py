@@ -14,6 +14,7 @@ COMMANDS = [
     ("analyze", "analyze"),
     ("jacobian", "jacobian"),
     ("reproduce", "reproduce"),
+    ("design", "design"),
 ]
 
 

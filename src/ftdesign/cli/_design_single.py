@@ -1,0 +1,84 @@
+"""Runner of ``ftdesign design`` for planar and positioning robots with one failure.
+
+The optimal isotropic Jacobian of Section III.A (eq. 15 and 18) is realized as a robot
+(:mod:`ftdesign.realize`), optionally as another member of its family (``--signs``,
+``--order``). With ``--objective worst`` the weights are taken equal: for an isotropic
+Jacobian the post-failure ``sigma_min`` of joint ``i`` is ``sigma |n_i|`` with
+``sum |n_i|^2 = 1``, so the worst case ``min_i sigma |n_i|`` is largest, ``sigma /
+sqrt(n)``, when all ``|n_i|`` are equal.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..checks import check_probabilities
+from ..export import write_urdf
+from ..io import atomic_path
+from ..isotropic import isotropic_design
+from ..measures import fault_tolerance, post_failure_sigma_min, worst_case
+from ..realize import RobotDesign, apply_signs_and_order, realize
+from ._design_options import DesignOptions
+
+TASK_DIM = {"planar": 2, "positioning": 3}
+
+
+def build(opts: DesignOptions) -> tuple[RobotDesign, np.ndarray]:
+    """The design and the failure probabilities in robot joint order."""
+    if opts.robot not in TASK_DIM:
+        raise ValueError(f"_design_single handles planar and positioning robots, "
+                         f"got {opts.robot!r}")
+    if opts.failures != 1:
+        raise ValueError(f"_design_single handles one failure, got --failures {opts.failures}")
+    p = check_probabilities(opts.probabilities, name="--probabilities")
+    n = p.size
+    sigma = 1.0 if opts.sigma is None else opts.sigma
+    design_p = np.full(n, 1.0 / n) if opts.objective == "worst" else p
+    iso = isotropic_design(TASK_DIM[opts.robot], design_p, sigma)
+    order = None if opts.order is None else np.asarray(opts.order) - 1
+    design = realize(opts.robot, iso.jacobian, opts.signs, order)
+    _, p_robot = apply_signs_and_order(iso.jacobian, p, opts.signs, order)
+    return design, p_robot
+
+
+def save_plot(design: RobotDesign, probabilities: np.ndarray, path: str) -> Path:
+    """Draw ``design`` to ``path`` (format from the extension), atomically."""
+    from ..plotting import plot_planar_design, plot_spatial_design
+
+    if design.kind == "planar":
+        ax = plot_planar_design(design, probabilities)
+    else:
+        ax = plot_spatial_design(design, probabilities=probabilities)
+    target = Path(path)
+    with atomic_path(target) as tmp:
+        ax.figure.savefig(tmp, format=target.suffix.lstrip(".").lower(), dpi=150,
+                          bbox_inches="tight")
+    return target
+
+
+def run(opts: DesignOptions) -> dict[str, Any]:
+    """Design, write ``--urdf`` / ``--plot``, and return the JSON document."""
+    design, p = build(opts)
+    J = design.jacobian
+    w = p / p.sum()
+    doc: dict[str, Any] = design.to_dict()
+    doc.update({
+        "probabilities": p,
+        "weights": w,
+        "sigma": float(np.linalg.svd(J, compute_uv=False)[0]),
+        "objective": opts.objective,
+        "failures": 1,
+        "signs": list(opts.signs) if opts.signs else [1] * design.n,
+        "order": list(opts.order) if opts.order else list(range(1, design.n + 1)),
+        "post_failure_sigma_min": post_failure_sigma_min(J),
+        "fault_tolerance": float(fault_tolerance(J, p)),
+        "worst_case": float(worst_case(J)),
+    })
+    if opts.urdf:
+        doc["urdf"] = str(write_urdf(design, opts.urdf))
+    if opts.plot:
+        doc["plot"] = str(save_plot(design, p, opts.plot))
+    return doc

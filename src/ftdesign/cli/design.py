@@ -1,0 +1,139 @@
+"""``ftdesign design``: an optimally fault-tolerant robot for given failure probabilities.
+
+Parsing and dispatch only. ``--robot spatial`` goes to ``_design_spatial``, ``--failures K``
+with ``K > 1`` to ``_design_multi``, everything else to ``_design_single``; each runner
+takes :class:`~ftdesign.cli._design_options.DesignOptions`, writes ``--urdf`` / ``--plot``
+and returns the JSON document.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+import click
+import numpy as np
+
+from ._common import UsageFailure, VariadicOption, console, emit_json, floats, ints
+from ._design_options import DesignOptions
+
+#: Task dimension of each robot kind.
+TASK_DIM = {"planar": 2, "positioning": 3, "spatial": 6}
+
+
+def _options(robot: str, probabilities: tuple[str, ...] | None, sigma: float | None,
+             signs: tuple[str, ...] | None, order: tuple[str, ...] | None, failures: int,
+             objective: str, seed: int, starts: int | None, urdf: str | None,
+             plot: str | None) -> DesignOptions:
+    p = floats(probabilities, "--probabilities")
+    if not p:
+        raise UsageFailure("give --probabilities P1 ... Pn (one per joint)")
+    n = len(p)
+    if n <= TASK_DIM[robot]:
+        raise UsageFailure(f"a redundant {robot} robot needs more than {TASK_DIM[robot]} "
+                           f"joints, got {n} probabilities")
+    s = ints(signs, "--signs")
+    if s is not None and (len(s) != n or any(v not in (-1, 1) for v in s)):
+        raise UsageFailure(f"--signs must be {n} values, each 1 or -1, got {list(signs or ())}")
+    o = ints(order, "--order")
+    if o is not None and sorted(o) != list(range(1, n + 1)):
+        raise UsageFailure(f"--order must be a permutation of 1..{n}, got {list(order or ())}")
+    if failures < 1:
+        raise UsageFailure(f"--failures must be at least 1, got {failures}")
+    if starts is not None and starts < 1:
+        raise UsageFailure(f"--starts must be at least 1, got {starts}")
+    if plot is not None and not plot.lower().endswith((".png", ".svg", ".pdf")):
+        raise UsageFailure(f"--plot must name a .png, .svg or .pdf file, got {plot!r}")
+    return DesignOptions(
+        robot=robot, probabilities=tuple(p), sigma=sigma,
+        signs=None if s is None else tuple(s), order=None if o is None else tuple(o),
+        failures=failures, objective=objective, seed=seed, starts=starts, urdf=urdf, plot=plot,
+    )
+
+
+def _runner(opts: DesignOptions) -> Any:
+    if opts.robot == "spatial":
+        name = "_design_spatial"
+    elif opts.failures > 1:
+        name = "_design_multi"
+    else:
+        name = "_design_single"
+    try:
+        return importlib.import_module(f"{__package__}.{name}")
+    except ModuleNotFoundError as exc:
+        if exc.name == f"{__package__}.{name}":
+            what = "--robot spatial" if name == "_design_spatial" else "--failures > 1"
+            raise UsageFailure(f"{what} is not available in this installation") from None
+        raise
+
+
+@click.command("design")
+@click.option("--robot", type=click.Choice(list(TASK_DIM)), required=True,
+              help="planar (task x, y), positioning (x, y, z) or spatial ([v; omega]).")
+@click.option("--probabilities", cls=VariadicOption, required=True,
+              help="Joint failure probabilities P1 ... Pn; n is their count.")
+@click.option("--sigma", type=float, default=None,
+              help="Singular value of the isotropic Jacobian [default: 1; sqrt(7/3) spatial].")
+@click.option("--signs", cls=VariadicOption,
+              help="Column signs s1 ... sn (1 or -1), a member of the design's family.")
+@click.option("--order", cls=VariadicOption,
+              help="Joint order j1 ... jn (a permutation of 1..n): robot joint k is input "
+                   "joint j_k, with its probability.")
+@click.option("--failures", type=int, default=1, show_default=True,
+              help="Number of simultaneous joint failures designed for.")
+@click.option("--objective", type=click.Choice(["weighted", "worst"]), default="weighted",
+              show_default=True,
+              help="Maximize the weighted measure F (eq. 3) or the worst-case sigma_min.")
+@click.option("--seed", type=int, default=0, show_default=True,
+              help="Seed of the randomized solvers (spatial, several failures).")
+@click.option("--starts", type=int, default=None,
+              help="Number of solver starts (spatial, several failures).")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
+@click.option("--urdf", type=click.Path(dir_okay=False), help="Write the robot as URDF.")
+@click.option("--plot", type=click.Path(dir_okay=False),
+              help="Draw the robot (.png, .svg or .pdf).")
+def design(robot: str, probabilities: tuple[str, ...], sigma: float | None,
+           signs: tuple[str, ...] | None, order: tuple[str, ...] | None, failures: int,
+           objective: str, seed: int, starts: int | None, as_json: bool, urdf: str | None,
+           plot: str | None) -> None:
+    """Design a robot whose Jacobian at its design configuration is optimally fault
+    tolerant for the given joint failure probabilities (Sections III.A-III.D), and print
+    its DH table (standard DH, SI units, radians) and design configuration."""
+    opts = _options(robot, probabilities, sigma, signs, order, failures, objective, seed,
+                    starts, urdf, plot)
+    doc = _runner(opts).run(opts)
+    if as_json:
+        emit_json(doc)
+    else:
+        print_summary(doc)
+
+
+def print_summary(doc: dict[str, Any]) -> None:
+    """Readable summary: DH table, q in degrees, post-failure sigma_min, F."""
+    from rich.table import Table
+
+    out = console()
+    dh = doc.get("dh", [])
+    q = np.asarray(doc.get("q", []), dtype=float)
+    table = Table(title=f"{doc.get('robot', '')} {len(dh)}R design (standard DH)")
+    for col in ("joint", "a (m)", "alpha (deg)", "d (m)", "offset (deg)", "q (deg)"):
+        table.add_column(col, justify="right")
+    for i, lk in enumerate(dh):
+        table.add_row(str(i + 1), f"{lk['a']:.6g}", f"{np.degrees(lk['alpha']):.4f}",
+                      f"{lk['d']:.6g}", f"{np.degrees(lk['offset']):.4f}",
+                      f"{np.degrees(q[i]):.4f}" if i < q.size else "")
+    out.print(table)
+    with np.printoptions(precision=6, suppress=True, linewidth=120):
+        if doc.get("link_lengths") is not None:
+            out.print(f"link lengths (m):       {np.asarray(doc['link_lengths'])}")
+        if doc.get("weights") is not None:
+            out.print(f"weights:                {np.asarray(doc['weights'])}")
+        if doc.get("post_failure_sigma_min") is not None:
+            out.print(f"post-failure sigma_min: {np.asarray(doc['post_failure_sigma_min'])}")
+    if doc.get("fault_tolerance") is not None:
+        out.print(f"fault tolerance F = {doc['fault_tolerance']:.6g}")
+    if doc.get("verification_error") is not None:
+        out.print(f"verified: |J(q) - J_target| = {doc['verification_error']:.2g}")
+    for key in ("urdf", "plot"):
+        if doc.get(key):
+            out.print(f"wrote {doc[key]}", markup=False)
