@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ._format import CITATION, DOI, gap_text, status_text, value_text, verdict_text
+from ._format import CITATION, DOI, gap_text, value_text, verdict_text
 from .core import Report
 
 __all__ = ["render_markdown"]
@@ -40,7 +40,7 @@ def render_markdown(report: Report) -> str:
         lines.append(
             f"| {i} | {_cell(r.section)} | {_cell(r.where)} | {_cell(r.item)} | "
             f"{_cell(r.paper)} | {_cell(r.computed)} | {_cell(r.tolerance)} | "
-            f"{gap_text(r.gap)} | {status_text(r.passed)} |"
+            f"{gap_text(r.gap)} | {'pass' if r.passed else '**FAIL**'} |"
         )
     if report.coverage:
         lines += ["", "## Coverage of the paper", "",
@@ -49,8 +49,9 @@ def render_markdown(report: Report) -> str:
         for e in report.coverage:
             nums = ", ".join(str(i + 1) for i in e.rows) or "-"
             figs = ", ".join(e.figures) or "-"
+            status = e.status if e.ok else f"**{e.status}**"
             lines.append(f"| {_cell(e.where)} | {_cell(e.description)} | {nums} | "
-                         f"{_cell(figs)} | {e.status} |")
+                         f"{_cell(figs)} | {status} |")
     for res in report.sections:
         lines += ["", f"## {res.section}: {res.title}", ""]
         if res.text.strip():
