@@ -49,6 +49,8 @@ __all__ = [
     "PENALTY_SCHEDULE",
     "ATOL_SAME_DISTANCE",
     "regauge",
+    "closest_exact_design",
+    "CLOSEST_SCHEDULE",
 ]
 
 #: Default number of random starts of the nearest-weights search.
@@ -285,3 +287,67 @@ def nearest_realizable(
         distances=distances,
         hits=hits,
     )
+
+
+#: Weights of the constraint residual in :func:`closest_exact_design`, largest first: the
+#: penalized fit ``[R / mu; J - reference]`` tends to the exact design nearest the
+#: reference as ``mu -> 0``.
+CLOSEST_SCHEDULE = (1e-1, 1e-2, 1e-3, 1e-4, 1e-5)
+
+
+def closest_exact_design(
+    reference: ArrayLike, probabilities: ArrayLike | None = None
+) -> RevoluteIsotropicSolution:
+    """The exact optimal design nearest (entrywise) to a given, e.g. rounded, Jacobian.
+
+    Starting from ``reference`` itself, minimizes ``||J - reference||_F`` over exact
+    optimal isotropic revolute Jacobians ``J`` with free weights (penalty continuation on
+    the constraints, then the projection of :func:`nearest_realizable`). ``reference`` is
+    first rotated into the solver's gauge; compare the result with
+    :func:`~ftdesign.spatial7r.alignment.align_jacobians`.
+
+    Parameters
+    ----------
+    reference : array_like, shape (6, n)
+        A (nearly) revolute Jacobian, e.g. the printed eq. (24).
+    probabilities : array_like, shape (n,), optional
+        Weights to start from; default: the weights implied by the null vector of
+        ``reference``.
+
+    Returns
+    -------
+    RevoluteIsotropicSolution
+        ``weights`` are the weights the design is exact for; ``residual`` its defect.
+    """
+    E = np.asarray(reference, dtype=float)
+    if E.ndim != 2 or E.shape[0] != TASK_DIM or E.shape[1] <= TASK_DIM:
+        raise ValueError(f"reference must have shape (6, n) with n >= 7, got {E.shape}")
+    n = E.shape[1]
+    if probabilities is None:
+        _, _, vt = np.linalg.svd(E)
+        nu = np.linalg.norm(vt[TASK_DIM:], axis=0)
+        w = nu / nu.sum()
+    else:
+        w = check_spatial_weights(probabilities)
+    r = n - TASK_DIM
+    w = _inside_norm_bound(w, r)
+    prob = _PenaltyProblem(w, int(np.argmin(w)))
+    th, norms = regauge(E, prob.iso.gauge)
+    Eg = columns_from_angles(th, norms)
+    y = np.concatenate([th[prob.iso.free].ravel(), np.zeros(n - 1)])
+
+    def fit(y: NDArray[np.float64], mu: float) -> NDArray[np.float64]:
+        x, z = y[: prob.nx], y[prob.nx :]
+        s, _ = prob.norms(z)
+        J = columns_from_angles(prob.iso.angles(x), s)
+        return np.concatenate([prob.iso.residual(x, s) / mu, (J - Eg).ravel()])
+
+    for mu in CLOSEST_SCHEDULE:
+        y = least_squares(fit, y, args=(mu,), method="lm", xtol=LM_TOL, ftol=LM_TOL,
+                          gtol=LM_TOL, max_nfev=PENALTY_MAX_NFEV * 4).x
+    y = prob.project(y)
+    x, z = y[: prob.nx], y[prob.nx :]
+    s, _ = prob.norms(z)
+    wz = prob.weights(z)
+    J = columns_from_angles(prob.iso.angles(x), s)
+    return finish_solution(J, wz / wz.sum(), row_norms_from_weights(wz, r), 1, 0)

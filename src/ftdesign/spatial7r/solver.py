@@ -49,8 +49,9 @@ __all__ = [
 #: norms) holds to this absolute error.
 ATOL_EXACT_7R = 1e-10
 
-#: Default number of random starts of the exact solve.
-DEFAULT_STARTS = 64
+#: Default number of random starts of the exact solve (for the Section III.C weights about
+#: one start in 70 converges; the solve stops at the first that does).
+DEFAULT_STARTS = 256
 
 #: Stopping tolerances handed to Levenberg-Marquardt (relative changes in x, cost, gradient).
 LM_TOL = 1e-15

@@ -1,0 +1,180 @@
+"""The optimal 7R (or nR) Jacobian for given weights, exact or nearest (Section III.C).
+
+:func:`optimal_revolute_jacobian` runs the exact multi-start solve
+(:func:`~ftdesign.spatial7r.solve_revolute_isotropic`); when no start is exact it runs the
+nearest-weights search (:func:`~ftdesign.spatial7r.nearest_realizable`), seeded first with
+the solve's best near-misses. The result always carries a Jacobian that is exact for the
+weights it reports (``weights``); ``exact`` says whether those are the requested weights.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..measures import post_failure_sigma_min
+from ..progress import ProgressCallback, no_progress
+from ._residual import IsotropyProblem, row_norms_from_weights
+from .nearest import DEFAULT_NEAREST_STARTS, NearestRealizable, nearest_realizable
+from .parameterization import TASK_DIM, columns_from_angles, linear_velocity_norms
+from .solver import (
+    ATOL_EXACT_7R,
+    DEFAULT_STARTS,
+    RevoluteIsotropicSolution,
+    check_spatial_weights,
+    finish_solution,
+    multistart_exact,
+    solve_angles,
+)
+
+__all__ = ["OptimalRevoluteJacobian", "optimal_revolute_jacobian", "ATOL_DISTANCE_REACHED"]
+
+#: A nearest-weights search that ends this close to the target is retried as an exact
+#: solve at the target from its angles (the target was realizable after all).
+ATOL_DISTANCE_REACHED = 1e-6
+
+
+@dataclass(frozen=True)
+class OptimalRevoluteJacobian:
+    """Result of :func:`optimal_revolute_jacobian`.
+
+    Attributes
+    ----------
+    solution : RevoluteIsotropicSolution
+        The returned design: exact (to :data:`ATOL_EXACT_7R`) for ``solution.weights``.
+    weights_target : ndarray, shape (n,)
+        Requested weights (sum one).
+    weights : ndarray, shape (n,)
+        Weights the design is optimal for (sum one).
+    exact : bool
+        The design is exact for the requested weights.
+    residual : float
+        Defect of the returned design for ``weights`` (:func:`isotropy_defect`).
+    target_residual : float
+        Smallest defect reached for the requested weights by the exact solve (0 to
+        rounding when ``exact``).
+    distance : float
+        ``||weights - weights_target||``; 0 when ``exact``.
+    starts : int
+        Starts of the exact solve that were run.
+    nearest : NearestRealizable or None
+        The nearest-weights search, when it ran.
+    """
+
+    solution: RevoluteIsotropicSolution
+    weights_target: NDArray[np.float64]
+    weights: NDArray[np.float64]
+    exact: bool
+    residual: float
+    target_residual: float
+    distance: float
+    starts: int
+    nearest: NearestRealizable | None
+
+    @property
+    def jacobian(self) -> NDArray[np.float64]:
+        """The 6 x n Jacobian, rows ``[v; omega]``."""
+        return self.solution.jacobian
+
+    @property
+    def post_failure_sigma_min(self) -> NDArray[np.float64]:
+        """Smallest singular value after each single joint failure, shape (n,)."""
+        return post_failure_sigma_min(self.solution.jacobian)
+
+    @property
+    def fault_tolerance(self) -> float:
+        """Eq. (3) for the requested weights."""
+        return float(self.weights_target @ self.post_failure_sigma_min)
+
+
+def optimal_revolute_jacobian(
+    probabilities: ArrayLike,
+    *,
+    seed: int = 0,
+    starts: int = DEFAULT_STARTS,
+    nearest_starts: int = DEFAULT_NEAREST_STARTS,
+    progress: ProgressCallback | None = None,
+) -> OptimalRevoluteJacobian:
+    """Optimal isotropic revolute ``6 x n`` Jacobian, or the nearest realizable one.
+
+    Parameters
+    ----------
+    probabilities : array_like, shape (n,)
+        Joint failure probabilities or weights, ``n >= 7`` (normalized by eq. 4).
+    seed : int
+        Seed of all random starts (deterministic).
+    starts : int
+        Random starts of the exact solve.
+    nearest_starts : int
+        Random starts of the nearest search (added to the solve's near-misses).
+    progress : callable, optional
+        ``progress(done, total)``; the total grows when the nearest search runs.
+
+    Returns
+    -------
+    OptimalRevoluteJacobian
+
+    Examples
+    --------
+    >>> d = optimal_revolute_jacobian([2, 2, 2, 2, 2, 2, 3], seed=0)
+    >>> d.exact, d.distance
+    (True, 0.0)
+    """
+    w = check_spatial_weights(probabilities)
+    progress = progress or no_progress
+    rng = np.random.default_rng(seed)
+    n = w.size
+    nu = row_norms_from_weights(w, n - TASK_DIM)
+    total = starts + nearest_starts
+    try:
+        s = linear_velocity_norms(nu)
+    except ValueError:
+        s = None  # a weight is too large for any revolute column (closed-form bound)
+    x0s = rng.uniform(-np.pi, np.pi, size=(starts, 3 * (n - 1)))
+    near_seed = int(rng.integers(2**31))
+    initial: list[NDArray[np.float64]] = []
+    done, target_residual = 0, np.inf
+    if s is not None:
+        problem = IsotropyProblem(n, gauge=int(np.argmax(s)))
+        run = multistart_exact(problem, x0s, s, lambda k, _: progress(k, total))
+        done, target_residual = run.done, run.residual
+        if run.residual <= ATOL_EXACT_7R:
+            J = columns_from_angles(problem.angles(run.x), s)
+            sol = finish_solution(J, w, nu, run.done, run.best_start)
+            progress(total, total)
+            return OptimalRevoluteJacobian(sol, w, sol.weights, sol.exact, sol.residual,
+                                           sol.residual, 0.0, run.done, None)
+        initial = [columns_from_angles(problem.angles(x), s) for x in run.candidates]
+    near = nearest_realizable(
+        w, seed=near_seed, starts=nearest_starts, initial=initial,
+        progress=lambda k, tot: progress(starts + k * nearest_starts // max(tot, 1), total),
+    )
+    sol = near.solution
+    if s is not None and near.distance <= ATOL_DISTANCE_REACHED:
+        # The search reached the target itself: solve there from its angles.
+        from .nearest import regauge
+
+        th, _ = regauge(sol.jacobian, problem.gauge)
+        x, res = solve_angles(problem, th[problem.free].ravel(), s)
+        if res <= ATOL_EXACT_7R:
+            exact_sol = finish_solution(columns_from_angles(problem.angles(x), s), w, nu,
+                                        done, -1)
+            if exact_sol.exact:
+                progress(total, total)
+                return OptimalRevoluteJacobian(exact_sol, w, exact_sol.weights, True,
+                                               exact_sol.residual, exact_sol.residual, 0.0,
+                                               done, near)
+    progress(total, total)
+    return OptimalRevoluteJacobian(
+        solution=sol,
+        weights_target=w,
+        weights=sol.weights,
+        exact=False,
+        residual=sol.residual,
+        target_residual=float(target_residual),
+        distance=near.distance,
+        starts=done,
+        nearest=near,
+    )
