@@ -1,0 +1,115 @@
+"""Compiled (numba) loop of :func:`ftdesign.sweep.kernel.point_maxima`.
+
+The arithmetic is that of the numpy route in :mod:`ftdesign.sweep.kernel`, fused into
+loops whose innermost index is the point, so that LLVM can vectorize them: for every
+manifold sample ``j``, only the contiguous range of radius-sorted points that the sample
+can reach is visited, and each case keeps a running maximum per point. Compiled without
+``fastmath``, so the IEEE semantics (and the answer, to rounding) are those of the numpy
+route. Imported only when the ``numba`` backend is requested.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+__all__ = ["maxima_loop"]
+
+
+@njit(cache=True, nogil=True)
+def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mult, sig_fixed, trQ, detQ, e1, e2, e3,
+                branchless, weights, out):  # pragma: no cover - compiled
+    K = r2.size
+    J = rho2.size
+    n = mult.size
+    C = weights.shape[0]
+    la2 = la * la
+    sig0 = np.empty((n, K))
+    sig1 = np.empty((n, K))
+    feas = np.empty(K)
+    aa = np.empty(K)
+    bb = np.empty(K)
+    ab2 = np.empty(K)
+    acc0 = np.empty(K)
+    acc1 = np.empty(K)
+    out[:, :] = -np.inf
+    for j in range(J):
+        k0 = k_lo[j]
+        size = k_hi[j] - k0
+        if size <= 0:
+            continue
+        rv = r2[k0:k0 + size]
+        rj = rho2[j]
+        ij = inv_rho2[j]
+        for i in range(size):
+            h = 0.5 * (rv[i] - (la2 + rj))
+            g2 = la2 * rj - h * h
+            feas[i] = 0.0 if g2 >= 0.0 else -np.inf
+            g = np.sqrt(g2 if g2 > 0.0 else 0.0)
+            alpha = 1.0 + h * ij
+            beta = g * ij
+            aa[i] = alpha * alpha
+            bb[i] = beta * beta
+            ab2[i] = 2.0 * alpha * beta
+        for f in range(n):
+            m = mult[f]
+            s0 = sig0[f]
+            s1 = sig1[f]
+            if m == 0:
+                v = sig_fixed[f, j]
+                for i in range(size):
+                    s0[i] = v
+                    s1[i] = v
+                continue
+            tq = trQ[f, j]
+            dq = detQ[f, j]
+            a1 = e1[f, j]
+            a2 = e2[f, j]
+            a3 = e3[f, j]
+            if branchless[f]:
+                for i in range(size):
+                    t = m * rv[i] + tq
+                    det = dq + m * (aa[i] * a1 + bb[i] * a3)
+                    s = 2.0 * np.sqrt(det if det > 0.0 else 0.0)
+                    d = t - s
+                    v = np.sqrt(t + s) - np.sqrt(d if d > 0.0 else 0.0)
+                    s0[i] = v
+                    s1[i] = v
+            else:
+                for i in range(size):
+                    t = m * rv[i] + tq
+                    common = aa[i] * a1 + bb[i] * a3
+                    cross = ab2[i] * a2
+                    det = dq + m * (common + cross)
+                    s = 2.0 * np.sqrt(det if det > 0.0 else 0.0)
+                    d = t - s
+                    s0[i] = np.sqrt(t + s) - np.sqrt(d if d > 0.0 else 0.0)
+                    det = dq + m * (common - cross)
+                    s = 2.0 * np.sqrt(det if det > 0.0 else 0.0)
+                    d = t - s
+                    s1[i] = np.sqrt(t + s) - np.sqrt(d if d > 0.0 else 0.0)
+        for c in range(C):
+            for i in range(size):
+                acc0[i] = feas[i]
+                acc1[i] = feas[i]
+            for f in range(n):
+                w = weights[c, f]
+                if w == 0.0:
+                    continue
+                s0 = sig0[f]
+                s1 = sig1[f]
+                if w == 1.0:
+                    for i in range(size):
+                        acc0[i] = acc0[i] + s0[i]
+                        acc1[i] = acc1[i] + s1[i]
+                else:
+                    for i in range(size):
+                        acc0[i] = acc0[i] + w * s0[i]
+                        acc1[i] = acc1[i] + w * s1[i]
+            ov = out[c, k0:k0 + size]
+            for i in range(size):
+                best = acc0[i] if acc0[i] > acc1[i] else acc1[i]
+                ov[i] = best if best > ov[i] else ov[i]
+    for c in range(C):
+        for k in range(K):
+            out[c, k] = 0.5 * out[c, k]

@@ -1,0 +1,340 @@
+"""The Section IV sweep: every design of a link-length grid, evaluated chunk by chunk.
+
+For each design (link lengths summing to one on a grid), the workspace is sampled
+(:func:`ftdesign.sweep.planar.workspace_points`), every sampled point's self-motion
+manifolds are sampled (:mod:`ftdesign.sweep.manifold`), and each failure case's component is
+maximized over the configurations reaching the point (:mod:`ftdesign.sweep.kernel`). This
+gives a table ``G[c, k]``; the two variants of Section IV are reductions of it:
+
+- ``"same"`` (Fig. 4): all cases at the same location,
+  ``F = max_k sum_c lambda_c G[c, k]``;
+- ``"any"``: each case at its own location, ``F = sum_c lambda_c max_k G[c, k]``. Its
+  components (each maximized on its own) are the panels of Fig. 5.
+
+Both are computed in one pass. Designs are split into chunks of consecutive grid designs;
+chunks run through any :class:`concurrent.futures.Executor` (see
+:mod:`ftdesign.sweep.executor`) and can be checkpointed (:mod:`ftdesign.sweep.checkpoint`).
+A chunk's answer depends only on the spec and the chunk, never on the worker or the order.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from concurrent.futures import Executor, Future, as_completed
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..progress import ProgressCallback, no_progress
+from .cases import FailureCases, eq30_cases
+from .kernel import BACKENDS, point_maxima, resolve_backend, sample_values
+from .manifold import configurations_from_samples, manifold_samples, wrap_angle
+from .planar import SAMPLINGS, design_grid, workspace_points
+from .result import FIELDS, VARIANTS, SweepResult
+
+__all__ = ["SweepSpec", "evaluate_design", "evaluate_chunk", "run_sweep", "chunk_ranges",
+           "VALUE_ATOL", "TIE_ATOL"]
+
+#: Samples within this of a component's maximum are ties (exact ties arise where a component
+#: does not depend on the elbow branch). Ties are broken toward the configuration of the
+#: first case, so that the robot moves as little as possible when the case changes.
+TIE_ATOL = 1e-12
+
+#: The configuration recovered for a component must reproduce its maximum to this
+#: absolute error (the same arithmetic is used twice; the margin covers nothing else).
+VALUE_ATOL = 1e-12
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """Everything that determines a sweep's answer.
+
+    Attributes
+    ----------
+    n : int
+        Number of joints (3 in the paper; 4 supported).
+    step : float
+        Link-length grid increment (paper: 0.02); lengths sum to one.
+    points : int
+        Workspace points per design (paper: 5000).
+    manifold_samples : int
+        Samples per full turn of each self-motion parameter (360: 1 degree).
+    sampling : {"sunflower", "random"}
+        Workspace sampling, see :func:`~ftdesign.sweep.planar.workspace_points`.
+    seed : int
+        Seed of the ``"random"`` sampling.
+    probabilities : tuple of tuple of float, optional
+        Failure-probability cases, one row per case; default the cases of eq. (30).
+    case_weights : tuple of float, optional
+        Weights of the cases in the objective; default all one.
+    joint_limits : tuple of (lo, hi), optional
+        Joint limits in radians for each joint (beyond the paper). Breaks the rotation
+        and mirror symmetries; real workspace points are then evaluated.
+    chunk_size : int
+        Designs per chunk (a unit of work and of checkpointing).
+    backend : {"auto", "numba", "numpy"}
+        Kernel backend; the answer does not depend on it (see ``resolved_backend``).
+    """
+
+    n: int = 3
+    step: float = 0.02
+    points: int = 5000
+    manifold_samples: int = 360
+    sampling: str = "sunflower"
+    seed: int = 0
+    probabilities: tuple[tuple[float, ...], ...] | None = None
+    case_weights: tuple[float, ...] | None = None
+    joint_limits: tuple[tuple[float, float], ...] | None = None
+    chunk_size: int = 16
+    backend: str = "auto"
+
+    def __post_init__(self) -> None:
+        if isinstance(self.n, bool) or not isinstance(self.n, (int, np.integer)) or self.n < 3:
+            raise ValueError(f"n (number of joints) must be an integer >= 3, got {self.n!r}")
+        for name in ("points", "manifold_samples", "chunk_size"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
+                raise ValueError(f"{name} must be a positive integer, got {v!r}")
+        if self.manifold_samples < 4:
+            raise ValueError(f"manifold_samples must be at least 4, got {self.manifold_samples}")
+        if self.sampling not in SAMPLINGS:
+            raise ValueError(f"sampling must be one of {SAMPLINGS}, got {self.sampling!r}")
+        if self.backend not in BACKENDS:
+            raise ValueError(f"backend must be one of {BACKENDS}, got {self.backend!r}")
+        design_grid(self.n, self.step)  # validates the step
+        self.cases()  # validates probabilities and case weights
+        if self.joint_limits is not None:
+            lim = np.asarray(self.joint_limits, dtype=float)
+            if lim.shape != (self.n, 2) or not np.all(np.isfinite(lim)):
+                raise ValueError(f"joint_limits must be {self.n} finite (lo, hi) pairs, got "
+                                 f"{np.asarray(self.joint_limits).tolist()}")
+            if np.any(lim[:, 1] < lim[:, 0]) or np.any(lim[:, 1] - lim[:, 0] > 2 * np.pi):
+                raise ValueError("joint_limits must have lo <= hi <= lo + 2 pi for each joint, "
+                                 f"got {np.degrees(lim).round(3).tolist()} deg")
+
+    def cases(self) -> FailureCases:
+        """The failure cases of the objective."""
+        if self.probabilities is None:
+            base = eq30_cases(self.n)
+            if self.case_weights is None:
+                return base
+            return FailureCases.from_probabilities(base.weights, self.case_weights,
+                                                   base.labels)
+        return FailureCases.from_probabilities(self.probabilities, self.case_weights)
+
+    def designs(self) -> NDArray[np.float64]:
+        """The link-length grid, shape (d, n)."""
+        return design_grid(self.n, self.step)
+
+    @property
+    def limits(self) -> NDArray[np.float64] | None:
+        return None if self.joint_limits is None else np.asarray(self.joint_limits, float)
+
+    def parameters(self) -> dict[str, Any]:
+        """JSON-ready parameters; also the fingerprint of a checkpoint."""
+        cases = self.cases()
+        return {
+            "robot": "planar",
+            "joints": self.n,
+            "step": self.step,
+            "designs": int(len(self.designs())),
+            "points": self.points,
+            "manifold_samples": self.manifold_samples,
+            "sampling": self.sampling,
+            "seed": self.seed,
+            "cases": list(cases.labels),
+            "case_probabilities": cases.weights.tolist(),
+            "case_weights": cases.case_weights.tolist(),
+            "joint_limits_deg": None if self.joint_limits is None
+            else np.degrees(np.asarray(self.joint_limits)).tolist(),
+            "chunk_size": self.chunk_size,
+        }
+
+
+def evaluate_design(
+    link_lengths: ArrayLike, spec: SweepSpec, cases: FailureCases | None = None
+) -> dict[str, NDArray[np.float64]]:
+    """Both variants for one design (one row of each array of :data:`FIELDS`).
+
+    Examples
+    --------
+    >>> out = evaluate_design([0.3, 0.3, 0.4], SweepSpec(points=200, manifold_samples=90))
+    >>> sorted(out)[:3]
+    ['any_components', 'any_configurations', 'any_locations']
+    >>> bool(out["any_objective"] >= out["same_objective"])
+    True
+    """
+    lengths = np.asarray(link_lengths, dtype=float)
+    cases = spec.cases() if cases is None else cases
+    C, n = len(cases), spec.n
+    limits = spec.limits
+    ms = manifold_samples(lengths, spec.manifold_samples, mirror=limits is None,
+                          limits=limits)
+    pts = workspace_points(lengths, spec.points, spec.sampling, spec.seed)
+    G = point_maxima(ms, pts, cases, limits=limits, backend=spec.backend)
+    lam = cases.case_weights
+    out: dict[str, NDArray[np.float64]] = {"link_lengths": lengths}
+    reachable = np.all(np.isfinite(G), axis=0)
+    if not np.any(reachable):
+        for v in VARIANTS:
+            out[f"{v}_objective"] = np.array(np.nan)
+            out[f"{v}_components"] = np.full(C, np.nan)
+            out[f"{v}_configurations"] = np.full((C, n), np.nan)
+            out[f"{v}_locations"] = np.full((C, 2), np.nan)
+        return out
+    total = np.where(reachable, lam @ np.where(reachable, G, 0.0), -np.inf)
+    k_same = int(np.argmax(total))
+    k_any = [int(np.argmax(G[c])) for c in range(C)]
+    cache: dict[int, NDArray[np.float64]] = {}
+
+    def configuration(c: int, k: int, reference=None) -> NDArray[np.float64]:
+        if ms.degenerate:
+            q = np.zeros(n)
+            q[0] = np.arctan2(pts[k, 1], pts[k, 0])
+            return q
+        if k not in cache:
+            cache[k] = sample_values(ms, pts[k], cases, limits=limits)
+        vals = cache[k][c]
+        best = float(vals.max())
+        if abs(best - G[c, k]) > VALUE_ATOL:  # pragma: no cover - internal consistency
+            raise RuntimeError(f"recovered value {best} differs from maximum {G[c, k]}")
+        b, j = np.nonzero(vals >= best - TIE_ATOL)
+        q = configurations_from_samples(ms, np.broadcast_to(pts[k], (b.size, 2)), j, b)
+        if reference is None or b.size == 1:
+            return q[0]
+        gap = np.abs(wrap_angle(q - reference)).sum(axis=1)
+        return q[int(np.argmin(gap))]
+
+    def configurations(ks: list[int]) -> NDArray[np.float64]:
+        first = configuration(0, ks[0])
+        return np.stack([first] + [configuration(c, k, first) for c, k in enumerate(ks)
+                                   if c > 0])
+
+    out["same_objective"] = np.array(total[k_same])
+    out["same_components"] = G[:, k_same].copy()
+    out["same_configurations"] = configurations([k_same] * C)
+    out["same_locations"] = np.tile(pts[k_same], (C, 1))
+    comp_any = np.array([G[c, k] for c, k in enumerate(k_any)])
+    out["any_objective"] = np.array(lam @ comp_any)
+    out["any_components"] = comp_any
+    out["any_configurations"] = configurations(k_any)
+    out["any_locations"] = pts[k_any]
+    return out
+
+
+def chunk_ranges(count: int, chunk_size: int) -> list[tuple[int, int]]:
+    """Consecutive ``[start, stop)`` ranges of at most ``chunk_size`` designs.
+
+    Examples
+    --------
+    >>> chunk_ranges(5, 2)
+    [(0, 2), (2, 4), (4, 5)]
+    """
+    return [(s, min(count, s + chunk_size)) for s in range(0, count, chunk_size)]
+
+
+def evaluate_chunk(spec: SweepSpec, start: int, stop: int) -> dict[str, NDArray[np.float64]]:
+    """Evaluate designs ``start..stop-1`` of the grid; arrays stacked over those designs.
+
+    A top-level function so that process pools and dask workers can run it.
+    """
+    designs = spec.designs()[start:stop]
+    cases = spec.cases()
+    rows = [evaluate_design(l, spec, cases) for l in designs]
+    return {key: np.stack([r[key] for r in rows]) for key in FIELDS}
+
+
+def _warm_up(spec: SweepSpec) -> None:
+    """Compile (or load from cache) the numba loop once, before workers start."""
+    if spec.limits is None and resolve_backend(spec.backend) == "numba":
+        small = SweepSpec(n=spec.n, step=0.5, points=8, manifold_samples=8, backend="numba")
+        evaluate_design(np.full(spec.n, 1.0 / spec.n), small)
+
+
+def run_sweep(
+    spec: SweepSpec,
+    executor: Executor | None = None,
+    checkpoint: Any = None,
+    progress: ProgressCallback = no_progress,
+    variant: str = "same",
+) -> SweepResult:
+    """Run a sweep and return all designs.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+    executor : concurrent.futures.Executor, optional
+        Where chunks run (e.g. from :func:`ftdesign.sweep.executor.make_executor`, or a
+        ``dask.distributed.Client.get_executor()``). ``None`` runs them in this process.
+    checkpoint : path-like or Checkpoint, optional
+        Folder of completed chunks; chunks already there are loaded, not recomputed.
+    progress : callable
+        ``progress(done, total)`` in chunks.
+    variant : {"same", "any"}
+        The variant the result reports by default (both are computed).
+
+    Returns
+    -------
+    SweepResult
+
+    Examples
+    --------
+    >>> res = run_sweep(SweepSpec(step=0.25, points=100, manifold_samples=36))
+    >>> len(res), res.best().link_lengths.tolist()
+    (15, [0.25, 0.25, 0.5])
+    """
+    from .checkpoint import Checkpoint
+
+    if variant not in VARIANTS:
+        raise ValueError(f"variant must be one of {VARIANTS}, got {variant!r}")
+    t0 = time.perf_counter()
+    params = spec.parameters()
+    ranges = chunk_ranges(params["designs"], spec.chunk_size)
+    store = None
+    if checkpoint is not None:
+        store = checkpoint if isinstance(checkpoint, Checkpoint) else Checkpoint(checkpoint)
+        store.open(params)
+    done: dict[int, dict[str, NDArray[np.float64]]] = {}
+    if store is not None:
+        for i in range(len(ranges)):
+            chunk = store.load(i)
+            if chunk is not None:
+                done[i] = chunk
+    total = len(ranges)
+    progress(len(done), total)
+    todo = [i for i in range(total) if i not in done]
+    if todo:
+        _warm_up(spec)
+    if executor is None:
+        for i in todo:
+            done[i] = evaluate_chunk(spec, *ranges[i])
+            if store is not None:
+                store.save(i, done[i])
+            progress(len(done), total)
+    else:
+        futures: dict[Future, int] = {
+            executor.submit(evaluate_chunk, spec, *ranges[i]): i for i in todo
+        }
+        for fut in as_completed(futures):
+            i = futures[fut]
+            done[i] = fut.result()
+            if store is not None:
+                store.save(i, done[i])
+            progress(len(done), total)
+    arrays = {key: np.concatenate([done[i][key] for i in range(total)]) for key in FIELDS}
+    params = dict(params, backend=resolve_backend(spec.backend)
+                  if spec.limits is None else "numpy")
+    return SweepResult(parameters=params, labels=spec.cases().labels, arrays=arrays,
+                       variant=variant, seconds=time.perf_counter() - t0)
+
+
+def grid_index(designs: Sequence[Sequence[float]], link_lengths: ArrayLike) -> int:
+    """Index of ``link_lengths`` in a design grid (within 1e-9)."""
+    d = np.max(np.abs(np.asarray(designs) - np.asarray(link_lengths, dtype=float)), axis=1)
+    i = int(np.argmin(d))
+    if d[i] > 1e-9:
+        raise ValueError(f"link_lengths {list(link_lengths)} are not on the grid")
+    return i

@@ -1,0 +1,291 @@
+"""Vectorized evaluation of the Section IV components along self-motion manifolds.
+
+For one design, a set of end-effector points and the samples of
+:mod:`ftdesign.sweep.manifold`, :func:`point_maxima` returns, for every failure case and
+every point, the largest value of the case's component over the manifold samples that
+reach the point. The work is a grid (point x sample x elbow branch) evaluated in blocks:
+
+- with ``x = alpha V + s beta V_perp`` (``alpha = 1 + h / rho^2``, ``beta = g / rho^2``),
+  the Gram matrix left after joint ``f`` fails is ``m_f x x^T + Q_f``, where ``m_f`` counts
+  the remaining columns equal to ``x`` and ``Q_f = sum_{i > a, i != f} V_i V_i^T`` depends
+  on the sample only; its trace is ``m_f r^2 + tr Q_f`` and its determinant
+  ``det Q_f + m_f (alpha^2 e1 + 2 s alpha beta e2 + beta^2 e3)`` with ``e1 = V^T P V``,
+  ``e2 = V^T P V_perp``, ``e3 = V_perp^T P V_perp``, ``P = adj Q_f``, all per sample.
+  sigma_min then has the closed form of :func:`ftdesign.sweep.planar.sigma_min_from_gram`;
+  no SVD is taken. When ``e2`` vanishes for every sample the value does not depend on the
+  branch and is computed once (for the planar 3R: joint 3 failing).
+- samples are sorted by ``rho``; a point at radius ``r`` is reachable exactly by the samples
+  with ``|r - l_a| <= rho <= r + l_a``, so each block of radius-sorted points only visits
+  the contiguous band of samples that can reach one of them (exact: the others are
+  infeasible).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .cases import FailureCases
+from .manifold import ManifoldSamples
+
+__all__ = ["point_maxima", "sample_values", "resolve_backend", "BACKENDS", "BLOCK_ELEMENTS"]
+
+#: Backends of :func:`point_maxima`: ``"numba"`` (compiled loop, needs the ``fast`` extra),
+#: ``"numpy"`` (blocked arrays), or ``"auto"`` (numba when it is installed).
+BACKENDS = ("auto", "numba", "numpy")
+
+
+def resolve_backend(backend: str) -> str:
+    """The backend that ``backend`` names: ``"auto"`` becomes numba if importable.
+
+    Examples
+    --------
+    >>> resolve_backend("numpy")
+    'numpy'
+    """
+    if backend not in BACKENDS:
+        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+    if backend != "auto":
+        if backend == "numba":
+            import numba  # noqa: F401  (ImportError is the user's answer)
+        return backend
+    import importlib.util
+
+    return "numba" if importlib.util.find_spec("numba") is not None else "numpy"
+
+#: Points x samples evaluated at once; bounds the working memory of a block to a few MB.
+BLOCK_ELEMENTS = 1 << 15
+
+
+class _Prepared:
+    """Per-sample constants of the Gram route, shared by all points of a design."""
+
+    def __init__(self, ms: ManifoldSamples):
+        a, n = ms.first, ms.n
+        self.la = float(ms.link_lengths[a])
+        V = ms.columns[:, 0]
+        self.rho2 = ms.rho2
+        self.inv_rho2 = 1.0 / ms.rho2
+        self.rho = np.sqrt(ms.rho2)
+        Vp = np.stack([-V[:, 1], V[:, 0]], -1)
+        outer = np.einsum("jia,jib->jiab", ms.columns, ms.columns)  # (J, n-a-1, 2, 2)
+        total = outer.sum(axis=1)
+        self.failures = []
+        for f in range(n):
+            if f <= a:
+                m = a  # a + 1 columns equal x, one of them removed
+                Q = total
+            else:
+                m = a + 1
+                Q = total - outer[:, f - a - 1]
+            trQ = Q[:, 0, 0] + Q[:, 1, 1]
+            detQ = Q[:, 0, 0] * Q[:, 1, 1] - Q[:, 0, 1] ** 2
+            P = np.stack([np.stack([Q[:, 1, 1], -Q[:, 0, 1]], -1),
+                          np.stack([-Q[:, 0, 1], Q[:, 0, 0]], -1)], -2)
+            e1 = np.einsum("ja,jab,jb->j", V, P, V)
+            e2 = np.einsum("ja,jab,jb->j", V, P, Vp)
+            e3 = np.einsum("ja,jab,jb->j", Vp, P, Vp)
+            scale = np.abs(e1).max(initial=0.0) + np.abs(e3).max(initial=0.0)
+            branchless = bool(np.all(np.abs(e2) <= 1e-14 * max(scale, 1e-300)))
+            self.failures.append((m, trQ, detQ, e1, e2, e3, branchless))
+
+    def stacked(self):
+        """The per-failure constants as (n, J) arrays for the compiled loop."""
+        fs = self.failures
+        mult = np.array([f[0] for f in fs], dtype=np.int64)
+        fixed = np.stack([_sigma2(f[1], f[2]) if f[0] == 0 else np.zeros_like(f[1])
+                          for f in fs])
+        arrays = [np.ascontiguousarray(np.stack([f[i] for f in fs])) for i in range(1, 6)]
+        branchless = np.array([f[6] for f in fs], dtype=np.bool_)
+        return mult, fixed, arrays, branchless
+
+
+def _sigma2(t, det):
+    """Twice sigma_min from trace and determinant of a 2x2 Gram (see planar.py)."""
+    s = 2.0 * np.sqrt(np.maximum(det, 0.0))
+    return np.sqrt(t + s) - np.sqrt(np.maximum(t - s, 0.0))
+
+
+def _block_values(prep: _Prepared, r2: NDArray, sl: slice):
+    """sigma_min of every failure (times 2) on the block (branch, point, sample)."""
+    rho2 = prep.rho2[sl]
+    la = prep.la
+    h = 0.5 * (r2[:, None] - (la * la + rho2))
+    g2 = (la * la) * rho2 - h * h
+    feasible = g2 >= 0.0
+    g = np.sqrt(np.maximum(g2, 0.0))
+    inv = prep.inv_rho2[sl]
+    alpha = 1.0 + h * inv
+    beta = g * inv
+    aa, bb, ab2 = alpha * alpha, beta * beta, 2.0 * alpha * beta
+    sig = []
+    for m, trQ, detQ, e1, e2, e3, branchless in prep.failures:
+        if m == 0:
+            sig.append(np.broadcast_to(_sigma2(trQ[sl], detQ[sl]), (1, 1, rho2.size)))
+            continue
+        t = m * r2[:, None] + trQ[sl]
+        common = aa * e1[sl] + bb * e3[sl]
+        if branchless:
+            sig.append(_sigma2(t, detQ[sl] + m * common)[None])
+        else:
+            cross = ab2 * e2[sl]
+            det = detQ[sl] + m * np.stack([common + cross, common - cross])
+            sig.append(_sigma2(t[None], det))
+    return sig, feasible
+
+
+def _components(sig, cases: FailureCases):
+    out = []
+    for w, single in zip(cases.weights, cases.single_joint(), strict=True):
+        if single is not None:
+            out.append(sig[single])
+            continue
+        acc = None
+        for f in np.flatnonzero(w):
+            term = w[f] * sig[f]
+            acc = term if acc is None else acc + term
+        out.append(acc)
+    return out
+
+
+def _limits_mask(ms: ManifoldSamples, pts: NDArray, sl: slice, limits: NDArray):
+    """Feasibility of joints 1 and a+2 (1-based) under the limits, shape (2, K, J)."""
+    from .manifold import configurations_from_samples
+
+    j = np.arange(sl.start, sl.stop)
+    K, J = len(pts), j.size
+    ok = np.ones((2, K, J), dtype=bool)
+    for b in (0, 1):
+        q = configurations_from_samples(ms, pts[:, None, :], j[None, :], np.full((K, J), b))
+        inside = np.mod(q - limits[:, 0], 2 * np.pi) <= (limits[:, 1] - limits[:, 0]) + 1e-12
+        ok[b] = np.all(inside, axis=-1) & np.all(np.isfinite(q), axis=-1)
+    return ok
+
+
+def _prepared(ms: ManifoldSamples) -> _Prepared:
+    """The per-sample constants of ``ms``, computed once and cached on it."""
+    prep = getattr(ms, "_prepared_cache", None)
+    if prep is None:
+        prep = _Prepared(ms)
+        object.__setattr__(ms, "_prepared_cache", prep)
+    return prep
+
+
+def point_maxima(
+    ms: ManifoldSamples,
+    points: ArrayLike,
+    cases: FailureCases,
+    limits: ArrayLike | None = None,
+    backend: str = "auto",
+) -> NDArray[np.float64]:
+    """Best value of each case's component over the manifold samples reaching each point.
+
+    Parameters
+    ----------
+    ms : ManifoldSamples
+        Samples of one design (built with ``mirror=False`` when ``limits`` is given).
+    points : array_like, shape (K, 2)
+        End-effector points sorted by increasing radius. Without limits only the radius
+        is used.
+    cases : FailureCases
+    limits : array_like, shape (n, 2), optional
+        Joint limits in radians (joint angles relative, wrapped); configurations outside
+        them are skipped.
+    backend : {"auto", "numba", "numpy"}
+        See :data:`BACKENDS`; the numpy route is used whenever limits are given.
+
+    Returns
+    -------
+    ndarray, shape (c, K)
+        ``-inf`` where no sample reaches the point.
+
+    Examples
+    --------
+    >>> from ftdesign.sweep.cases import eq30_cases
+    >>> from ftdesign.sweep.manifold import manifold_samples
+    >>> ms = manifold_samples([1 / 3, 1 / 3, 1 / 3], samples=360)
+    >>> point_maxima(ms, [[0.5, 0.0]], eq30_cases(3)).shape
+    (4, 1)
+    """
+    pts = np.asarray(points, dtype=float)
+    K = len(pts)
+    C = len(cases)
+    out = np.full((C, K), -np.inf)
+    if ms.degenerate:
+        out[:] = 0.0
+        return out
+    if len(ms) == 0:
+        return out
+    prep = _prepared(ms)
+    r = np.hypot(pts[:, 0], pts[:, 1])
+    if np.any(np.diff(r) < 0):
+        raise ValueError("points must be sorted by increasing radius")
+    r2 = r * r
+    lim = None if limits is None else np.asarray(limits, dtype=float)
+    if lim is None and resolve_backend(backend) == "numba":
+        from ._compiled import maxima_loop
+
+        mult, fixed, (trQ, detQ, e1, e2, e3), branchless = prep.stacked()
+        pad = 1e-9 * (prep.la + prep.rho[0])  # generous: feasibility is decided by g^2 >= 0
+        k_lo = np.searchsorted(r, np.abs(prep.la - prep.rho) - pad, side="left")
+        k_hi = np.searchsorted(r, prep.la + prep.rho + pad, side="right")
+        maxima_loop(r2, k_lo, k_hi, prep.la, prep.rho2, prep.inv_rho2, mult, fixed, trQ,
+                    detQ, e1, e2, e3, branchless, np.ascontiguousarray(cases.weights), out)
+        return out
+    la = prep.la
+    neg_rho = -prep.rho  # ascending, for searchsorted
+    J = len(ms)
+    kb = max(8, min(K, BLOCK_ELEMENTS // max(J, 1)))
+    slack = 1e-9 * (la + prep.rho[0])
+    for k0 in range(0, K, kb):
+        k1 = min(K, k0 + kb)
+        lo_r, hi_r = r[k0], r[k1 - 1]
+        rho_hi = hi_r + la + slack
+        rho_lo = 0.0 if lo_r <= la <= hi_r else min(abs(lo_r - la), abs(hi_r - la))
+        rho_lo = max(rho_lo - slack, 0.0)
+        j0 = int(np.searchsorted(neg_rho, -rho_hi, side="left"))
+        j1 = int(np.searchsorted(neg_rho, -rho_lo, side="right"))
+        if j1 <= j0:
+            continue
+        sl = slice(j0, j1)
+        sig, feasible = _block_values(prep, r2[k0:k1], sl)
+        mask = feasible[None]
+        if lim is not None:
+            mask = mask & _limits_mask(ms, pts[k0:k1], sl, lim)
+        for c, comp in enumerate(_components(sig, cases)):
+            vals = np.where(mask, comp, -np.inf)
+            out[c, k0:k1] = 0.5 * vals.max(axis=(0, 2))
+    return out
+
+
+def sample_values(
+    ms: ManifoldSamples,
+    point: ArrayLike,
+    cases: FailureCases,
+    limits: ArrayLike | None = None,
+) -> NDArray[np.float64]:
+    """Every case's component at every (branch, sample) reaching one point.
+
+    The same arithmetic as :func:`point_maxima`, kept per sample so that the maximizing
+    configuration can be recovered.
+
+    Returns
+    -------
+    ndarray, shape (c, 2, J)
+        ``-inf`` where the sample does not reach the point (or violates the limits).
+    """
+    pts = np.asarray(point, dtype=float).reshape(1, 2)
+    C, J = len(cases), len(ms)
+    if ms.degenerate or J == 0:
+        return np.full((C, 2, J), 0.0 if ms.degenerate else -np.inf)
+    prep = _prepared(ms)
+    r2 = np.array([pts[0] @ pts[0]])
+    sl = slice(0, J)
+    sig, feasible = _block_values(prep, r2, sl)
+    mask = feasible[None]
+    if limits is not None:
+        mask = mask & _limits_mask(ms, pts, sl, np.asarray(limits, dtype=float))
+    out = np.empty((C, 2, J))
+    for c, comp in enumerate(_components(sig, cases)):
+        out[c] = 0.5 * np.broadcast_to(np.where(mask, comp, -np.inf), (2, 1, J))[:, 0]
+    return out

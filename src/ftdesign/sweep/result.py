@@ -1,0 +1,155 @@
+"""Records of a Section IV sweep: one design's result and the whole sweep's."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["DesignResult", "SweepResult", "Variant", "VARIANTS", "FIELDS"]
+
+Variant = Literal["same", "any"]
+#: ``"same"``: every case at the same end-effector location (Fig. 4, eq. 30 as published);
+#: ``"any"``: each case at its own best location.
+VARIANTS: tuple[str, ...] = ("same", "any")
+
+#: Per-design arrays a sweep stores, with their trailing shape in terms of (c cases, n joints).
+FIELDS = {
+    "link_lengths": ("n",),
+    "same_objective": (),
+    "same_components": ("c",),
+    "same_configurations": ("c", "n"),
+    "same_locations": ("c", 2),
+    "any_objective": (),
+    "any_components": ("c",),
+    "any_configurations": ("c", "n"),
+    "any_locations": ("c", 2),
+}
+
+
+@dataclass(frozen=True)
+class DesignResult:
+    """The result of one design for one variant.
+
+    Attributes
+    ----------
+    link_lengths : ndarray, shape (n,)
+    objective : float
+        Eq. (30): the case-weighted sum of the components (NaN when no sampled
+        configuration is admissible, e.g. under joint limits).
+    components : ndarray, shape (c,)
+        Best value of each case's component, in the order of the cases (eq. 30: equal
+        probabilities first, then joints 1..n).
+    configurations : ndarray, shape (c, n)
+        Relative joint angles (radians) achieving each component.
+    locations : ndarray, shape (c, 2)
+        End-effector point of each configuration (all rows equal for ``"same"``).
+    variant : {"same", "any"}
+    """
+
+    link_lengths: NDArray[np.float64]
+    objective: float
+    components: NDArray[np.float64]
+    configurations: NDArray[np.float64]
+    locations: NDArray[np.float64]
+    variant: str
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dictionary; configurations in degrees."""
+        return {
+            "link_lengths": self.link_lengths.tolist(),
+            "objective": float(self.objective),
+            "components": self.components.tolist(),
+            "configurations": np.degrees(self.configurations).tolist(),
+            "locations": self.locations.tolist(),
+        }
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """All designs of a sweep, both variants.
+
+    Attributes
+    ----------
+    parameters : dict
+        The sweep's parameters (JSON-ready).
+    labels : tuple of str
+        Case names, in component order.
+    arrays : dict of str to ndarray
+        The per-design arrays of :data:`FIELDS`, first axis over designs in grid order.
+    variant : {"same", "any"}
+        The variant that :meth:`design`, :meth:`best` and :meth:`to_dict` report by default.
+    seconds : float
+        Wall time of the sweep.
+    """
+
+    parameters: dict[str, Any]
+    labels: tuple[str, ...]
+    arrays: dict[str, NDArray[np.float64]] = field(repr=False)
+    variant: str = "same"
+    seconds: float = 0.0
+
+    @property
+    def link_lengths(self) -> NDArray[np.float64]:
+        return self.arrays["link_lengths"]
+
+    def objective(self, variant: str | None = None) -> NDArray[np.float64]:
+        """Objective of every design, shape (d,)."""
+        return self.arrays[f"{self._variant(variant)}_objective"]
+
+    def components(self, variant: str | None = None) -> NDArray[np.float64]:
+        """Components of every design, shape (d, c)."""
+        return self.arrays[f"{self._variant(variant)}_components"]
+
+    def _variant(self, variant: str | None) -> str:
+        v = self.variant if variant is None else variant
+        if v not in VARIANTS:
+            raise ValueError(f"variant must be one of {VARIANTS}, got {v!r}")
+        return v
+
+    def __len__(self) -> int:
+        return int(self.link_lengths.shape[0])
+
+    def design(self, i: int, variant: str | None = None) -> DesignResult:
+        """The result of design ``i`` (grid order)."""
+        v = self._variant(variant)
+        return DesignResult(
+            link_lengths=self.link_lengths[i],
+            objective=float(self.arrays[f"{v}_objective"][i]),
+            components=self.arrays[f"{v}_components"][i],
+            configurations=self.arrays[f"{v}_configurations"][i],
+            locations=self.arrays[f"{v}_locations"][i],
+            variant=v,
+        )
+
+    def best_index(self, variant: str | None = None) -> int:
+        """Index of the design with the largest objective (first of ties)."""
+        obj = self.objective(variant)
+        if not np.any(np.isfinite(obj)):
+            raise ValueError("no design has an admissible configuration")
+        return int(np.nanargmax(obj))
+
+    def best(self, variant: str | None = None) -> DesignResult:
+        """The design with the largest objective."""
+        return self.design(self.best_index(variant), variant)
+
+    def find(self, link_lengths, atol: float = 1e-9) -> int:
+        """Index of the design with the given link lengths."""
+        d = np.max(np.abs(self.link_lengths - np.asarray(link_lengths, dtype=float)), axis=1)
+        i = int(np.argmin(d))
+        if d[i] > atol:
+            raise ValueError(f"link_lengths {list(link_lengths)} are not on the sweep's grid")
+        return i
+
+    def to_dict(self, variant: str | None = None) -> dict[str, Any]:
+        """The JSON document of the CLI: parameters, designs, best, seconds."""
+        v = self._variant(variant)
+        return {
+            "parameters": dict(self.parameters, variant=v),
+            "cases": list(self.labels),
+            "designs": [self.design(i, v).to_dict() for i in range(len(self))],
+            "best": self.best(v).to_dict(),
+            "seconds": round(float(self.seconds), 3),
+        }
