@@ -13,6 +13,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from matplotlib.figure import Figure
 
 import ftdesign.report.build as build
@@ -461,3 +463,63 @@ def test_lint_colorbar_needs_label():
 def test_lint_empty_figure_and_broken_check():
     assert lint_figure(Figure()) == ["figure has no axes"]
     assert lint_figure(object())[0].startswith("figure check failed: AttributeError")
+
+
+# --------------------------------------------------------------------------- properties
+
+
+@given(st.floats(min_value=1e-300, max_value=1e300, allow_nan=False))
+def test_gap_text_round_trips_to_three_digits(g):
+    text = gap_text(g)
+    assert text != "0" and abs(float(text) - g) <= 5e-3 * g
+
+
+def _balanced(html: str) -> list[str]:
+    """Unclosed or stray tags of an HTML page (void elements excepted)."""
+    from html.parser import HTMLParser
+
+    void = {"meta", "img", "br", "hr", "link", "input"}
+    stack, problems = [], []
+
+    class P(HTMLParser):
+        def handle_starttag(self, tag, attrs):
+            if tag not in void:
+                stack.append(tag)
+
+        def handle_endtag(self, tag):
+            if not stack or stack[-1] != tag:
+                problems.append(f"</{tag}> closes {stack[-1] if stack else 'nothing'}")
+            else:
+                stack.pop()
+
+    P().feed(html)
+    return problems + [f"<{t}> never closed" for t in stack]
+
+
+def test_html_tags_are_balanced(complete, tmp_path, install):
+    assert _balanced((complete[0] / "report.html").read_text()) == []
+    install([fake_section("III.C", 40, crash=RuntimeError("x")),
+             fake_section("IV", 60, [row_close("IV", "Fig. 4", "l3", 0.4, 0.5, 0.01)])])
+    build_report(tmp_path)
+    assert _balanced((tmp_path / "report.html").read_text()) == []
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.tuples(st.sampled_from(["III.A", "III.B", "III.B.1", "III.C", "III.D.2",
+                                           "IV"]),
+                          st.sampled_from(["Fig. 1", "Fig. 3(b)", "eq. (24)", "Fig. 5(c)",
+                                           "Fig. 10", "eq. (18)"]),
+                          st.booleans()), max_size=8))
+def test_coverage_entries_are_consistent(specs):
+    rows = [ResultRow(s, w, "x", "1", "1", "abs 1", ok, 0.0 if ok else 2.0)
+            for s, w, ok in specs]
+    for e in coverage(rows, []):
+        if e.kind == "figure":
+            assert e.status == "missing"
+            continue
+        pub = next(p for p in PUBLISHED_RESULTS if p.where == e.where)
+        expected = tuple(i for i, r in enumerate(rows) if section_matches(r.section, pub.section)
+                         and re.search(pub.pattern, r.where, re.I))
+        assert e.rows == expected
+        assert e.status == ("missing" if not expected else
+                            "pass" if all(rows[i].passed for i in expected) else "FAIL")
