@@ -48,6 +48,9 @@ MAX_STEP_IK = 0.3
 #: Inverse kinematics gives up after this many iterations without a 1 % improvement.
 STALL_IK = 25
 
+#: Configurations probed for directions the chain cannot move (dropped constraints).
+PROBE_CONFIGURATIONS = 8
+
 #: Iterations of inverse kinematics and of SLSQP.
 MAX_ITER_IK = 300
 MAX_ITER_SLSQP = 200
@@ -168,7 +171,13 @@ class _Problem:
         self.chain, self.task, self.p = chain, task, p
         self.target, self.constraint = target, constraint
         self.lo, self.hi = lo, hi
-        self.rows = 3 if constraint == "position" else 6
+        rows = 3 if constraint == "position" else 6
+        # Directions the chain can never move (z of a planar arm) would make the equality
+        # constraints rank deficient: keep only rows that vary at some sampled configuration.
+        probe = sample_configurations(chain, PROBE_CONFIGURATIONS, seed=0)
+        moving = np.max(np.abs(chain.jacobian(probe)[:, :rows]), axis=(0, 2)) > ATOL_POSE
+        self.active = np.flatnonzero(moving)
+        self.rows = len(self.active)
 
     def measures(self, q: NDArray[np.float64]) -> dict:
         return measures_from_jacobians(task_jacobian(self.chain.jacobian(q), self.task), self.p)
@@ -180,11 +189,14 @@ class _Problem:
         F = self.measures(stack)["fault_tolerance"]
         return -float(F[0]), -(F[1 : n + 1] - F[n + 1 :]) / (2 * h)
 
-    def residual(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
+    def full_residual(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
         return pose_error(self.chain.forward_kinematics(q), self.target, self.constraint)
 
+    def residual(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
+        return self.full_residual(q)[self.active]
+
     def residual_jacobian(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
-        return self.chain.jacobian(q)[: self.rows]
+        return self.chain.jacobian(q)[self.active]
 
     def project(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
         """Damped least-squares inverse kinematics from ``q``, clamped to the limits."""
@@ -209,7 +221,7 @@ class _Problem:
         return q
 
     def at_target(self, q: NDArray[np.float64], factor: float = 1.0) -> bool:
-        return bool(np.max(np.abs(self.residual(q))) < factor * ATOL_POSE)
+        return bool(np.max(np.abs(self.full_residual(q))) < factor * ATOL_POSE)
 
     def optimize(self, q0: NDArray[np.float64]) -> NDArray[np.float64]:
         bounds = [(None if not np.isfinite(a) else a, None if not np.isfinite(b) else b)
@@ -270,7 +282,8 @@ def optimize_at_pose(
     rng = np.random.default_rng(seed)
     lo = np.asarray(chain.lower, dtype=float)
     hi = np.asarray(chain.upper, dtype=float)
-    mid = np.where(np.isfinite(lo) & np.isfinite(hi), 0.5 * (lo + hi), 0.0)
+    finite = np.isfinite(lo) & np.isfinite(hi)
+    mid = np.where(finite, 0.5 * (np.where(finite, lo, 0.0) + np.where(finite, hi, 0.0)), 0.0)
     first = mid if q0 is None else check_configurations(q0, chain, "q0")
     if first.ndim != 1:
         raise ValueError(f"q0 must have shape ({chain.n},), got {first.shape}")
@@ -282,7 +295,7 @@ def optimize_at_pose(
     prob = _Problem(chain, task, p, T, constraint, lo, hi)
     landed = [q for q in (prob.project(c) for c in candidates) if prob.at_target(q)]
     if not landed:
-        best_err = min(float(np.linalg.norm(prob.residual(prob.project(c))[:3]))
+        best_err = min(float(np.linalg.norm(prob.full_residual(prob.project(c))[:3]))
                        for c in candidates[:3])
         raise ValueError(
             f"target pose {np.round(T[:3, 3], 6).tolist()} ({constraint}) is not reachable "
@@ -294,7 +307,7 @@ def optimize_at_pose(
     q_best = optimized[int(np.argmax(F_all))]
     start = landed[0]
     out = prob.measures(np.array([q_best, start]))
-    e = prob.residual(q_best)
+    e = prob.full_residual(q_best)
     return PoseOptimization(
         target=T, constraint=constraint, configuration=q_best, start=start,
         fault_tolerance=float(out["fault_tolerance"][0]),
