@@ -1,0 +1,86 @@
+"""Runner of ``ftdesign design --robot spatial``: the optimal 7R (nR) robot, Section III.C.
+
+The isotropic revolute Jacobian is solved for the requested weights
+(:func:`ftdesign.spatial7r.design.optimal_revolute_jacobian`); when no exact solution is
+found the nearest realizable weights are used and the document says ``exact: false``.
+The Jacobian is realized as a robot by :func:`ftdesign.realize.realize_spatial` and
+verified against roboticstoolbox-compatible forward kinematics (all six rows).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..checks import check_probabilities
+from ..export import write_urdf
+from ..measures import post_failure_sigma_min
+from ..realize import apply_signs_and_order, realize_spatial
+from ..spatial7r.design import optimal_revolute_jacobian
+from ..spatial7r.nearest import DEFAULT_NEAREST_STARTS
+from ..spatial7r.parameterization import spatial_sigma
+from ..spatial7r.solver import ATOL_EXACT_7R, DEFAULT_STARTS
+from ._common import UsageFailure, progress_bar
+from ._design_options import DesignOptions
+from ._design_single import save_plot
+
+#: ``--sigma`` may differ from ``sqrt(n / 3)`` by at most this (it is not a free choice).
+ATOL_SIGMA_OPTION = 1e-9
+
+
+def run(opts: DesignOptions) -> dict[str, Any]:
+    """Design, write ``--urdf`` / ``--plot``, and return the JSON document."""
+    if opts.robot != "spatial":
+        raise ValueError(f"_design_spatial handles --robot spatial, got {opts.robot!r}")
+    if opts.failures != 1:
+        raise UsageFailure("--robot spatial supports --failures 1 only")
+    if opts.objective != "weighted":
+        raise UsageFailure("--robot spatial supports --objective weighted only")
+    p = check_probabilities(opts.probabilities, name="--probabilities")
+    n = p.size
+    if n < 7:
+        raise UsageFailure(f"--robot spatial needs at least 7 probabilities (joints), got {n}")
+    sigma = spatial_sigma(n)
+    if opts.sigma is not None and abs(opts.sigma - sigma) > ATOL_SIGMA_OPTION:
+        raise UsageFailure(
+            f"--sigma is fixed at sqrt(n/3) = {sigma:.12g} for a revolute spatial robot "
+            f"(eq. 21), got {opts.sigma:g}"
+        )
+    starts = DEFAULT_STARTS if opts.starts is None else opts.starts
+    if starts < 1:
+        raise UsageFailure(f"--starts must be at least 1, got {starts}")
+    with progress_bar("7R solve") as bar:
+        result = optimal_revolute_jacobian(
+            p, seed=opts.seed, starts=starts,
+            nearest_starts=max(1, min(DEFAULT_NEAREST_STARTS, starts)), progress=bar,
+        )
+    order = None if opts.order is None else np.asarray(opts.order) - 1
+    J, p_robot = apply_signs_and_order(result.jacobian, p, opts.signs, order)
+    _, w_robot = apply_signs_and_order(result.jacobian, result.weights, None, order)
+    _, wt_robot = apply_signs_and_order(result.jacobian, result.weights_target, None, order)
+    design = realize_spatial(J)
+    doc: dict[str, Any] = design.to_dict()
+    post = post_failure_sigma_min(J)
+    doc.update({
+        "probabilities": p_robot,
+        "sigma": sigma,
+        "signs": list(opts.signs) if opts.signs else [1] * n,
+        "order": list(opts.order) if opts.order else list(range(1, n + 1)),
+        "post_failure_sigma_min": post,
+        "fault_tolerance": float(wt_robot @ post),
+        "weights_target": wt_robot,
+        "weights": w_robot,
+        "exact": result.exact,
+        "residual": result.residual,
+        "target_residual": result.target_residual,
+        "distance": result.distance,
+        "atol_exact": ATOL_EXACT_7R,
+        "seed": opts.seed,
+        "starts": result.starts,
+    })
+    if opts.urdf:
+        doc["urdf"] = str(write_urdf(design, opts.urdf))
+    if opts.plot:
+        doc["plot"] = str(save_plot(design, p_robot, opts.plot))
+    return doc
