@@ -144,9 +144,10 @@ def _failures(report: Report) -> str:
 def _coverage(report: Report) -> str:
     if not report.coverage:
         return ""
-    body = []
+    body, all_rows = [], report.rows
     for e in report.coverage:
-        rows = ", ".join(f"<a href='#row-{i + 1}'>#{i + 1}</a>" for i in e.rows) or "&ndash;"
+        rows = ", ".join(f"<a href='#row-{i + 1}' title='{_e(all_rows[i].item)}'>#{i + 1}</a>"
+                         for i in e.rows) or "&ndash;"
         figs = ", ".join(f"<a href='#fig-{_e(f)}'>{_e(f)}</a>" for f in e.figures) or "&ndash;"
         cls = "fail" if not e.ok else "pass"
         body.append(
