@@ -11,10 +11,12 @@ from ._common import UsageFailure
 
 # (module, command) pairs registered below, one module per command.
 COMMANDS = [
+    ("feasibility", "feasibility_7r"),
     ("analyze", "analyze"),
     ("jacobian", "jacobian"),
     ("reproduce", "reproduce"),
     ("design", "design"),
+    ("sweep", "sweep"),
 ]
 
 

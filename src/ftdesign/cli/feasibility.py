@@ -1,0 +1,70 @@
+"""``ftdesign feasibility-7r``: which failure weights admit an optimal 7R design (sampled)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+import numpy as np
+
+from ..io import atomic_path
+from ..spatial7r.feasibility import DEFAULT_CONCENTRATION, feasibility_study
+from ..spatial7r.solver import ATOL_EXACT_7R
+from ._common import console, emit_json, progress_bar
+
+
+@click.command("feasibility-7r")
+@click.option("--samples", type=int, default=20, show_default=True,
+              help="Number of sampled weight vectors.")
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of everything random.")
+@click.option("--joints", type=int, default=7, show_default=True, help="Number of joints n >= 7.")
+@click.option("--starts", type=int, default=32, show_default=True,
+              help="Random starts of the exact solve per sample.")
+@click.option("--nearest-starts", "nearest_starts", type=int, default=2, show_default=True,
+              help="Random starts of the nearest-weights search per sample.")
+@click.option("--concentration", type=float, default=DEFAULT_CONCENTRATION, show_default=True,
+              help="Dirichlet concentration of the samples (1: uniform on the simplex).")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON document on stdout.")
+@click.option("--plot", type=click.Path(dir_okay=False), help="Write the plot (.png/.svg/.pdf).")
+def feasibility_7r(samples: int, seed: int, joints: int, starts: int, nearest_starts: int,
+                   concentration: float, as_json: bool, plot: str | None) -> None:
+    """Sample failure weights and report which admit an exact optimally fault-tolerant
+    isotropic 7R Jacobian (Section III.C's open problem), with the distance to the nearest
+    realizable weights for the others. "Not found" is not a proof of non-existence."""
+    if plot is not None and not plot.lower().endswith((".png", ".svg", ".pdf")):
+        raise ValueError(f"--plot must name a .png, .svg or .pdf file, got {plot!r}")
+    with progress_bar("feasibility samples") as bar:
+        st = feasibility_study(samples, n=joints, seed=seed, starts=starts,
+                               nearest_starts=nearest_starts, concentration=concentration,
+                               progress=bar)
+    doc = {
+        "samples": samples, "joints": joints, "seed": seed, "starts": starts,
+        "nearest_starts": nearest_starts, "concentration": concentration,
+        "atol_exact": ATOL_EXACT_7R,
+        "fraction_exact": st.fraction_exact,
+        "weights": st.weights, "exact": st.exact, "distance": st.distance,
+        "nearest_weights": st.nearest, "target_residual": st.target_residual,
+        "norm_bound_violated": st.norm_bound_violated,
+    }
+    if plot:
+        from ..paper_data import EQ24_WEIGHTS
+        from ..plotting.feasibility import plot_feasibility
+
+        ref = {"eq. (24) weights": EQ24_WEIGHTS} if joints == 7 else {}
+        axes = plot_feasibility(st, reference=ref)
+        target = Path(plot)
+        with atomic_path(target) as tmp:
+            axes[0].figure.savefig(tmp, format=target.suffix.lstrip(".").lower(), dpi=150)
+        doc["plot"] = str(target)
+    if as_json:
+        emit_json(doc)
+        return
+    out = console()
+    out.print(f"{samples} samples (n = {joints}, seed {seed}): {st.exact.sum()} exactly "
+              f"realizable ({100 * st.fraction_exact:.0f} %), tolerance {ATOL_EXACT_7R:g}")
+    if np.any(~st.exact):
+        d = st.distance[~st.exact]
+        out.print(f"not found: distance to nearest realizable weights min {d.min():.4g}, "
+                  f"median {np.median(d):.4g}, max {d.max():.4g} (upper bounds)")
+    if plot:
+        out.print(f"plot: {plot}")
