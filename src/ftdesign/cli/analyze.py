@@ -262,6 +262,10 @@ def _analyze_robot(*, urdf_file: str | None, ee_frame: str | None, dh_file: str 
     p, p_source = _probabilities(chain, probabilities, mtbf, failure_rates, mission_time)
     q, q_source = _configurations(chain, samples, seed, configurations_file)
     target = floats(optimize_pose, "--optimize-pose")
+    if target is not None:  # fail before the long part
+        from ..robots.optimize import pose_target
+
+        target_position = pose_target(target)[0][:3, 3]
     with progress_bar("Jacobians", enabled=None if not as_json else False) as cb:
         a = analyze_workspace(chain, q, tspace, p, progress=cb)
     r = chain.n - tspace.m
@@ -282,7 +286,7 @@ def _analyze_robot(*, urdf_file: str | None, ee_frame: str | None, dh_file: str 
 
         q0 = None
         if len(q):  # start from the sample whose end effector is closest to the target
-            dist = np.linalg.norm(a.positions - np.asarray(target[:3]), axis=1)
+            dist = np.linalg.norm(a.positions - target_position, axis=1)
             q0 = q[int(np.argmin(dist))]
         opt = optimize_at_pose(chain, target, tspace, p, q0=q0, starts=starts, seed=seed)
         doc["optimization"] = {
