@@ -9,6 +9,7 @@ weights it reports (``weights``); ``exact`` says whether those are the requested
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,7 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..measures import post_failure_sigma_min
 from ..progress import ProgressCallback, no_progress
 from ._residual import IsotropyProblem, row_norms_from_weights
-from .nearest import DEFAULT_NEAREST_STARTS, NearestRealizable, nearest_realizable
+from .nearest import DEFAULT_NEAREST_STARTS, NearestRealizable, nearest_realizable, regauge
 from .parameterization import TASK_DIM, columns_from_angles, linear_velocity_norms
 from .solver import (
     ATOL_EXACT_7R,
@@ -96,6 +97,7 @@ def optimal_revolute_jacobian(
     starts: int = DEFAULT_STARTS,
     nearest_starts: int = DEFAULT_NEAREST_STARTS,
     progress: ProgressCallback | None = None,
+    initial: Sequence[ArrayLike] = (),
 ) -> OptimalRevoluteJacobian:
     """Optimal isotropic revolute ``6 x n`` Jacobian, or the nearest realizable one.
 
@@ -111,6 +113,9 @@ def optimal_revolute_jacobian(
         Random starts of the nearest search (added to the solve's near-misses).
     progress : callable, optional
         ``progress(done, total)``; the total grows when the nearest search runs.
+    initial : sequence of array_like, shape (6, n) each
+        Revolute Jacobians whose angles (rotated into the gauge) are tried before the
+        random starts, e.g. a design for nearby weights.
 
     Returns
     -------
@@ -133,6 +138,15 @@ def optimal_revolute_jacobian(
     except ValueError:
         s = None  # a weight is too large for any revolute column (closed-form bound)
     x0s = rng.uniform(-np.pi, np.pi, size=(starts, 3 * (n - 1)))
+    if s is not None and len(initial):
+        g = int(np.argmax(s))
+        free = [i for i in range(n) if i != g]
+        first = [regauge(np.asarray(J0, dtype=float), g)[0][free].ravel() for J0 in initial]
+        x0s = np.vstack([np.reshape(first, (-1, 3 * (n - 1))), x0s])
+        starts = len(x0s)
+        total = starts + nearest_starts
+    if starts < 1:
+        raise ValueError("starts must be at least 1 when no initial designs are given")
     near_seed = int(rng.integers(2**31))
     initial: list[NDArray[np.float64]] = []
     done, target_residual = 0, np.inf
@@ -154,8 +168,6 @@ def optimal_revolute_jacobian(
     sol = near.solution
     if s is not None and near.distance <= ATOL_DISTANCE_REACHED:
         # The search reached the target itself: solve there from its angles.
-        from .nearest import regauge
-
         th, _ = regauge(sol.jacobian, problem.gauge)
         x, res = solve_angles(problem, th[problem.free].ravel(), s)
         if res <= ATOL_EXACT_7R:
