@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 from matplotlib.colors import Normalize
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 from numpy.typing import ArrayLike, NDArray
 
 from ..checks import check_probabilities
@@ -163,7 +164,7 @@ def _axes3d(ax: Any) -> Any:
 
 def plot_spatial_design(design: Any, ax: Any = None, *, probabilities: ArrayLike | None = None,
                         title: str | None = None, axis_length: float | None = None,
-                        legend: bool = True) -> Any:
+                        legend: bool = True, colorbar: bool = True) -> Any:
     """3-D drawing of a design's joint axes and the common normals between them.
 
     Each joint axis ``i`` is drawn as a segment along ``z_{i-1}`` centred on the DH
@@ -182,6 +183,9 @@ def plot_spatial_design(design: Any, ax: Any = None, *, probabilities: ArrayLike
     axis_length : float, optional
         Length of the drawn axis segments, m (default: 40 % of the robot's extent).
     legend : bool
+        Label the artists and add a legend.
+    colorbar : bool
+        Add a probability colour bar (when ``probabilities`` are given).
 
     Returns
     -------
@@ -190,6 +194,11 @@ def plot_spatial_design(design: Any, ax: Any = None, *, probabilities: ArrayLike
     robot, q = design.robot, design.q
     n = robot.n
     ax = _axes3d(ax)
+
+    def lab(text: str) -> str | None:
+        return text if legend else None
+
+    ax.computed_zorder = False  # draw in zorder: the end effector stays visible on a joint
     T = joint_transforms(robot, q)
     o = T[:, :3, 3]
     z = T[:, :3, 2]
@@ -199,37 +208,43 @@ def plot_spatial_design(design: Any, ax: Any = None, *, probabilities: ArrayLike
     colors = [f"C{i % 10}" for i in range(n)]
     for i in range(n):
         a, b = o[i] - 0.5 * L * z[i], o[i] + 0.5 * L * z[i]
-        ax.plot(*np.c_[a, b], color=colors[i], lw=2.2, label=f"axis {i + 1}")
+        ax.plot(*np.c_[a, b], color=colors[i], lw=2.2, label=lab(f"axis {i + 1}"))
         ax.quiver(*b, *(0.15 * L * z[i]), color=colors[i], arrow_length_ratio=0.6, lw=2.2)
         ax.text(*(b + 0.22 * L * z[i]), str(i + 1), color=colors[i], fontsize=11,
                 fontweight="bold")
         ends.append(np.vstack([a, b]))
+    normal_label = lab("common normal")
     for i, lk in enumerate(robot.links):
         foot = o[i] + lk.d * z[i]
         if abs(lk.d) > 1e-12:
             ax.plot(*np.c_[o[i], foot], color=_LINK_COLOR, lw=1.6)
         if abs(lk.a) > 1e-12:
-            ax.plot(*np.c_[foot, o[i + 1]], color="k", lw=1.2, ls="--",
-                    label="common normal" if i == 0 or "common normal" not in
-                    [t.get_label() for t in ax.lines[:-1]] else None)
+            ax.plot(*np.c_[foot, o[i + 1]], color="k", lw=1.2, ls="--", label=normal_label)
+            normal_label = None
     if probabilities is not None:
         p = check_probabilities(probabilities, n)
         sc = ax.scatter(*o[:-1].T, c=p, cmap=PROBABILITY_CMAP, norm=Normalize(0, 1), s=60,
-                        edgecolors="k", depthshade=False)
-        ax.figure.colorbar(sc, ax=ax, label="joint failure probability", shrink=0.6, pad=0.1)
+                        edgecolors="k", depthshade=False, zorder=5)
+        if colorbar:
+            ax.figure.colorbar(sc, ax=ax, label="joint failure probability", shrink=0.6,
+                               pad=0.1)
     else:
-        ax.scatter(*o[:-1].T, color="0.2", s=25, depthshade=False)
-    ax.scatter(*o[-1], marker="*", s=220, color="k", depthshade=False, label="end effector")
+        ax.scatter(*o[:-1].T, color="0.2", s=25, depthshade=False, zorder=5)
+    # a large star under the joint markers: a joint at the end effector stays visible
+    ax.scatter(*o[-1], marker="*", s=420, color="k", edgecolors="w", linewidths=0.6,
+               depthshade=False, label=lab("end effector"), zorder=4)
     pts = np.vstack(ends)
     mid = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
     half = 0.5 * float(np.ptp(pts, axis=0).max()) * 1.05
     ax.set_xlim(mid[0] - half, mid[0] + half)
     ax.set_ylim(mid[1] - half, mid[1] + half)
     ax.set_zlim(mid[2] - half, mid[2] + half)
-    ax.set_box_aspect((1, 1, 1))
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_zlabel("z (m)")
+    ax.set_box_aspect((1, 1, 1), zoom=0.82)  # room for the axis labels
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        axis.set_major_locator(MaxNLocator(4))
+    ax.set_xlabel("x (m)", labelpad=8)
+    ax.set_ylabel("y (m)", labelpad=8)
+    ax.set_zlabel("z (m)", labelpad=8)
     ax.set_title(title if title is not None else f"{design.kind} {n}R design: joint axes")
     if legend:
         ax.legend(loc="upper left", fontsize=7, framealpha=0.85)
