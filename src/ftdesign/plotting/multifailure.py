@@ -152,7 +152,7 @@ def plot_planar_multifailure(
             label=f"joints {names} failed: σ_min = {design.post_failure_sigma_min[f]:.3g}")
     pts = np.vstack([pre, post, ax.dataLim.get_points()])
     lo, hi = pts.min(axis=0), pts.max(axis=0)
-    mid, half = 0.5 * (lo + hi), 0.5 * float((hi - lo).max()) * 1.12
+    mid, half = 0.5 * (lo + hi), 0.5 * float((hi - lo).max()) * 1.25
     ax.set_xlim(mid[0] - half, mid[0] + half)
     ax.set_ylim(mid[1] - half, mid[1] + half)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, fontsize=7.5,
