@@ -36,12 +36,17 @@ from .planar import SAMPLINGS, design_grid, workspace_points
 from .result import FIELDS, VARIANTS, SweepResult
 
 __all__ = ["SweepSpec", "evaluate_design", "evaluate_chunk", "run_sweep", "chunk_ranges",
-           "VALUE_ATOL", "TIE_ATOL"]
+           "VALUE_ATOL", "TIE_RTOL"]
 
-#: Samples within this of a component's maximum are ties (exact ties arise where a component
-#: does not depend on the elbow branch). Ties are broken toward the configuration of the
-#: first case, so that the robot moves as little as possible when the case changes.
-TIE_ATOL = 1e-12
+#: Samples whose value is within ``TIE_RTOL * (2 pi / samples)^2`` (relative) of a
+#: component's maximum are ties: the sampled manifold cannot tell them apart (a smooth
+#: maximum sampled at spacing ``h`` is missed by about ``h^2 / 2`` relative). Exact ties
+#: arise too, where a component does not depend on the elbow branch or is flat along a
+#: family of configurations (joint 2 failing: any configuration with link 3 perpendicular to
+#: the end-effector vector). Ties are broken toward the configuration of the first case, so
+#: the robot moves as little as possible when the case changes (as in the paper's Fig. 6).
+#: The reported component value is always the sampled maximum itself.
+TIE_RTOL = 0.5
 
 #: The configuration recovered for a component must reproduce its maximum to this
 #: absolute error (the same arithmetic is used twice; the margin covers nothing else).
@@ -201,7 +206,10 @@ def evaluate_design(
         best = float(vals.max())
         if abs(best - G[c, k]) > VALUE_ATOL:  # pragma: no cover - internal consistency
             raise RuntimeError(f"recovered value {best} differs from maximum {G[c, k]}")
-        b, j = np.nonzero(vals >= best - TIE_ATOL)
+        tol = TIE_RTOL * (2 * np.pi / spec.manifold_samples) ** 2 * abs(best)
+        b, j = np.nonzero(vals >= best - tol)
+        if reference is None:  # the first case: its exact maximum
+            b, j = np.nonzero(vals >= best)
         q = configurations_from_samples(ms, np.broadcast_to(pts[k], (b.size, 2)), j, b)
         if reference is None or b.size == 1:
             return q[0]

@@ -100,6 +100,12 @@ class _Prepared:
         return mult, fixed, arrays, branchless
 
 
+def _radius2(points: NDArray) -> NDArray:
+    """Squared radius ``x^2 + y^2``, computed the same way everywhere (feasibility at the
+    boundary of a manifold must not depend on how the radius was rounded)."""
+    return points[..., 0] * points[..., 0] + points[..., 1] * points[..., 1]
+
+
 def _sigma2(t, det):
     """Twice sigma_min from trace and determinant of a 2x2 Gram (see planar.py)."""
     s = 2.0 * np.sqrt(np.maximum(det, 0.0))
@@ -217,10 +223,10 @@ def point_maxima(
     if len(ms) == 0:
         return out
     prep = _prepared(ms)
-    r = np.hypot(pts[:, 0], pts[:, 1])
-    if np.any(np.diff(r) < 0):
+    r2 = _radius2(pts)
+    r = np.sqrt(r2)
+    if np.any(np.diff(r2) < 0):
         raise ValueError("points must be sorted by increasing radius")
-    r2 = r * r
     lim = None if limits is None else np.asarray(limits, dtype=float)
     if lim is None and resolve_backend(backend) == "numba":
         from ._compiled import maxima_loop
@@ -279,7 +285,7 @@ def sample_values(
     if ms.degenerate or J == 0:
         return np.full((C, 2, J), 0.0 if ms.degenerate else -np.inf)
     prep = _prepared(ms)
-    r2 = np.array([pts[0] @ pts[0]])
+    r2 = _radius2(pts)
     sl = slice(0, J)
     sig, feasible = _block_values(prep, r2, sl)
     mask = feasible[None]

@@ -210,7 +210,7 @@ def configurations_from_samples(
     s = 1.0 - 2.0 * np.asarray(branch, dtype=float)
     n, a = ms.n, ms.first
     la = ms.link_lengths[a]
-    r2 = np.einsum("...i,...i->...", pts, pts)
+    r2 = pts[..., 0] * pts[..., 0] + pts[..., 1] * pts[..., 1]  # as in the kernel
     rho2 = ms.rho2[j]
     V = ms.columns[j, 0]
     h = 0.5 * (r2 - la * la - rho2)
