@@ -89,3 +89,20 @@ def test_sign_and_order_checkers():
     with pytest.raises(ValueError, match="kind must be one of"):
         realize("prismatic", np.ones((2, 3)))
     np.testing.assert_array_equal(check_order(None, 3), [0, 1, 2])
+
+
+@pytest.mark.parametrize("p", [[1, 1, 1], [0, 0, 1], [0.1, 0.2, 0.3, 0.4], [1, 1, 1, 1]])
+def test_planar_designs_match_brute_force_dedupe(p):
+    """Closed-form keys agree with deduplicating the realized robots themselves."""
+    import itertools
+
+    d = isotropic_design(2, p)
+    n = len(p)
+    brute = set()
+    for order in itertools.permutations(range(n)):
+        for rest in itertools.product((1, -1), repeat=n - 1):
+            design = realize("planar", d.jacobian, (1, *rest), order)
+            rel = design.q[1:]
+            brute.add(tuple(np.round(np.r_[design.link_lengths, np.cos(rel), np.sin(rel),
+                                            d.weights[list(order)]], 9) + 0.0))
+    assert len(planar_designs(d.jacobian, d.weights)) == len(brute)

@@ -23,7 +23,8 @@ from numpy.typing import ArrayLike, NDArray
 from ..checks import check_jacobian, check_weights
 from ..progress import ProgressCallback, no_progress
 from ._design import KINDS, RobotDesign
-from .planar import realize_planar
+from ._axes import ATOL_INTERSECT
+from .planar import planar_link_lengths, realize_planar
 from .positioning import realize_positioning
 from .spatial import realize_spatial
 
@@ -160,9 +161,27 @@ class FamilyMember:
     design: RobotDesign
 
 
-def _key(design: RobotDesign, w: NDArray[np.float64] | None) -> tuple:
-    rel = np.angle(np.exp(1j * design.q[1:]))  # wrap to (-pi, pi]
-    parts = [design.link_lengths, rel] + ([] if w is None else [w])
+def _relative_angles(J: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Relative joint angles ``q[1:]`` of :func:`realize_planar`, in closed form.
+
+    Link ``i`` points along ``r_i - r_{i+1}`` (``r_i = (J[1, i], -J[0, i])``, ``r_{n+1} =
+    0``); a zero-length link keeps the previous direction, as in the realization.
+    """
+    r = np.vstack([J[1], -J[0]])
+    links = r - np.hstack([r[:, 1:], np.zeros((2, 1))])
+    phi = np.arctan2(links[1], links[0])
+    zero = np.linalg.norm(links, axis=0) < ATOL_INTERSECT
+    if zero[0]:
+        phi[0] = 0.0  # the base frame's x axis is world x
+    for i in range(1, phi.size):
+        if zero[i]:
+            phi[i] = phi[i - 1]
+    return np.angle(np.exp(1j * np.diff(phi)))
+
+
+def _key(J: NDArray[np.float64], w: NDArray[np.float64] | None) -> tuple:
+    rel = _relative_angles(J)  # compared through cos and sin: no wrap-around at +-pi
+    parts = [planar_link_lengths(J), np.cos(rel), np.sin(rel)] + ([] if w is None else [w])
     return tuple(tuple(np.round(p, DECIMALS_DISTINCT) + 0.0) for p in parts)
 
 
@@ -218,10 +237,9 @@ def planar_designs(
     for order in orders:
         for signs in sign_patterns:
             J2, w2 = apply_signs_and_order(J, w, signs, order)
-            design = realize_planar(J2)
-            key = _key(design, w2)
+            key = _key(J2, w2)
             if key not in seen:
-                seen[key] = FamilyMember(tuple(signs), tuple(order), w2, design)
+                seen[key] = FamilyMember(tuple(signs), tuple(order), w2, realize_planar(J2))
             done += 1
         progress(done, total)
     return tuple(seen.values())
