@@ -123,7 +123,7 @@ def optimal_revolute_jacobian(
 
     Examples
     --------
-    >>> d = optimal_revolute_jacobian([2, 2, 2, 2, 2, 2, 3], seed=0)
+    >>> d = optimal_revolute_jacobian([1, 1, 1, 1, 2, 2, 2], seed=0)
     >>> d.exact, d.distance
     (True, 0.0)
     """

@@ -138,7 +138,7 @@ def columns_from_angles(angles: ArrayLike, v_norms: ArrayLike) -> NDArray[np.flo
 
     Examples
     --------
-    >>> columns_from_angles([[0.0, np.pi / 2, 0.0]], [2.0]).round(12).tolist()
+    >>> (columns_from_angles([[0.0, np.pi / 2, 0.0]], [2.0]).round(12) + 0.0).tolist()
     [[2.0], [0.0], [0.0], [0.0], [0.0], [1.0]]
     """
     th = np.asarray(angles, dtype=float)

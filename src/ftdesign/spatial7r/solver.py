@@ -269,7 +269,7 @@ def solve_revolute_isotropic(
 
     Examples
     --------
-    >>> s = solve_revolute_isotropic([1, 1, 1, 1, 1, 1, 1.5], seed=0)
+    >>> s = solve_revolute_isotropic([1, 2, 3, 4, 5, 6, 7], seed=0)
     >>> s.exact, round(s.sigma ** 2, 9)
     (True, 2.333333333)
     """
