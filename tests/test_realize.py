@@ -277,3 +277,27 @@ def test_spatial_rejects_non_revolute_columns_by_name():
         check_revolute_jacobian(np.ones((3, 4)))
     d = isotropic_design(3, [1, 1, 1, 1])
     assert d.jacobian.shape == (3, 4)
+
+
+def test_design_from_dict_round_trip_and_reverification():
+    import json
+
+    for d in (realize_planar(isotropic_jacobian(2, [0.2, 0.3, 0.5])),
+              realize_positioning(isotropic_jacobian(3, [1, 2, 3, 4]))):
+        doc = json.loads(json.dumps(d.to_dict()))
+        back = RobotDesign.from_dict(doc)
+        assert back.robot == d.robot and back.kind == d.kind
+        np.testing.assert_array_equal(back.q, d.q)
+        doc["q"][0] += 0.1
+        with pytest.raises(RealizationError):
+            RobotDesign.from_dict(doc)
+    with pytest.raises(ValueError, match="missing dh, q"):
+        RobotDesign.from_dict({"robot": "planar", "jacobian": [[1.0]]})
+    with pytest.raises(ValueError, match="robot must be one of"):
+        RobotDesign.from_dict({"robot": "x", "jacobian": [[1.0]], "dh": [], "q": []})
+    doc = realize_planar(isotropic_jacobian(2, [1, 1, 1])).to_dict()
+    doc["jacobian"] = [[1.0, 2.0]]
+    with pytest.raises(ValueError, match=r"jacobian must have shape \(2, 3\)"):
+        RobotDesign.from_dict(doc)
+    with pytest.raises(TypeError, match="must be a mapping"):
+        RobotDesign.from_dict([1, 2])

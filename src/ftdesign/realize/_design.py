@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..kinematics import DHRobot, geometric_jacobian
+from ..checks import check_jacobian, check_joint_angles
+from ..kinematics import DHLink, DHRobot, geometric_jacobian
 from ..tolerances import ATOL_REALIZATION
 
 __all__ = ["RobotDesign", "RealizationError", "KINDS", "TASK_ROWS", "verified_design"]
@@ -99,6 +101,33 @@ class RobotDesign:
         doc["task_rows"] = list(self.task_rows)
         doc["verification_error"] = self.verification_error
         return doc
+
+    @classmethod
+    def from_dict(cls, doc: Mapping[str, Any]) -> RobotDesign:
+        """Rebuild a design from :meth:`to_dict` output (extra keys are ignored).
+
+        The design is verified again, so a document whose DH table does not realize its
+        Jacobian raises :class:`RealizationError`.
+        """
+        if not isinstance(doc, Mapping):
+            raise TypeError(f"a design document must be a mapping, got {type(doc).__name__}")
+        missing = [k for k in ("robot", "jacobian", "dh", "q") if k not in doc]
+        if missing:
+            raise ValueError(f"a design document needs keys robot, jacobian, dh, q; "
+                             f"missing {', '.join(missing)}")
+        kind = doc["robot"]
+        if kind not in TASK_ROWS:
+            raise ValueError(f"robot must be one of {', '.join(KINDS)}, got {kind!r}")
+        robot = DHRobot(tuple(DHLink.from_dict(lk) for lk in doc["dh"]), base=doc.get("base"),
+                        tool=doc.get("tool"), name=doc.get("name", ""))
+        J = check_jacobian(doc["jacobian"], "jacobian", redundant=False, batched=False)
+        if J.shape != (len(TASK_ROWS[kind]), robot.n):
+            raise ValueError(f"jacobian must have shape {(len(TASK_ROWS[kind]), robot.n)} "
+                             f"for a {kind} robot with {robot.n} joints, got {J.shape}")
+        q = check_joint_angles(doc["q"], robot.n)
+        lengths = doc.get("link_lengths")
+        return verified_design(kind, robot, q, J,
+                               None if lengths is None else np.asarray(lengths, dtype=float))
 
 
 def verified_design(
