@@ -283,7 +283,7 @@ def test_design_from_dict_round_trip_and_reverification():
     import json
 
     for d in (realize_planar(isotropic_jacobian(2, [0.2, 0.3, 0.5])),
-              realize_positioning(isotropic_jacobian(3, [1, 2, 3, 4]))):
+              realize_positioning(isotropic_jacobian(3, [0.1, 0.2, 0.3, 0.4]))):
         doc = json.loads(json.dumps(d.to_dict()))
         back = RobotDesign.from_dict(doc)
         assert back.robot == d.robot and back.kind == d.kind

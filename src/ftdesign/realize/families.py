@@ -22,8 +22,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..checks import check_jacobian, check_weights
 from ..progress import ProgressCallback, no_progress
-from ._design import KINDS, RobotDesign
 from ._axes import ATOL_INTERSECT
+from ._design import KINDS, RobotDesign
 from .planar import planar_link_lengths, realize_planar
 from .positioning import realize_positioning
 from .spatial import realize_spatial
