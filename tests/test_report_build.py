@@ -444,6 +444,15 @@ def test_lint_exemptions_and_shared_labels():
     axs[2].set_axis_off()
     fig.suptitle("title")
     assert lint_figure(fig) == []
+    row = Figure(figsize=(8, 3))
+    axs = row.subplots(1, 3)  # not shared, but same limits: the left label serves the row
+    for ax in axs:
+        ax.plot([0, 1], [0, 1])
+        ax.set(xlim=(0, 1), ylim=(0, 1), xlabel="x (m)", title="panel")
+    axs[0].set_ylabel("y (m)")
+    assert lint_figure(row) == []
+    axs[2].set_ylim(0, 2)
+    assert lint_figure(row) == ["axes 3: no y-axis label"]
     fig3d = Figure()
     ax = fig3d.add_subplot(projection="3d")
     ax.plot([0, 1], [0, 1], [0, 1])

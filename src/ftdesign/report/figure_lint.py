@@ -51,6 +51,24 @@ def _has_axis_label(fig: Any, ax: Any, axis: str) -> bool:
         for sib in shared().get_siblings(ax):
             if sib is not ax and getattr(sib, f"get_{axis}label")().strip():
                 return True
+    return axis in "xy" and _aligned_label(fig, ax, axis)
+
+
+def _aligned_label(fig: Any, ax: Any, axis: str) -> bool:
+    """A labelled panel in the same row (y) or column (x) with the same limits labels this
+    one too: the usual layout of a row of panels labelled only on the left."""
+    lim = np.asarray(getattr(ax, f"get_{axis}lim")(), dtype=float)
+    pos = ax.get_position()
+    for other in fig.get_axes():
+        if other is ax or other.name != ax.name or not getattr(other, f"get_{axis}label")().strip():
+            continue
+        if not np.allclose(getattr(other, f"get_{axis}lim")(), lim):
+            continue
+        op = other.get_position()
+        if axis == "y" and min(pos.y1, op.y1) > max(pos.y0, op.y0):
+            return True
+        if axis == "x" and min(pos.x1, op.x1) > max(pos.x0, op.x0):
+            return True
     return False
 
 
@@ -181,11 +199,12 @@ def lint_figure(fig: Any) -> list[str]:
     """Readability warnings for a matplotlib figure (empty when it looks fine).
 
     Checks that the figure has a title (suptitle or axes title), that every visible axes
-    has axis labels (a label on an axes sharing that axis, or a figure-level
-    ``supxlabel``/``supylabel``, also counts; axes drawn with ``axis("off")`` and polar
-    axes are exempt), that colorbars are labelled, that axes with two or more labelled
-    artists have a legend, and that no two drawn texts overlap by more than
-    :data:`OVERLAP_FRACTION` of the smaller one.
+    has axis labels (a label on an axes sharing that axis, on a panel of the same row (for
+    y) or column (for x) with the same limits, or a figure-level ``supxlabel``/``supylabel``
+    also counts; axes drawn with ``axis("off")`` and polar axes are exempt), that colorbars
+    are labelled, that axes with two or more labelled artists have a legend, that no two
+    drawn texts overlap by more than :data:`OVERLAP_FRACTION` of the smaller one, and that
+    no text of one panel lies over another panel.
 
     Parameters
     ----------
