@@ -382,11 +382,12 @@ def _print_robot_analysis(doc: dict) -> None:
     for col in ("min", "p05", "median", "p95", "max", "mean"):
         st.add_column(col, justify="right")
     for key, label in (("fault_tolerance", "F, eq. (3)"), ("worst_case", "worst case"),
-                       ("efficiency", "F / (sigma_1 F*)")):
+                       ("efficiency", "F / bound")):
         st.add_row(label, *(f"{s[key][c]:.4g}" for c in ("min", "p05", "median", "p95",
                                                             "max", "mean")))
     out.print(st)
-    out.print(f"optimal bound: F <= sigma_1 x {doc['optimal_fault_tolerance_per_sigma']:.4g}")
+    out.print(f"optimal bound: F <= bound = sigma_1 x F*(w) = sigma_1 x "
+              f"{doc['optimal_fault_tolerance_per_sigma']:.4g}")
     if s["tolerant_fraction"] is not None:
         out.print(f"failure-tolerant fraction (every single failure keeps sigma_min >= "
                   f"{s['threshold']:g}): {s['tolerant_fraction']:.4f}")

@@ -151,8 +151,8 @@ def plot_workspace_map(
     ax.set_xlabel(xl)
     ax.set_ylabel(yl)
     ax.set_aspect("equal", adjustable="box")
-    ax.set_title(f"Best {_MEASURES[measure].split(' ')[0]} {_MEASURES[measure].split(' ', 1)[1]}"
-                 f" per position\n({len(values)} samples, blank: none reached)", fontsize="medium")
+    ax.set_title(f"Best {_MEASURES[measure].split(' (')[0]} per position\n"
+                 f"(max over {len(values)} samples per cell; blank: none)", fontsize="medium")
     return ax
 
 
@@ -199,5 +199,5 @@ def plot_post_failure_bars(
     top = max([float(np.max(v)) for v in series.values()]
               + ([float(np.max(optimal))] if optimal is not None else []))
     ax.set_ylim(0.0, 1.4 * top if top > 0 else 1.0)
-    ax.legend(loc="upper center", fontsize="small", ncol=min(3, len(series) + 1))
+    ax.legend(loc="upper center", fontsize="small", ncol=2)
     return ax
