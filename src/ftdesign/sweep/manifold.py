@@ -223,7 +223,8 @@ def configurations_from_samples(
     ang_A = np.arctan2(A[..., 1], A[..., 0])
     ang_x = np.arctan2(x[..., 1], x[..., 0])
     psi = np.arctan2(pts[..., 1], pts[..., 0])
-    q = np.zeros(pts.shape[:-1] + (n,))
+    shape = np.broadcast_shapes(pts.shape[:-1], j.shape, s.shape)
+    q = np.zeros(shape + (n,))
     q[..., 0] = ang_A - ang_x + psi
     q[..., a + 1] = -ang_A
     q[..., a + 2:] = ms.params[j]
