@@ -81,7 +81,13 @@ def analyze(jacobian_file: str | None, urdf_file: str | None, ee_frame: str | No
         raise UsageFailure(f"give either --jacobian or a robot ({' / '.join(robot_given)}), "
                            f"not both")
     if robot_given:
-        _analyze_robot(**locals())
+        _analyze_robot(
+            urdf_file=urdf_file, ee_frame=ee_frame, dh_file=dh_file, task=task,
+            task_mask=task_mask, length_scale=length_scale, probabilities=probabilities,
+            mtbf=mtbf, failure_rates=failure_rates, mission_time=mission_time,
+            samples=samples, seed=seed, configurations_file=configurations_file,
+            optimize_pose=optimize_pose, starts=starts, threshold=threshold, top=top,
+            failures=failures, plot_dir=plot_dir, as_json=as_json)
         return
     if jacobian_file is None:
         raise UsageFailure("give --jacobian FILE, or a robot: --urdf FILE --ee FRAME or "
@@ -244,7 +250,7 @@ def _analyze_robot(*, urdf_file: str | None, ee_frame: str | None, dh_file: str 
                    samples: int | None, seed: int, configurations_file: str | None,
                    optimize_pose: tuple[str, ...] | None, starts: int,
                    threshold: float | None, top: int, failures: int, plot_dir: str | None,
-                   as_json: bool, **_: Any) -> None:
+                   as_json: bool) -> None:
     from ..nullspace import optimal_fault_tolerance
     from ..robots.chain import joint_limits_table
     from ..robots.task import task_space

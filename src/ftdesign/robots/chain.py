@@ -57,7 +57,9 @@ class KinematicChain(Protocol):
         ...
 
 
-def check_configurations(q: ArrayLike, chain: KinematicChain, name: str = "q") -> NDArray[np.float64]:
+def check_configurations(
+    q: ArrayLike, chain: KinematicChain, name: str = "q"
+) -> NDArray[np.float64]:
     """Validate configurations of shape ``(..., n)`` for ``chain`` (joint count, finite).
 
     Examples
