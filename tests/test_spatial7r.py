@@ -299,3 +299,51 @@ def test_cli_design_spatial_errors(capsys, args, match):
     assert rc == 2
     err = capsys.readouterr().err
     assert match in err and len(err.strip().splitlines()) == 1
+
+
+# --- structure of the realizable set --------------------------------------------------------
+
+def _gauge_state(J, w):
+    from ftdesign.spatial7r.nearest import _PenaltyProblem
+
+    prob = _PenaltyProblem(w, int(np.argmin(w)))
+    th, _ = regauge(J, prob.iso.gauge)
+    return prob, th[prob.iso.free].ravel()
+
+
+def test_interior_solution_is_regular_and_persists(easy):
+    """Square system: rank 18 at a solution, so nearby weights stay realizable (IFT)."""
+    from ftdesign.spatial7r.solver import solve_angles
+
+    w = easy.weights_target
+    prob, x = _gauge_state(easy.jacobian, w)
+    s, _ = prob.norms(np.zeros(6))
+    sv = np.linalg.svd(prob.iso.jacobian_angles(x, s), compute_uv=False)
+    assert sv[17] > 1e-4 * sv[0]  # full column rank 18 (the 21 rows hold 3 identities)
+    rng = np.random.default_rng(0)
+    for _ in range(3):
+        d = prob.P @ rng.normal(size=6)
+        w2 = w + 1e-3 * d / np.linalg.norm(d)
+        nu2 = w2 / np.linalg.norm(w2)
+        s2 = linear_velocity_norms(nu2)
+        x2, res = solve_angles(prob.iso, x, s2)
+        assert res <= ATOL_EXACT_7R
+
+
+def test_equal_weights_nearest_point_is_a_fold_and_kkt(equal):
+    """The nearest realizable point lies on a fold (rank 17) and w' - w is normal to it."""
+    w = np.full(7, 1 / 7)
+    prob, x = _gauge_state(equal.jacobian, w)
+    z = prob.P.T @ (equal.weights - w)
+    s, ds = prob.norms(z)
+    Ax = prob.iso.jacobian_angles(x, s)
+    Az = prob.iso.jacobian_norms(x, s) @ ds
+    U, sv, _ = np.linalg.svd(Ax)
+    assert sv[16] > 1e-3 * sv[0] and sv[17] < 1e-5 * sv[0]  # a fold: rank 17
+    L = U[:, 17:]  # left null space: 3 identities + the fold
+    normals = L.T @ Az
+    nsv = np.linalg.svd(normals, compute_uv=False)
+    assert nsv[1] < 1e-6 * nsv[0]  # one boundary normal
+    normal = np.linalg.svd(normals)[2][0]
+    cos = abs(normal @ z) / np.linalg.norm(z)
+    assert cos > 0.999  # first-order optimality of the nearest point
