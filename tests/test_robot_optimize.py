@@ -143,3 +143,29 @@ def test_optimize_errors():
         optimize_at_pose(chain, [0.5, 0.0, 0.0], "planar", starts=-1)
     with pytest.raises(ValueError, match=r"q0 must have one value per joint of 3r \(3\)"):
         optimize_at_pose(chain, [0.5, 0.0, 0.0], "planar", q0=[0.0, 1.0])
+
+
+def test_panda_optimum_is_stationary_on_its_self_motion_manifold():
+    """7 joints, full pose: the self-motion manifold is a curve. Stepping along it both
+    ways from the optimum (null vector of J, then Newton back onto the pose, written here
+    independently of the library's inverse kinematics) must not increase F."""
+    chain = load_urdf(example_urdf("panda"), "panda_hand_tcp")
+    q0 = np.array([0.3, -0.3, 0.4, -2.2, 0.2, 2.0, 0.8])
+    T = chain.forward_kinematics(q0)
+    r = optimize_at_pose(chain, T, "full", q0=q0, starts=0)
+    q = r.configuration
+    margin = np.minimum(q - chain.lower, chain.upper - q)
+    assert np.all(margin > 0.05), "optimum on a joint limit: stationarity does not apply"
+
+    def onto_pose(qq):
+        for _ in range(20):
+            e = pose_error(chain.forward_kinematics(qq), T)
+            qq = qq - np.linalg.pinv(chain.jacobian(qq)) @ e
+        assert np.max(np.abs(pose_error(chain.forward_kinematics(qq), T))) < 1e-12
+        return qq
+
+    n = np.linalg.svd(chain.jacobian(q))[2][-1]
+    F = [analyze_workspace(chain, onto_pose(q + s * n)[None], "full").fault_tolerance[0]
+         for s in (-0.02, -0.005, 0.005, 0.02)]
+    assert max(F) <= r.fault_tolerance + 1e-9
+    assert r.fault_tolerance - max(F) < 1e-3  # a smooth maximum, not a kink at a singularity

@@ -132,6 +132,8 @@ def test_summary_against_loops():
     s = a.summary(threshold=t, top=3)
     ok = [all(a.post_failure_sigma_min[k, i] >= t for i in (1, 2)) for k in range(400)]
     assert s.tolerant_fraction == pytest.approx(np.mean(ok))
+    assert s.tolerant_fraction_stderr == pytest.approx(np.sqrt(np.mean(ok) * (1 - np.mean(ok))
+                                                               / 400))
     assert s.joints_considered == (1, 2)  # joint 1 cannot fail (p = 0)
     per = [np.mean([a.post_failure_sigma_min[k, i] >= t for k in range(400)]) for i in range(3)]
     assert_allclose(s.tolerant_fraction_per_joint, per)

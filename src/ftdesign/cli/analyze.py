@@ -238,6 +238,7 @@ def _summary_doc(a: Any, threshold: float | None, top: int) -> dict:
         "threshold": s.threshold,
         "joints_considered": [j + 1 for j in s.joints_considered],
         "tolerant_fraction": s.tolerant_fraction,
+        "tolerant_fraction_stderr": s.tolerant_fraction_stderr,
         "tolerant_fraction_per_joint": per_joint,
         "best": best,
     }
@@ -396,7 +397,8 @@ def _print_robot_analysis(doc: dict) -> None:
               f"{doc['optimal_fault_tolerance_per_sigma']:.4g}")
     if s["tolerant_fraction"] is not None:
         out.print(f"failure-tolerant fraction (every single failure keeps sigma_min >= "
-                  f"{s['threshold']:g}): {s['tolerant_fraction']:.4f}")
+                  f"{s['threshold']:g}): {s['tolerant_fraction']:.4f} "
+                  f"+/- {s['tolerant_fraction_stderr']:.4f}")
     for b in s["best"][:3]:
         q = ", ".join(f"{x:.4f}" for x in b["q"])
         out.print(f"best #{b['sample_index']}: F = {b['fault_tolerance']:.4g} "

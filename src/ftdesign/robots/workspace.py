@@ -183,6 +183,8 @@ class WorkspaceSummary:
         every single failure of a joint that can fail: a failure-tolerant workspace estimate.
     tolerant_fraction_per_joint : tuple of float or None
         The same fraction for each joint's failure on its own, all ``n`` joints.
+    tolerant_fraction_stderr : float or None
+        Monte-Carlo standard error ``sqrt(f (1 - f) / N)`` of ``tolerant_fraction``.
     """
 
     samples: int
@@ -194,6 +196,7 @@ class WorkspaceSummary:
     joints_considered: tuple[int, ...]
     tolerant_fraction: float | None
     tolerant_fraction_per_joint: tuple[float, ...] | None
+    tolerant_fraction_stderr: float | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -264,7 +267,7 @@ class WorkspaceAnalysis:
         """
         can_fail = tuple(int(i) for i in np.flatnonzero(self.probabilities > 0))
         N = len(self.fault_tolerance)
-        frac = per_joint = None
+        frac = per_joint = stderr = None
         if threshold is not None:
             t = float(threshold)
             if not np.isfinite(t) or t < 0:
@@ -272,6 +275,7 @@ class WorkspaceAnalysis:
             frac = float(np.mean(self.tolerant(t))) if N else float("nan")
             per_joint = tuple(float(x) for x in np.mean(self.post_failure_sigma_min >= t, axis=0))
             threshold = t
+            stderr = float(np.sqrt(frac * (1 - frac) / N)) if N else float("nan")
         return WorkspaceSummary(
             samples=N,
             fault_tolerance=MeasureStats.of(self.fault_tolerance),
@@ -282,6 +286,7 @@ class WorkspaceAnalysis:
             joints_considered=can_fail,
             tolerant_fraction=frac,
             tolerant_fraction_per_joint=per_joint,
+            tolerant_fraction_stderr=stderr,
         )
 
 
