@@ -262,7 +262,7 @@ def test_select_sections_by_prefix():
 def test_summary_rows_match_results_json(complete):
     tmp_path, doc = complete
     html = (tmp_path / "report.html").read_text()
-    summary = re.search(r"<table id='summary-table'>.*?<tbody>(.*?)</tbody>", html, re.S)
+    summary = re.search(r"<table id='summary-table'[^>]*>.*?<tbody>(.*?)</tbody>", html, re.S)
     assert summary.group(1).count("<tr ") == len(doc["rows"])
     md_rows = [line for line in (tmp_path / "report.md").read_text().splitlines()
                if re.match(r"\| \d+ \|", line)]
@@ -487,7 +487,7 @@ def _balanced(html: str) -> list[str]:
     """Unclosed or stray tags of an HTML page (void elements excepted)."""
     from html.parser import HTMLParser
 
-    void = {"meta", "img", "br", "hr", "link", "input"}
+    void = {"meta", "img", "br", "hr", "link", "input", "col"}
     stack, problems = [], []
 
     class P(HTMLParser):

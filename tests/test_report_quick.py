@@ -45,7 +45,7 @@ QUICK_BUDGET_S = 60
 BROWSER_TIMEOUT_S = 120
 #: Viewport width of the screenshot, CSS pixels; its height is the page height (capped).
 SCREENSHOT_WIDTH = 1280
-SCREENSHOT_MAX_HEIGHT = 16000
+SCREENSHOT_MAX_HEIGHT = 32000
 
 CHROMIUM_FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
                   "--no-first-run", "--disable-background-networking",

@@ -58,7 +58,9 @@ tbody tr:last-child td { border-bottom: none; }
 td.num, td.gap { font-family: ui-monospace, "DejaVu Sans Mono", Menlo, Consolas, monospace;
                  font-size: 12.5px; }
 td.idx { color: var(--muted); white-space: nowrap; }
-td.where, td.sec, td.gap { white-space: nowrap; }
+td.sec, td.gap, #coverage-table td.where { white-space: nowrap; }
+table.rows { table-layout: fixed; }
+table.rows td, table.rows th { overflow-wrap: break-word; }
 tr.fail td { background: var(--fail-bg) !important; }
 tr.fail td:first-child { box-shadow: inset 4px 0 0 var(--fail); }
 tr.fail td.gap { color: var(--fail); font-weight: 700; }

@@ -92,7 +92,13 @@ def _row_cells(r: ResultRow, number: int, link: str) -> str:
     )
 
 
-_ROW_HEAD = ("<thead><tr><th>#</th><th>section</th><th>where</th><th>item</th>"
+#: Column widths of the tables of rows (percent): #, section, where, item, paper,
+#: ftdesign, tolerance, gap, status.
+ROW_COLUMN_WIDTHS = (3, 6, 10, 26, 17, 17, 8, 7, 6)
+
+_ROW_HEAD = ("<colgroup>" + "".join(f"<col style='width:{w}%'>" for w in ROW_COLUMN_WIDTHS)
+             + "</colgroup>"
+             "<thead><tr><th>#</th><th>section</th><th>where</th><th>item</th>"
              "<th>paper</th><th>ftdesign</th><th>tolerance</th><th>gap</th><th>status</th>"
              "</tr></thead>")
 
@@ -119,7 +125,7 @@ def _summary(report: Report) -> str:
         "value computed here, <b>gap</b> the largest absolute difference between the two "
         "where both are numbers, and <b>tolerance</b> the bound it must respect. Click a "
         "row number to jump to its section.</p>"
-        f"<div class='table-wrap'><table id='summary-table'>{_ROW_HEAD}<tbody>{body}"
+        f"<div class='table-wrap'><table id='summary-table' class='rows'>{_ROW_HEAD}<tbody>{body}"
         "</tbody></table></div></section>"
     )
 
@@ -145,10 +151,12 @@ def _coverage(report: Report) -> str:
     if not report.coverage:
         return ""
     body, all_rows = [], report.rows
+    fig_number = {f.name: k for k, f in enumerate(report.figures, start=1)}
     for e in report.coverage:
         rows = ", ".join(f"<a href='#row-{i + 1}' title='{_e(all_rows[i].item)}'>#{i + 1}</a>"
                          for i in e.rows) or "&ndash;"
-        figs = ", ".join(f"<a href='#fig-{_e(f)}'>{_e(f)}</a>" for f in e.figures) or "&ndash;"
+        figs = ", ".join(f"<a href='#fig-{_e(f)}' title='{_e(f)}'>Figure {fig_number[f]}</a>"
+                         for f in e.figures) or "&ndash;"
         cls = "fail" if not e.ok else "pass"
         body.append(
             f"<tr class='cov {cls}'><td class='where'>{_e(e.where)}</td>"
@@ -188,8 +196,9 @@ def _figure(f: FigureRef, number: int, out: Path) -> str:
     else:
         width = round(size[0] * CSS_PX_PER_INCH / FIGURE_DPI)
         b64 = base64.b64encode(data).decode("ascii")
-        img = (f"<img alt='{_e(f.caption)}' width='{width}' "
-               f"src='data:image/png;base64,{b64}'>")
+        img = (f"<a href='{_e(f.png)}' title='open the PNG at full resolution'>"
+               f"<img alt='{_e(f.caption)}' width='{width}' "
+               f"src='data:image/png;base64,{b64}'></a>")
     warn = ("<ul class='warnings'>" + "".join(f"<li>figure check: {_e(w)}</li>"
                                               for w in warnings) + "</ul>") if warnings else ""
     return f"<figure id='fig-{_e(f.name)}'>{img}{caption}{warn}</figure>"
@@ -223,7 +232,7 @@ def _section(res: SectionResult, first_row: int, first_fig: int, out: Path) -> s
         parts.append(f"<details class='rows'{is_open}><summary>Results of this section: "
                      f"{n_pass} of {len(res.rows)} rows pass (rows {first_row}&ndash;"
                      f"{first_row + len(res.rows) - 1} of the summary)</summary>"
-                     f"<div class='table-wrap'><table class='section-rows'>"
+                     f"<div class='table-wrap'><table class='section-rows rows'>"
                      f"{_ROW_HEAD}<tbody>{body}</tbody></table></div></details>")
     if res.figures:
         figs = "".join(_figure(f, first_fig + k, out) for k, f in enumerate(res.figures))
