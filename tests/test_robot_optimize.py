@@ -63,7 +63,8 @@ def test_planar_3r_matches_dense_self_motion_scan(p):
 def test_fig6_optimal_configurations(case, p, paper_deg, unique):
     """Section IV, Fig. 6: l = [0.30, 0.30, 0.40]; the paper's optimal configurations
     (printed to the degree) are stationary on their self-motion manifolds, so optimizing at
-    their end-effector positions from a perturbed start returns them to within 2 degrees.
+    their end-effector positions from a perturbed start returns them (or their mirror
+    images, which have the same singular values) to within 2 degrees.
     For joint 2 alone the optimum at that position is not unique (another configuration
     reaches the same value), so only the value is compared there."""
     chain = planar(L_FIG6)
@@ -73,9 +74,12 @@ def test_fig6_optimal_configurations(case, p, paper_deg, unique):
     F_paper = analyze_workspace(chain, q_paper[None], "planar", p).fault_tolerance[0]
     assert r.fault_tolerance >= F_paper - 1e-9
     assert r.fault_tolerance == pytest.approx(F_paper, abs=2e-2)  # rounding to 1 degree
-    if unique:
-        got = np.degrees(np.angle(np.exp(1j * r.configuration)))
-        assert_allclose(got, paper_deg, atol=2.0)
+    if unique:  # up to the mirror image in the line from the base to the end effector
+        alpha = np.arctan2(y, x)
+        mirror = np.array([2 * alpha - q_paper[0], -q_paper[1], -q_paper[2]])
+        gaps = [np.degrees(np.abs(np.angle(np.exp(1j * (r.configuration - ref))))).max()
+                for ref in (q_paper, mirror)]
+        assert min(gaps) < 2.0, gaps
 
 
 def test_joint_limits_respected():

@@ -29,7 +29,7 @@ from scipy.spatial.transform import Rotation
 from ..checks import check_probabilities, check_vector
 from .chain import KinematicChain, check_configurations
 from .task import TaskSpace, task_jacobian, task_space
-from .workspace import measures_from_jacobians, sample_configurations
+from .workspace import measures_from_jacobians
 
 __all__ = ["PoseOptimization", "optimize_at_pose", "pose_target", "pose_error"]
 
@@ -50,6 +50,9 @@ STALL_IK = 25
 
 #: Configurations probed for directions the chain cannot move (dropped constraints).
 PROBE_CONFIGURATIONS = 8
+
+#: Range (m) of random starts around the start for a prismatic joint without limits.
+SPAN_PRISMATIC = 1.0
 
 #: Iterations of inverse kinematics and of SLSQP.
 MAX_ITER_IK = 300
@@ -167,14 +170,14 @@ class _Problem:
 
     def __init__(self, chain: KinematicChain, task: TaskSpace, p: NDArray[np.float64],
                  target: NDArray[np.float64], constraint: str,
-                 lo: NDArray[np.float64], hi: NDArray[np.float64]):
+                 lo: NDArray[np.float64], hi: NDArray[np.float64],
+                 probe: NDArray[np.float64]):
         self.chain, self.task, self.p = chain, task, p
         self.target, self.constraint = target, constraint
         self.lo, self.hi = lo, hi
         rows = 3 if constraint == "position" else 6
         # Directions the chain can never move (z of a planar arm) would make the equality
-        # constraints rank deficient: keep only rows that vary at some sampled configuration.
-        probe = sample_configurations(chain, PROBE_CONFIGURATIONS, seed=0)
+        # constraints rank deficient: keep only rows that vary at some probe configuration.
         moving = np.max(np.abs(chain.jacobian(probe)[:, :rows]), axis=(0, 2)) > ATOL_POSE
         self.active = np.flatnonzero(moving)
         self.rows = len(self.active)
@@ -232,7 +235,10 @@ class _Problem:
             options={"maxiter": MAX_ITER_SLSQP, "ftol": 1e-12},
         )
         q = self.project(np.asarray(res.x, dtype=float))
-        return q if self.at_target(q, 10.0) else q0
+        if not self.at_target(q, 10.0):
+            return q0
+        F = self.measures(np.array([q, q0]))["fault_tolerance"]
+        return q if F[0] >= F[1] else q0
 
 
 def optimize_at_pose(
@@ -289,10 +295,16 @@ def optimize_at_pose(
         raise ValueError(f"q0 must have shape ({chain.n},), got {first.shape}")
     if isinstance(starts, bool) or not isinstance(starts, (int, np.integer)) or starts < 0:
         raise ValueError(f"starts must be a non-negative integer, got {starts!r}")
-    candidates = [first]
-    if starts:
-        candidates += list(sample_configurations(chain, int(starts), rng))
-    prob = _Problem(chain, task, p, T, constraint, lo, hi)
+    # Random starts and probes within the limits; an unlimited revolute joint spans
+    # [-pi, pi], an unlimited prismatic joint SPAN_PRISMATIC around the start.
+    s_lo, s_hi = lo.copy(), hi.copy()
+    for i, kind in enumerate(chain.joint_types):
+        if not (np.isfinite(lo[i]) and np.isfinite(hi[i])):
+            half = np.pi if kind == "revolute" else SPAN_PRISMATIC
+            s_lo[i], s_hi[i] = first[i] - half, first[i] + half
+    draws = s_lo + (s_hi - s_lo) * rng.random((int(starts) + PROBE_CONFIGURATIONS, chain.n))
+    candidates = [first, *draws[: int(starts)]]
+    prob = _Problem(chain, task, p, T, constraint, lo, hi, draws[int(starts):])
     landed = [q for q in (prob.project(c) for c in candidates) if prob.at_target(q)]
     if not landed:
         best_err = min(float(np.linalg.norm(prob.full_residual(prob.project(c))[:3]))
