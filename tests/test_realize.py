@@ -301,3 +301,23 @@ def test_design_from_dict_round_trip_and_reverification():
         RobotDesign.from_dict(doc)
     with pytest.raises(TypeError, match="must be a mapping"):
         RobotDesign.from_dict([1, 2])
+
+
+@settings(max_examples=40, deadline=None)
+@given(n=st.integers(2, 7), seed=st.integers(0, 2**32 - 1))
+def test_round_trip_from_degenerate_dh_robots(n, seed):
+    """Robots with parallel (alpha = 0), orthogonal and intersecting (a = 0) axes, and
+    coincident axes (a = d = 0, alpha in {0, pi}): robot -> Jacobian -> robot -> Jacobian."""
+    from ftdesign.kinematics import DHLink, DHRobot
+
+    rng = np.random.default_rng(seed)
+    links = tuple(
+        DHLink(a=float(rng.choice([0.0, rng.uniform(0.1, 1.0)])),
+               alpha=float(rng.choice([0.0, np.pi / 2, -np.pi / 2, np.pi])),
+               d=float(rng.choice([0.0, rng.uniform(-1.0, 1.0)])))
+        for _ in range(n))
+    q = rng.choice([0.0, np.pi / 2, rng.uniform(-np.pi, np.pi)], size=n)
+    J = geometric_jacobian(DHRobot(links), q)
+    d = realize_spatial(J)
+    np.testing.assert_allclose(d.full_jacobian, J, atol=ATOL_REALIZATION)
+    np.testing.assert_allclose(rtb_jacobian(d), J, atol=ATOL_REALIZATION)

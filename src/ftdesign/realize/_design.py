@@ -24,6 +24,11 @@ class RealizationError(ValueError):
     """A generated robot does not reproduce its target Jacobian to ``ATOL_REALIZATION``."""
 
 
+def _plain(a: NDArray[np.float64]) -> list:
+    """Nested lists of floats, with -0.0 written as 0.0."""
+    return (np.asarray(a, dtype=float) + 0.0).tolist()
+
+
 def _readonly(a: Any) -> NDArray[np.float64]:
     arr = np.array(a, dtype=float)
     arr.setflags(write=False)
@@ -90,14 +95,14 @@ class RobotDesign:
         ``tool``, ``link_lengths`` (planar only), ``task_rows``, ``verification_error``."""
         doc: dict[str, Any] = {
             "robot": self.kind,
-            "jacobian": self.jacobian.tolist(),
-            "dh": [lk.to_dict() for lk in self.robot.links],
-            "q": self.q.tolist(),
-            "base": self.robot.base.tolist(),
-            "tool": self.robot.tool.tolist(),
+            "jacobian": _plain(self.jacobian),
+            "dh": [{k: v + 0.0 for k, v in lk.to_dict().items()} for lk in self.robot.links],
+            "q": _plain(self.q),
+            "base": _plain(self.robot.base),
+            "tool": _plain(self.robot.tool),
         }
         if self.link_lengths is not None:
-            doc["link_lengths"] = self.link_lengths.tolist()
+            doc["link_lengths"] = _plain(self.link_lengths)
         doc["task_rows"] = list(self.task_rows)
         doc["verification_error"] = self.verification_error
         return doc
