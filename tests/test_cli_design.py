@@ -178,3 +178,9 @@ def test_single_runner_rejects_other_kinds():
                                          failures=2))
     J = isotropic_jacobian(2, [1, 1, 1])
     assert J.shape == (2, 3)
+
+
+def test_missing_runner_is_a_user_error(capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "ftdesign.cli._design_spatial", None)
+    assert main(["design", "--robot", "spatial", "--probabilities", *["1"] * 7]) == 2
+    assert "--robot spatial is not available" in capsys.readouterr().err
