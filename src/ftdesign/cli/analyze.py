@@ -22,41 +22,45 @@ DEFAULT_SAMPLES = 2000
                    ".csv or .npy.")
 @click.option("--urdf", "urdf_file", type=click.Path(dir_okay=False),
               help="Robot URDF file (needs pinocchio, extra 'urdf'); give --ee too.")
-@click.option("--ee", "ee_frame", help="End-effector frame (URDF link or joint name).")
+@click.option("--ee", "ee_frame", metavar="FRAME",
+              help="End-effector frame (URDF link or joint name).")
 @click.option("--dh", "dh_file", type=click.Path(dir_okay=False),
               help="Robot DH table: .json (DHRobot document, links may hold 'qlim') or .csv "
                    "(header a,alpha,d[,offset,qmin,qmax]); standard DH, SI units, radians.")
 @click.option("--task", type=click.Choice(["full", "position", "planar"]), default="full",
               show_default=True, help="Task rows: full [v; omega] (6), position x,y,z (3), "
                                       "planar x,y (2).")
-@click.option("--task-mask", "task_mask",
+@click.option("--task-mask", "task_mask", metavar="ROWS",
               help="Custom task rows instead of --task: names from x,y,z,rx,ry,rz "
                    "(e.g. x,y,rz) or six 0/1 values (e.g. 110001).")
 @click.option("--length-scale", "length_scale", type=float, default=1.0, show_default=True,
+              metavar="L",
               help="Characteristic length L in m: linear rows are divided by L.")
-@click.option("--probabilities", cls=VariadicOption,
+@click.option("--probabilities", cls=VariadicOption, metavar="P1 ... Pn",
               help="Joint failure probabilities P1 ... Pn (default: all equal).")
-@click.option("--mtbf", cls=VariadicOption,
+@click.option("--mtbf", cls=VariadicOption, metavar="M1 ... Mn",
               help="Per-joint MTBF M1 ... Mn (with --mission-time): p = 1 - exp(-T/M).")
-@click.option("--failure-rates", "failure_rates", cls=VariadicOption,
+@click.option("--failure-rates", "failure_rates", cls=VariadicOption, metavar="L1 ... Ln",
               help="Per-joint failure rates L1 ... Ln (with --mission-time): p = 1 - exp(-L T).")
-@click.option("--mission-time", "mission_time", type=float,
+@click.option("--mission-time", "mission_time", type=float, metavar="T",
               help="Mission time T, in the time unit of --mtbf or --failure-rates.")
-@click.option("--samples", type=int,
+@click.option("--samples", type=int, metavar="N",
               help=f"Random configurations within the joint limits [default: {DEFAULT_SAMPLES}].")
-@click.option("--seed", type=int, default=0, show_default=True,
+@click.option("--seed", type=int, default=0, show_default=True, metavar="S",
               help="Seed of the sampled configurations and optimizer starts.")
 @click.option("--configurations", "configurations_file", type=click.Path(dir_okay=False),
               help="Configurations to analyse instead of sampling: .csv, .npy (or .json), "
                    "one per row, radians (m for prismatic joints).")
 @click.option("--optimize-pose", "optimize_pose", cls=VariadicOption,
+              metavar="X Y Z [ROLL PITCH YAW]",
               help="Optimize the configuration at this end-effector target: X Y Z (position "
                    "held) or X Y Z ROLL PITCH YAW (pose held; URDF rpy, rad).")
-@click.option("--starts", type=int, default=16, show_default=True,
-              help="Random optimizer starts of --optimize-pose (besides the best sample).")
-@click.option("--threshold", type=float,
+@click.option("--starts", type=int, default=16, show_default=True, metavar="K",
+              help="Random optimizer starts of --optimize-pose, besides the sample "
+                   "closest to the target.")
+@click.option("--threshold", type=float, metavar="T",
               help="Post-failure sigma_min threshold of the failure-tolerant workspace fraction.")
-@click.option("--top", type=int, default=5, show_default=True,
+@click.option("--top", type=int, default=5, show_default=True, metavar="K",
               help="Number of best configurations reported.")
 @click.option("--failures", type=int, default=1, show_default=True,
               help="Number of simultaneous joint failures k (1 <= k <= n - m).")
