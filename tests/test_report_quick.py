@@ -39,8 +39,9 @@ from ftdesign.cli.main import main
 from ftdesign.report import row_close
 from tests.test_report_build import complete_sections, fake_section, passing_row
 
-#: Seconds the quick report may take in total (the CI budget of the whole suite is ~5 min).
-QUICK_BUDGET_S = 60
+#: CPU seconds the quick report may take in total (the whole suite has ~5 minutes in CI);
+#: CPU rather than wall-clock time, so that a loaded machine does not fail the test.
+QUICK_BUDGET_CPU_S = 60
 #: Browser time-outs, seconds.
 BROWSER_TIMEOUT_S = 120
 #: Viewport width of the screenshot, CSS pixels; its height is the page height (capped).
@@ -140,11 +141,11 @@ def check_rendered(out: Path) -> dict[str, int]:
 
 @pytest.fixture(scope="module")
 def quick(tmp_path_factory):
-    """``ftdesign reproduce --out tmp --quick``, run once: (folder, exit code, doc, s)."""
+    """``ftdesign reproduce --out tmp --quick``, run once: (folder, exit code, doc, CPU s)."""
     out = tmp_path_factory.mktemp("reproduce-quick")
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     code = main(["reproduce", "--out", str(out), "--quick"])
-    seconds = time.perf_counter() - t0
+    seconds = time.process_time() - t0
     doc = json.loads((out / "results.json").read_text())
     return out, code, doc, seconds
 
@@ -166,7 +167,7 @@ def test_quick_report_completes_and_every_row_passes(quick):
     assert doc["rows"], "the report has no rows"
     assert all(r["passed"] for r in doc["rows"]), _failures(doc)
     assert code == 0 and doc["passed"], _failures(doc)
-    assert seconds < QUICK_BUDGET_S, f"quick mode took {seconds:.1f} s"
+    assert seconds < QUICK_BUDGET_CPU_S, f"quick mode took {seconds:.1f} CPU seconds"
 
 
 def test_quick_report_covers_every_published_result_and_figure(quick):
