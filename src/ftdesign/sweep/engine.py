@@ -128,7 +128,11 @@ class SweepSpec:
                 return base
             return FailureCases.from_probabilities(base.weights, self.case_weights,
                                                    base.labels)
-        return FailureCases.from_probabilities(self.probabilities, self.case_weights)
+        cases = FailureCases.from_probabilities(self.probabilities, self.case_weights)
+        if cases.n != self.n:
+            raise ValueError(f"probabilities must have one value per joint ({self.n}) in "
+                             f"each case, got {cases.n}")
+        return cases
 
     def designs(self) -> NDArray[np.float64]:
         """The link-length grid, shape (d, n)."""

@@ -11,7 +11,10 @@ import os
 from collections.abc import Iterator
 from concurrent.futures import Executor, ProcessPoolExecutor
 
-__all__ = ["make_executor", "default_workers"]
+__all__ = ["make_executor", "default_workers", "SCHEDULER_TIMEOUT"]
+
+#: Seconds to wait for a dask scheduler to answer before giving up.
+SCHEDULER_TIMEOUT = 3
 
 
 def default_workers() -> int:
@@ -49,7 +52,7 @@ def make_executor(workers: int | None = None,
             raise ImportError(f"--scheduler needs dask.distributed (pip install "
                               f"'ftdesign[dask]'): {exc}") from None
         try:
-            client = Client(scheduler, timeout=10)
+            client = Client(scheduler, timeout=SCHEDULER_TIMEOUT)
         except OSError as exc:
             raise ValueError(f"cannot reach the dask scheduler at {scheduler!r}: {exc}") from None
         try:
