@@ -324,51 +324,11 @@ def _save(fig: Any, path: Path) -> str:
     return str(path)
 
 
-def _map_size(a: Any) -> tuple[float, float]:
-    """Figure size fitting the aspect ratio of the workspace map (plus the colour bar)."""
-    P = a.positions
-    planar = 2 not in a.task.rows
-    u = P[:, 0] if planar else np.hypot(P[:, 0], P[:, 1])
-    v = P[:, 1] if planar else P[:, 2]
-    du, dv = float(np.ptp(u)) or 1.0, float(np.ptp(v)) or 1.0
-    height = 5.4
-    return float(np.clip(height * du / dv + 1.8, 5.0, 11.0)), height
-
-
 def _write_figures(out: Path, a: Any, opt: Any, threshold: float | None) -> list[str]:
-    from matplotlib.figure import Figure
+    from ..plotting.analysis import analysis_figures
 
-    from ..nullspace import optimal_null_space_row_norms
-    from ..plotting.analysis import (
-        measure_unit,
-        plot_efficiency_histogram,
-        plot_measure_histogram,
-        plot_post_failure_bars,
-        plot_workspace_map,
-    )
-
-    files = []
-    fig = Figure(figsize=(12.0, 4.4), layout="constrained")
-    ax1, ax2 = fig.subplots(1, 2)
-    plot_measure_histogram(a, ax=ax1, threshold=threshold)
-    plot_efficiency_histogram(a, ax=ax2)
-    files.append(_save(fig, out / "measure_histogram.png"))
-    fig = Figure(figsize=_map_size(a), layout="constrained")
-    plot_workspace_map(a, ax=fig.add_subplot())
-    files.append(_save(fig, out / "workspace_map.png"))
-    best = int(a.best(1)[0])
-    r = a.configurations.shape[1] - a.task.m
-    norms = optimal_null_space_row_norms(a.weights, r)
-    series = {f"best sample (#{best}, F = {a.fault_tolerance[best]:.3g})":
-              a.post_failure_sigma_min[best]}
-    optimal = a.singular_values[best, 0] * norms
-    if opt is not None:
-        series[f"optimized at target (F = {opt.fault_tolerance:.3g})"] = opt.post_failure_sigma_min
-    fig = Figure(figsize=(8.0, 4.6), layout="constrained")
-    plot_post_failure_bars(series, ax=fig.add_subplot(), optimal=optimal, weights=a.weights,
-                           unit=measure_unit(a.task))
-    files.append(_save(fig, out / "post_failure_sigma_min.png"))
-    return files
+    return [_save(fig, out / f"{name}.png")
+            for name, fig in analysis_figures(a, opt, threshold).items()]
 
 
 def _print_robot_analysis(doc: dict) -> None:

@@ -13,10 +13,12 @@ import numpy as np
 from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
 
+from ..nullspace import optimal_null_space_row_norms
 from ..robots.task import TaskSpace
 from ..robots.workspace import WorkspaceAnalysis, binned_maximum
 
 __all__ = [
+    "analysis_figures",
     "measure_unit",
     "plot_measure_histogram",
     "plot_efficiency_histogram",
@@ -201,3 +203,59 @@ def plot_post_failure_bars(
     ax.set_ylim(0.0, 1.4 * top if top > 0 else 1.0)
     ax.legend(loc="upper center", fontsize="small", ncol=2)
     return ax
+
+
+def _map_size(analysis: WorkspaceAnalysis, plane: str) -> tuple[float, float]:
+    """Figure size fitting the aspect ratio of the workspace map (plus the colour bar)."""
+    pts, _, _ = _plane_coordinates(analysis.positions, plane)
+    du = float(np.ptp(pts[:, 0])) or 1.0
+    dv = float(np.ptp(pts[:, 1])) or 1.0
+    height = 5.4
+    return float(np.clip(height * du / dv + 1.8, 5.0, 11.0)), height
+
+
+def analysis_figures(
+    analysis: WorkspaceAnalysis, optimization: Any = None, threshold: float | None = None,
+) -> dict[str, Figure]:
+    """The figures of ``ftdesign analyze --plot``, by file stem.
+
+    Parameters
+    ----------
+    analysis : WorkspaceAnalysis
+    optimization : PoseOptimization, optional
+        Adds the optimized configuration to the per-joint bar chart.
+    threshold : float, optional
+        Drawn on the histogram.
+
+    Returns
+    -------
+    dict of str to Figure
+        ``measure_histogram`` (F, worst case and efficiency), ``workspace_map`` (best F per
+        end-effector position) and ``post_failure_sigma_min`` (per-joint bars at the best
+        sample, and at the optimized configuration, against the isotropic optimum with the
+        same sigma_1).
+    """
+    figs: dict[str, Figure] = {}
+    fig = Figure(figsize=(12.0, 4.4), layout="constrained")
+    ax1, ax2 = fig.subplots(1, 2)
+    plot_measure_histogram(analysis, ax=ax1, threshold=threshold)
+    plot_efficiency_histogram(analysis, ax=ax2)
+    figs["measure_histogram"] = fig
+    plane = "xy" if 2 not in analysis.task.rows else "rz"
+    fig = Figure(figsize=_map_size(analysis, plane), layout="constrained")
+    plot_workspace_map(analysis, ax=fig.add_subplot(), plane=plane)
+    figs["workspace_map"] = fig
+    best = int(analysis.best(1)[0])
+    r = analysis.configurations.shape[1] - analysis.task.m
+    optimal = analysis.singular_values[best, 0] * optimal_null_space_row_norms(
+        analysis.weights, r)
+    series = {f"best sample (#{best}, F = {analysis.fault_tolerance[best]:.3g})":
+              analysis.post_failure_sigma_min[best]}
+    if optimization is not None:
+        series[f"optimized at target (F = {optimization.fault_tolerance:.3g})"] = (
+            optimization.post_failure_sigma_min)
+    fig = Figure(figsize=(8.0, 4.6), layout="constrained")
+    plot_post_failure_bars(series, ax=fig.add_subplot(), optimal=optimal,
+                           weights=analysis.weights, unit=measure_unit(analysis.task))
+    figs["post_failure_sigma_min"] = fig
+    return figs
