@@ -321,3 +321,25 @@ def test_round_trip_from_degenerate_dh_robots(n, seed):
     d = realize_spatial(J)
     np.testing.assert_allclose(d.full_jacobian, J, atol=ATOL_REALIZATION)
     np.testing.assert_allclose(rtb_jacobian(d), J, atol=ATOL_REALIZATION)
+
+
+@pytest.mark.parametrize("angle,ok", [(1e-14, True), (1e-11, True), (1e-9, False),
+                                      (1e-3, True)])
+def test_nearly_parallel_consecutive_axes(angle, ok):
+    """Axis 2 tilted by ``angle`` towards axis 1 in the plane that makes their common
+    normal lie about 1/angle away: standard DH is ill-conditioned there. Below
+    ATOL_PARALLEL the axes count as parallel; in between the call must refuse with
+    RealizationError rather than return an inaccurate robot."""
+
+    def col(w, c):
+        w = w / np.linalg.norm(w)
+        return np.r_[np.cross(w, -c), w]
+
+    w2 = np.array([0.0, np.sin(angle), np.cos(angle)])
+    J = np.array([col(np.array([0, 0, 1.0]), np.zeros(3)), col(w2, np.array([0.3, 1.0, 0])),
+                  col(np.array([1.0, 0, 0]), np.array([0, 0, 1.0]))]).T
+    if ok:
+        assert realize_spatial(J).verification_error <= ATOL_REALIZATION
+    else:
+        with pytest.raises(RealizationError, match="reproduces the target Jacobian only"):
+            realize_spatial(J)

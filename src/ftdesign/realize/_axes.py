@@ -22,8 +22,10 @@ from ..kinematics import DHLink, DHRobot
 
 __all__ = ["axis_points", "dh_from_axes", "ATOL_PARALLEL", "ATOL_INTERSECT"]
 
-#: Two axes whose unit directions have a cross product shorter than this are parallel.
-ATOL_PARALLEL = 1e-12
+#: Two axes whose unit directions have a cross product shorter than this are treated as
+#: parallel. The angle ignored then moves the Jacobian by about this times the robot's size,
+#: far below ``ATOL_REALIZATION``; the verification checks it in any case.
+ATOL_PARALLEL = 1e-10
 #: Two lines (or a line and a point) closer than this, in metres, meet.
 ATOL_INTERSECT = 1e-12
 
@@ -102,7 +104,7 @@ def _next_frame(prev: NDArray[np.float64], z: NDArray[np.float64], c: NDArray[np
     w0 = o_prev - c
     b = z_prev @ z
     dd, ee = z_prev @ w0, z @ w0
-    denom = 1.0 - b * b
+    denom = s * s  # = 1 - b^2, without its cancellation
     sc = (b * ee - dd) / denom
     tc = (ee - b * dd) / denom
     P = o_prev + sc * z_prev

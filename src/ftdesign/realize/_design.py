@@ -151,6 +151,8 @@ def verified_design(
         If ``max |geometric_jacobian(robot, q)[task_rows] - jacobian| > atol``.
     """
     rows = TASK_ROWS[kind]
+    if not np.all(np.isfinite(q)):
+        raise RealizationError(f"the {kind} realization produced non-finite joint angles")
     got = geometric_jacobian(robot, q)[list(rows)]
     err = float(np.max(np.abs(got - jacobian))) if jacobian.size else 0.0
     if not err <= atol:
