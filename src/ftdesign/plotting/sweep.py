@@ -200,22 +200,32 @@ def configurations_figure(design: DesignResult, labels: tuple[str, ...] | None =
     C, n = design.configurations.shape
     if labels is None:
         labels = ("equal",) + tuple(f"joint {i + 1}" for i in range(C - 1))
-    fig = Figure(figsize=(3.1 * C, 3.6), layout="constrained")
-    reach = float(np.sum(design.link_lengths))
+    fig = Figure(figsize=(3.1 * C, 3.7), layout="constrained")
+    finite = np.all(np.isfinite(design.configurations), axis=1)
+    pos = planar_joint_positions(design.link_lengths, design.configurations[finite])
+    pts = np.concatenate([pos.reshape(-1, 2), [[0.0, 0.0]]])
+    centre = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
+    half = 0.5 * float(np.ptp(pts, axis=0).max()) + 0.12 * float(np.sum(design.link_lengths))
     for c in range(C):
         ax = fig.add_subplot(1, C, c + 1)
         q = design.configurations[c]
-        if np.all(np.isfinite(q)):
-            draw_planar_arm(design.link_lengths, q, ax, color=f"C{c}")
+        if c > 0 and finite[0]:
+            ghost = planar_joint_positions(design.link_lengths, design.configurations[0])
+            ax.plot(ghost[:, 0], ghost[:, 1], "-", color="0.6", lw=1.5, zorder=1,
+                    label=f"{labels[0]} case")
+        if finite[c]:
+            draw_planar_arm(design.link_lengths, q, ax, color=f"C{c}", label=labels[c])
         deg = ", ".join(f"{x:.0f}" for x in np.degrees(q))
         ax.set_title(f"{labels[c]}: {design.components[c]:.4f}\n"
                      rf"$\theta$ = [{deg}] deg", fontsize=9)
-        ax.set_xlim(-1.05 * reach, 1.05 * reach)
-        ax.set_ylim(-1.05 * reach, 1.05 * reach)
+        ax.set_xlim(centre[0] - half, centre[0] + half)
+        ax.set_ylim(centre[1] - half, centre[1] + half)
         ax.set_xlabel("x (total length 1)")
         if c == 0:
             ax.set_ylabel("y (total length 1)")
         ax.grid(True, lw=0.3, alpha=0.5)
+        if c > 0:
+            ax.legend(loc="lower left", fontsize=7, framealpha=0.9)
     lengths = ", ".join(f"{x:.2f}" for x in design.link_lengths)
     fig.suptitle(title or f"l = [{lengths}]: optimal configuration of each component "
                  f"({'same location' if design.variant == 'same' else 'own locations'}; "
