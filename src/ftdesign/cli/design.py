@@ -125,11 +125,13 @@ def print_summary(doc: dict[str, Any]) -> None:
     out.print(table)
     with np.printoptions(precision=6, suppress=True, linewidth=120):
         if doc.get("link_lengths") is not None:
-            out.print(f"link lengths (m):       {np.asarray(doc['link_lengths'])}")
+            out.print(f"link lengths (m):       {np.asarray(doc['link_lengths'])}",
+                      soft_wrap=True)
         if doc.get("weights") is not None:
-            out.print(f"weights:                {np.asarray(doc['weights'])}")
+            out.print(f"weights:                {np.asarray(doc['weights'])}", soft_wrap=True)
         if doc.get("post_failure_sigma_min") is not None:
-            out.print(f"post-failure sigma_min: {np.asarray(doc['post_failure_sigma_min'])}")
+            out.print(f"post-failure sigma_min: {np.asarray(doc['post_failure_sigma_min'])}",
+                      soft_wrap=True)
     if doc.get("fault_tolerance") is not None:
         out.print(f"fault tolerance F = {doc['fault_tolerance']:.6g}")
     if doc.get("verification_error") is not None:
