@@ -41,7 +41,7 @@ def example_urdf(name: str) -> Path:
 
     Examples
     --------
-    >>> example_urdf("panda").name  # doctest: +SKIP
+    >>> example_urdf("panda").name
     'panda.urdf'
     """
     if name not in EXAMPLE_ROBOTS:

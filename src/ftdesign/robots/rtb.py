@@ -60,9 +60,10 @@ def rtb_chain(robot: Any) -> RtbChain:
 
     Examples
     --------
-    >>> import roboticstoolbox as rtb  # doctest: +SKIP
-    >>> rtb_chain(rtb.models.DH.Panda()).n  # doctest: +SKIP
-    7
+    >>> import roboticstoolbox as rtb
+    >>> chain = rtb_chain(rtb.models.DH.Panda())
+    >>> chain.n, chain.jacobian(np.zeros((2, 7))).shape
+    (7, (2, 6, 7))
     """
     if not all(hasattr(robot, a) for a in ("jacob0", "fkine", "n")):
         raise TypeError(f"robot must be a roboticstoolbox-python robot with jacob0, fkine and "

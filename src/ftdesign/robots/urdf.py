@@ -267,7 +267,8 @@ def load_urdf(
             f"frames include {shown} ({len(names)} frames in all)"
         )
     frame = full.frames[_frame_index(full, ee_frame, pin)]
-    chain_ids = [int(j) for j in full.supports[frame.parentJoint] if int(j) != 0]
+    parent = frame.parentJoint if hasattr(frame, "parentJoint") else frame.parent  # pin < 3
+    chain_ids = [int(j) for j in full.supports[parent] if int(j) != 0]
     if not chain_ids:
         raise ValueError(f"{label}: frame {ee_frame!r} is attached to the root; "
                          f"no joint moves it")
