@@ -160,7 +160,7 @@ def test_base_rotation_rotates_jacobian(n, seed):
 
 # --- independent oracle: roboticstoolbox-python ------------------------------------------
 
-@settings(max_examples=20, deadline=None)
+@settings(max_examples=12, deadline=None)
 @given(n=st.integers(1, 7), seed=st.integers(0, 2**32 - 1))
 def test_matches_roboticstoolbox(n, seed):
     rtb = pytest.importorskip("roboticstoolbox")

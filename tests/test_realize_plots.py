@@ -79,12 +79,24 @@ def test_report_section_quick_rows_all_pass(tmp_path):
     assert res.figures == []
 
 
-def test_report_section_default_draws_lint_free_figures(tmp_path):
-    from ftdesign.report.core import ReportContext
+def test_report_section_default_draws_both_figures(tmp_path):
+    """The figure path of the section, without rendering (the drawing functions are
+    rendered and linted above; rendering both figures costs about 10 s)."""
+    from ftdesign.report.core import FigureRef, ReportContext
     from ftdesign.report.sections import s3b_robots
 
-    res = s3b_robots.run(ReportContext(out_dir=tmp_path, mode="default"))
+    saved = {}
+
+    class RecordingContext(ReportContext):
+        def save_figure(self, fig, name, caption, where=""):
+            saved[name] = fig
+            return FigureRef(name=name, caption=caption, png=f"{name}.png", svg=f"{name}.svg",
+                             where=where)
+
+    res = s3b_robots.run(RecordingContext(out_dir=tmp_path, mode="default"))
     assert [f.where for f in res.figures] == ["Fig. 1", "Fig. 2"]
-    for f in res.figures:
-        assert f.warnings == ()
-        assert (tmp_path / f.png).read_bytes()[:4] == b"\x89PNG"
+    fig1, fig2 = saved["fig1_planar_3r"], saved["fig2_positioning_4r"]
+    assert [ax.get_title()[:3] for ax in fig1.get_axes() if ax.get_title()] == \
+        ["(a)", "(b)", "(c)", "(d)"]
+    assert sum(ax.name == "3d" for ax in fig2.get_axes()) == 5
+    assert "Fig. 2" in fig2.get_suptitle() and "Fig. 1" in fig1.get_suptitle()
