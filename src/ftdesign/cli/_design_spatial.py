@@ -18,7 +18,7 @@ from ..export import write_urdf
 from ..measures import post_failure_sigma_min
 from ..realize import apply_signs_and_order, realize_spatial
 from ..spatial7r.design import optimal_revolute_jacobian
-from ..spatial7r.nearest import DEFAULT_NEAREST_STARTS
+from ..spatial7r.nearest import DEFAULT_NEAREST_STARTS, NearestSearchFailed
 from ..spatial7r.parameterization import spatial_sigma
 from ..spatial7r.solver import ATOL_EXACT_7R, DEFAULT_STARTS
 from ._common import UsageFailure, progress_bar
@@ -50,11 +50,14 @@ def run(opts: DesignOptions) -> dict[str, Any]:
     starts = DEFAULT_STARTS if opts.starts is None else opts.starts
     if starts < 1:
         raise UsageFailure(f"--starts must be at least 1, got {starts}")
-    with progress_bar("7R solve") as bar:
-        result = optimal_revolute_jacobian(
-            p, seed=opts.seed, starts=starts,
-            nearest_starts=max(1, min(DEFAULT_NEAREST_STARTS, starts)), progress=bar,
-        )
+    try:
+        with progress_bar("7R solve") as bar:
+            result = optimal_revolute_jacobian(
+                p, seed=opts.seed, starts=starts,
+                nearest_starts=max(1, min(DEFAULT_NEAREST_STARTS, starts)), progress=bar,
+            )
+    except NearestSearchFailed as exc:
+        raise UsageFailure(f"{exc} (use --starts with a larger value or another --seed)") from None
     order = None if opts.order is None else np.asarray(opts.order) - 1
     J, p_robot = apply_signs_and_order(result.jacobian, p, opts.signs, order)
     _, w_robot = apply_signs_and_order(result.jacobian, result.weights, None, order)

@@ -62,8 +62,11 @@ def feasibility_7r(samples: int, seed: int, joints: int, starts: int, nearest_st
     out = console()
     out.print(f"{samples} samples (n = {joints}, seed {seed}): {st.exact.sum()} exactly "
               f"realizable ({100 * st.fraction_exact:.0f} %), tolerance {ATOL_EXACT_7R:g}")
-    if np.any(~st.exact):
-        d = st.distance[~st.exact]
+    if np.any(st.failed):
+        out.print(f"{st.failed.sum()} samples: neither search ended at an exact design")
+    miss = ~st.exact & ~st.failed
+    if np.any(miss):
+        d = st.distance[miss]
         out.print(f"not found: distance to nearest realizable weights min {d.min():.4g}, "
                   f"median {np.median(d):.4g}, max {d.max():.4g} (upper bounds)")
     if plot:

@@ -38,12 +38,17 @@ def plot_feasibility(study: Any, axes: Any = None, *, reference: dict[str, Any] 
     c, P = study.principal_axes()
     xy = (W - c) @ P.T
     ok = study.exact
+    failed = np.isnan(study.distance)
+    miss = ~ok & ~failed
     ax0.scatter(xy[ok, 0], xy[ok, 1], s=28, facecolor="none", edgecolor="tab:green",
                 label=f"exact design found ({ok.sum()})")
-    if np.any(~ok):
-        sc = ax0.scatter(xy[~ok, 0], xy[~ok, 1], s=30, c=study.distance[~ok], marker="x",
-                         cmap="plasma", label=f"none found ({(~ok).sum()})")
+    if np.any(miss):
+        sc = ax0.scatter(xy[miss, 0], xy[miss, 1], s=30, c=study.distance[miss], marker="x",
+                         cmap="plasma", label=f"none found ({miss.sum()})")
         ax0.figure.colorbar(sc, ax=ax0, label="distance to nearest realizable weights")
+    if np.any(failed):
+        ax0.scatter(xy[failed, 0], xy[failed, 1], s=30, marker="+", color="grey",
+                    label=f"searches failed ({failed.sum()})")
     marks = {"equal weights": np.full(n, 1.0 / n)}
     marks.update(reference or {})
     for (name, wref), m in zip(marks.items(), ["*", "D", "s", "^"], strict=False):
@@ -58,7 +63,7 @@ def plot_feasibility(study: Any, axes: Any = None, *, reference: dict[str, Any] 
     d_eq = np.linalg.norm(W - 1.0 / n, axis=1)
     ax1.scatter(d_eq[ok], study.distance[ok], s=28, facecolor="none", edgecolor="tab:green",
                 label="exact (distance 0)")
-    ax1.scatter(d_eq[~ok], study.distance[~ok], s=30, marker="x", color="tab:purple",
+    ax1.scatter(d_eq[miss], study.distance[miss], s=30, marker="x", color="tab:purple",
                 label="nearest realizable found")
     ax1.set_xlabel("||w - equal weights||")
     ax1.set_ylabel("distance to nearest realizable weights")

@@ -18,7 +18,14 @@ from numpy.typing import ArrayLike, NDArray
 from ..measures import post_failure_sigma_min
 from ..progress import ProgressCallback, no_progress
 from ._residual import IsotropyProblem, row_norms_from_weights
-from .nearest import DEFAULT_NEAREST_STARTS, NearestRealizable, nearest_realizable, regauge
+from .nearest import (
+    DEFAULT_NEAREST_STARTS,
+    NearestRealizable,
+    NearestSearchFailed,
+    inside_norm_bound,
+    nearest_realizable,
+    regauge,
+)
 from .parameterization import TASK_DIM, columns_from_angles, linear_velocity_norms
 from .solver import (
     ATOL_EXACT_7R,
@@ -31,6 +38,10 @@ from .solver import (
 )
 
 __all__ = ["OptimalRevoluteJacobian", "optimal_revolute_jacobian", "ATOL_DISTANCE_REACHED"]
+
+#: When no start of the nearest search ends exact, it is rerun once with this many times
+#: the starts (and another seed) before giving up.
+NEAREST_RETRY_FACTOR = 4
 
 #: A nearest-weights search that ends this close to the target is retried as an exact
 #: solve at the target from its angles (the target was realizable after all).
@@ -121,6 +132,14 @@ def optimal_revolute_jacobian(
     -------
     OptimalRevoluteJacobian
 
+    Raises
+    ------
+    ValueError
+        If the probabilities are invalid.
+    NearestSearchFailed
+        If no exact design was found, and the nearest search found none either, even
+        after a retry with :data:`NEAREST_RETRY_FACTOR` times the starts.
+
     Examples
     --------
     >>> d = optimal_revolute_jacobian([1, 1, 1, 1, 2, 2, 2], seed=0)
@@ -161,10 +180,26 @@ def optimal_revolute_jacobian(
             return OptimalRevoluteJacobian(sol, w, sol.weights, sol.exact, sol.residual,
                                            sol.residual, 0.0, run.done, None)
         initial = [columns_from_angles(problem.angles(x), s) for x in run.candidates]
-    near = nearest_realizable(
-        w, seed=near_seed, starts=nearest_starts, initial=initial,
-        progress=lambda k, tot: progress(starts + k * nearest_starts // max(tot, 1), total),
-    )
+    else:
+        # Start the nearest search from designs for weights inside the norm bound.
+        w_in = inside_norm_bound(w, n - TASK_DIM)
+        s_in = linear_velocity_norms(row_norms_from_weights(w_in, n - TASK_DIM))
+        problem_in = IsotropyProblem(n, gauge=int(np.argmax(s_in)))
+        run = multistart_exact(problem_in, x0s, s_in, lambda k, _: progress(k, total))
+        done = run.done
+        xs = ((run.x,) if run.residual <= ATOL_EXACT_7R else ()) + run.candidates
+        initial = [columns_from_angles(problem_in.angles(x), s_in) for x in xs]
+
+    def search(k_starts: int, k_seed: int) -> NearestRealizable:
+        return nearest_realizable(
+            w, seed=k_seed, starts=k_starts, initial=initial,
+            progress=lambda k, tot: progress(starts + k * nearest_starts // max(tot, 1), total),
+        )
+
+    try:
+        near = search(nearest_starts, near_seed)
+    except NearestSearchFailed:
+        near = search(NEAREST_RETRY_FACTOR * nearest_starts, near_seed + 1)
     sol = near.solution
     if s is not None and near.distance <= ATOL_DISTANCE_REACHED:
         # The search reached the target itself: solve there from its angles.

@@ -23,6 +23,7 @@ from numpy.typing import NDArray
 
 from ..progress import ProgressCallback, no_progress
 from .design import optimal_revolute_jacobian
+from .nearest import NearestSearchFailed
 from .parameterization import TASK_DIM
 
 __all__ = ["FeasibilityStudy", "feasibility_study", "DEFAULT_CONCENTRATION"]
@@ -45,7 +46,8 @@ class FeasibilityStudy:
     norm_bound_violated : ndarray of bool, shape (samples,)
         Some ``nu_i^2 > 1 - 3/n``: certainly not realizable (eq. 23).
     distance : ndarray, shape (samples,)
-        Distance to the nearest realizable weights found (0 where ``exact``).
+        Distance to the nearest realizable weights found (0 where ``exact``; NaN where
+        neither search ended at an exact design).
     nearest : ndarray, shape (samples, n)
         Nearest realizable weights found (the sample itself where ``exact``).
     target_residual : ndarray, shape (samples,)
@@ -64,6 +66,11 @@ class FeasibilityStudy:
     starts: int
     nearest_starts: int
     concentration: float
+
+    @property
+    def failed(self) -> NDArray[np.bool_]:
+        """Samples where neither the exact solve nor the nearest search ended exact."""
+        return np.isnan(self.distance)
 
     @property
     def fraction_exact(self) -> float:
@@ -141,8 +148,13 @@ def feasibility_study(
     nu2 = (n - TASK_DIM) * W**2 / np.sum(W**2, axis=1, keepdims=True)
     viol = np.max(nu2, axis=1) > bound
     for k in range(samples):
-        d = optimal_revolute_jacobian(W[k], seed=int(seeds[k]), starts=starts,
-                                      nearest_starts=nearest_starts)
+        try:
+            d = optimal_revolute_jacobian(W[k], seed=int(seeds[k]), starts=starts,
+                                          nearest_starts=nearest_starts)
+        except NearestSearchFailed:
+            dist[k], near[k], tres[k] = np.nan, np.nan, np.nan
+            progress(k + 1, samples)
+            continue
         exact[k] = d.exact
         dist[k] = d.distance
         near[k] = d.weights

@@ -44,6 +44,7 @@ from .solver import (
 
 __all__ = [
     "NearestRealizable",
+    "NearestSearchFailed",
     "nearest_realizable",
     "DEFAULT_NEAREST_STARTS",
     "PENALTY_SCHEDULE",
@@ -81,6 +82,10 @@ NORM_BOUND_MARGIN = 1e-3
 
 #: Smallest ``||v_i||^2`` used inside the search (keeps ``d||v|| / dw`` finite).
 _MIN_V_SQUARED = 1e-12
+
+
+class NearestSearchFailed(RuntimeError):
+    """No start of :func:`nearest_realizable` ended at an exact design."""
 
 
 @dataclass(frozen=True)
@@ -175,7 +180,7 @@ def regauge(J: NDArray[np.float64], gauge: int) -> tuple[NDArray[np.float64], ND
     return angles_from_columns(np.vstack([R @ J[:3], R @ J[3:]]))
 
 
-def _inside_norm_bound(w: NDArray[np.float64], r: int) -> NDArray[np.float64]:
+def inside_norm_bound(w: NDArray[np.float64], r: int) -> NDArray[np.float64]:
     """Blend ``w`` with equal weights until every ``nu_i^2 <= 1 - 3/n - margin``."""
     n = w.size
     bound = 1.0 - 3.0 / n - NORM_BOUND_MARGIN
@@ -220,8 +225,9 @@ def nearest_realizable(
     Raises
     ------
     ValueError
-        If the probabilities are invalid or fewer than 7, ``starts < 1``, or no start
-        reached an exact design.
+        If the probabilities are invalid or fewer than 7, or ``starts < 1``.
+    NearestSearchFailed
+        If no start reached an exact design.
 
     Examples
     --------
@@ -236,7 +242,7 @@ def nearest_realizable(
     rng = np.random.default_rng(seed)
     n = w.size
     r = n - TASK_DIM
-    w_start = _inside_norm_bound(w, r)
+    w_start = inside_norm_bound(w, r)
     nu_start = row_norms_from_weights(w_start, r)
     gauge = int(np.argmin(nu_start))  # the joint with the longest v
     prob = _PenaltyProblem(w, gauge)
@@ -266,7 +272,7 @@ def nearest_realizable(
                 best = (distances[k], y)
         progress(k + 1, starts)
     if best[1] is None:
-        raise ValueError(
+        raise NearestSearchFailed(
             f"no start of the nearest-weights search reached an exact design "
             f"(starts={starts}); try more starts"
         )
@@ -330,7 +336,7 @@ def closest_exact_design(
     else:
         w = check_spatial_weights(probabilities)
     r = n - TASK_DIM
-    w = _inside_norm_bound(w, r)
+    w = inside_norm_bound(w, r)
     prob = _PenaltyProblem(w, int(np.argmin(w)))
     th, norms = regauge(E, prob.iso.gauge)
     Eg = columns_from_angles(th, norms)
