@@ -343,3 +343,23 @@ def test_nearly_parallel_consecutive_axes(angle, ok):
     else:
         with pytest.raises(RealizationError, match="reproduces the target Jacobian only"):
             realize_spatial(J)
+
+
+@pytest.mark.parametrize("kind", ["planar", "positioning"])
+def test_realized_jacobian_matches_finite_differences(kind):
+    """The target Jacobian is the derivative of the realized robot's end-effector position."""
+    from ftdesign.kinematics import forward_kinematics
+
+    if kind == "planar":
+        d = realize_planar(isotropic_jacobian(2, [0.1, 0.5, 0.2, 0.2]))
+    else:
+        d = realize_positioning(isotropic_jacobian(3, [0.1, 0.2, 0.3, 0.4, 0.5]))
+    h, rows = 1e-6, list(d.task_rows)
+    fd = np.empty_like(d.jacobian)
+    for i in range(d.n):
+        dq = np.zeros(d.n)
+        dq[i] = h
+        plus = forward_kinematics(d.robot, d.q + dq)[:3, 3]
+        minus = forward_kinematics(d.robot, d.q - dq)[:3, 3]
+        fd[:, i] = ((plus - minus) / (2 * h))[rows]
+    np.testing.assert_allclose(fd, d.jacobian, atol=1e-8)
