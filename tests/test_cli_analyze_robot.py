@@ -80,6 +80,11 @@ def test_configurations_file_keeps_input_order(tmp_path, capsys):
         a = analyze_workspace(chain, q, "position")
         assert_allclose([s["worst_case"] for s in doc["samples"]], a.worst_case, atol=1e-12)
         assert doc["configurations"]["kind"] == "file"
+    doc = run_json(capsys, "analyze", "--urdf", PANDA, "--ee", EE, "--task", "position",
+                   "--configurations", tmp_path / "q.csv", "--plot", tmp_path / "figs")
+    assert [p.rsplit("/", 1)[-1] for p in doc["figures"]] == [
+        "measure_histogram.png", "workspace_map.png", "post_failure_sigma_min.png",
+        "along_configurations.png"]
 
 
 def test_reliability_options(capsys):

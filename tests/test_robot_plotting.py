@@ -51,6 +51,21 @@ def test_cli_figures_are_readable(planar_analysis, panda_analysis):
             assert lint_figure(fig) == [], name
 
 
+def test_trajectory_figures_are_readable(panda_analysis):
+    """A trajectory: configurations along a straight joint-space line (an elongated map)."""
+    chain, _ = panda_analysis
+    t = np.linspace(0.0, 1.0, 120)[:, None]
+    q = (1 - t) * np.array([0, -0.3, 0, -2.2, 0, 2.0, 0.8]) + t * np.array(
+        [1.2, 0.6, -0.5, -1.2, 0.8, 1.4, -0.5])
+    a = analyze_workspace(chain, q, task_space("full", 0.5))
+    figs = analysis_figures(a, threshold=0.05, along=True)
+    assert list(figs)[-1] == "along_configurations"
+    for name, fig in figs.items():
+        assert lint_figure(fig) == [], name
+    line = figs["along_configurations"].axes[0].lines[1]
+    assert_allclose(line.get_ydata(), a.fault_tolerance)
+
+
 def test_planar_map_is_xy_and_shows_the_binned_maximum(planar_analysis):
     _, a = planar_analysis
     ax = plot_workspace_map(a, bins=12)

@@ -311,7 +311,8 @@ def _analyze_robot(*, urdf_file: str | None, ee_frame: str | None, dh_file: str 
             "starts_at_target": opt.starts_at_target,
         }
     if plot_dir is not None:
-        doc["figures"] = _write_figures(Path(plot_dir), a, opt, threshold)
+        doc["figures"] = _write_figures(Path(plot_dir), a, opt, threshold,
+                                        along=configurations_file is not None)
     if as_json:
         emit_json(doc)
         return
@@ -324,11 +325,12 @@ def _save(fig: Any, path: Path) -> str:
     return str(path)
 
 
-def _write_figures(out: Path, a: Any, opt: Any, threshold: float | None) -> list[str]:
+def _write_figures(out: Path, a: Any, opt: Any, threshold: float | None,
+                   along: bool) -> list[str]:
     from ..plotting.analysis import analysis_figures
 
     return [_save(fig, out / f"{name}.png")
-            for name, fig in analysis_figures(a, opt, threshold).items()]
+            for name, fig in analysis_figures(a, opt, threshold, along).items()]
 
 
 def _print_robot_analysis(doc: dict) -> None:

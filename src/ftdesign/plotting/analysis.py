@@ -24,7 +24,11 @@ __all__ = [
     "plot_efficiency_histogram",
     "plot_workspace_map",
     "plot_post_failure_bars",
+    "plot_along_configurations",
 ]
+
+#: The workspace map keeps true proportions only when its sides differ less than this.
+MAX_EQUAL_ASPECT = 3.0
 
 _MEASURES = {
     "fault_tolerance": "fault tolerance F",
@@ -152,7 +156,9 @@ def plot_workspace_map(
     cbar.set_label(f"best {_MEASURES[measure]}{unit}")
     ax.set_xlabel(xl)
     ax.set_ylabel(yl)
-    ax.set_aspect("equal", adjustable="box")
+    spans = np.ptp(pts, axis=0)
+    if np.all(spans > 0) and 1 / MAX_EQUAL_ASPECT <= spans[0] / spans[1] <= MAX_EQUAL_ASPECT:
+        ax.set_aspect("equal", adjustable="box")  # true proportions unless very elongated
     ax.set_title(f"Best {_MEASURES[measure].split(' (')[0]} per position\n"
                  f"(max over {len(values)} samples per cell; blank: none)", fontsize="medium")
     return ax
@@ -205,17 +211,43 @@ def plot_post_failure_bars(
     return ax
 
 
+def plot_along_configurations(analysis: WorkspaceAnalysis, ax: Any = None,
+                              threshold: float | None = None) -> Any:
+    """``F``, the worst case and the bound along the configurations in input order.
+
+    Meant for a trajectory (``--configurations FILE``): where along the motion a failure
+    would hurt most.
+    """
+    ax = _axes(ax, (8.0, 4.2))
+    k = np.arange(len(analysis.fault_tolerance))
+    ax.plot(k, analysis.bound, color="k", ls=":", lw=1.2, label="bound σ₁ F*(w)")
+    ax.plot(k, analysis.fault_tolerance, color="tab:blue", lw=1.5,
+            label="fault tolerance F, eq. (3)")
+    ax.plot(k, analysis.worst_case, color="tab:orange", lw=1.2, label="worst case")
+    if threshold is not None:
+        ax.axhline(threshold, color="tab:red", ls="--", lw=1.0, label=f"threshold {threshold:g}")
+    ax.set_xlabel("configuration (row of the input file)")
+    ax.set_ylabel(f"post-failure σ_min measure ({measure_unit(analysis.task)})")
+    ax.set_title("Fault tolerance along the given configurations")
+    top = float(np.nanmax(analysis.bound)) if len(k) else 1.0
+    ax.set_ylim(0.0, 1.35 * max(top, threshold or 0.0) or 1.0)
+    ax.legend(loc="upper center", fontsize="small", ncol=2)
+    return ax
+
+
 def _map_size(analysis: WorkspaceAnalysis, plane: str) -> tuple[float, float]:
     """Figure size fitting the aspect ratio of the workspace map (plus the colour bar)."""
     pts, _, _ = _plane_coordinates(analysis.positions, plane)
     du = float(np.ptp(pts[:, 0])) or 1.0
     dv = float(np.ptp(pts[:, 1])) or 1.0
     height = 5.4
-    return float(np.clip(height * du / dv + 1.8, 5.0, 11.0)), height
+    ratio = du / dv if 1 / MAX_EQUAL_ASPECT <= du / dv <= MAX_EQUAL_ASPECT else 1.3
+    return float(np.clip(height * ratio + 1.8, 5.0, 11.0)), height
 
 
 def analysis_figures(
     analysis: WorkspaceAnalysis, optimization: Any = None, threshold: float | None = None,
+    along: bool = False,
 ) -> dict[str, Figure]:
     """The figures of ``ftdesign analyze --plot``, by file stem.
 
@@ -226,6 +258,8 @@ def analysis_figures(
         Adds the optimized configuration to the per-joint bar chart.
     threshold : float, optional
         Drawn on the histogram.
+    along : bool
+        Also plot the measures along the configurations in input order (for a trajectory).
 
     Returns
     -------
@@ -233,7 +267,7 @@ def analysis_figures(
         ``measure_histogram`` (F, worst case and efficiency), ``workspace_map`` (best F per
         end-effector position) and ``post_failure_sigma_min`` (per-joint bars at the best
         sample, and at the optimized configuration, against the isotropic optimum with the
-        same sigma_1).
+        same sigma_1); with ``along``, also ``along_configurations``.
     """
     figs: dict[str, Figure] = {}
     fig = Figure(figsize=(12.0, 4.4), layout="constrained")
@@ -258,4 +292,8 @@ def analysis_figures(
     plot_post_failure_bars(series, ax=fig.add_subplot(), optimal=optimal,
                            weights=analysis.weights, unit=measure_unit(analysis.task))
     figs["post_failure_sigma_min"] = fig
+    if along:
+        fig = Figure(figsize=(8.0, 4.2), layout="constrained")
+        plot_along_configurations(analysis, ax=fig.add_subplot(), threshold=threshold)
+        figs["along_configurations"] = fig
     return figs
