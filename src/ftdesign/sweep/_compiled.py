@@ -17,8 +17,8 @@ __all__ = ["maxima_loop"]
 
 
 @njit(cache=True, nogil=True)
-def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mult, sig_fixed, trQ, detQ, e1, e2, e3,
-                branchless, weights, out):  # pragma: no cover - compiled
+def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, detQ, e1, e2,
+                e3, weights, out):  # pragma: no cover - compiled
     K = r2.size
     J = rho2.size
     n = mult.size
@@ -27,6 +27,8 @@ def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mult, sig_fixed, trQ, detQ, 
     sig0 = np.empty((n, K))
     sig1 = np.empty((n, K))
     feas = np.empty(K)
+    al = np.empty(K)
+    be = np.empty(K)
     aa = np.empty(K)
     bb = np.empty(K)
     ab2 = np.empty(K)
@@ -48,14 +50,17 @@ def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mult, sig_fixed, trQ, detQ, 
             g = np.sqrt(g2 if g2 > 0.0 else 0.0)
             alpha = 1.0 + h * ij
             beta = g * ij
+            al[i] = alpha
+            be[i] = beta
             aa[i] = alpha * alpha
             bb[i] = beta * beta
             ab2[i] = 2.0 * alpha * beta
         for f in range(n):
+            kind = mode[f]
             m = mult[f]
             s0 = sig0[f]
             s1 = sig1[f]
-            if m == 0:
+            if kind == 0:  # FIXED
                 v = sig_fixed[f, j]
                 for i in range(size):
                     s0[i] = v
@@ -66,7 +71,22 @@ def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mult, sig_fixed, trQ, detQ, 
             a1 = e1[f, j]
             a2 = e2[f, j]
             a3 = e3[f, j]
-            if branchless[f]:
+            if kind == 3 or kind == 4:  # LINEAR (_BRANCHLESS)
+                root2 = 2.0 * np.sqrt(m)
+                for i in range(size):
+                    t = m * rv[i] + tq
+                    u = al[i] * a1
+                    w = be[i] * a2
+                    s = root2 * abs(u + w)
+                    d = t - s
+                    s0[i] = np.sqrt(t + s) - np.sqrt(d if d > 0.0 else 0.0)
+                    if kind == 4:
+                        s1[i] = s0[i]
+                    else:
+                        s = root2 * abs(u - w)
+                        d = t - s
+                        s1[i] = np.sqrt(t + s) - np.sqrt(d if d > 0.0 else 0.0)
+            elif kind == 2:  # QUADRATIC_BRANCHLESS
                 for i in range(size):
                     t = m * rv[i] + tq
                     det = dq + m * (aa[i] * a1 + bb[i] * a3)
@@ -75,7 +95,7 @@ def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mult, sig_fixed, trQ, detQ, 
                     v = np.sqrt(t + s) - np.sqrt(d if d > 0.0 else 0.0)
                     s0[i] = v
                     s1[i] = v
-            else:
+            else:  # QUADRATIC
                 for i in range(size):
                     t = m * rv[i] + tq
                     common = aa[i] * a1 + bb[i] * a3

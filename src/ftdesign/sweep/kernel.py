@@ -53,6 +53,11 @@ def resolve_backend(backend: str) -> str:
 
     return "numba" if importlib.util.find_spec("numba") is not None else "numpy"
 
+#: How sigma_min after a failure is computed from the sample constants: a constant of the
+#: sample (no column equals x), a quadratic form for det G, or (one column left besides
+#: x) the linear cross product x x v; each with or without dependence on the branch.
+FIXED, QUADRATIC, QUADRATIC_BRANCHLESS, LINEAR, LINEAR_BRANCHLESS = range(5)
+
 #: Points x samples evaluated at once; bounds the working memory of a block to a few MB.
 BLOCK_ELEMENTS = 1 << 15
 
@@ -71,15 +76,30 @@ class _Prepared:
         outer = np.einsum("jia,jib->jiab", ms.columns, ms.columns)  # (J, n-a-1, 2, 2)
         total = outer.sum(axis=1)
         self.failures = []
+        cols = n - a - 1  # columns V_i that are not x
         for f in range(n):
             if f <= a:
                 m = a  # a + 1 columns equal x, one of them removed
                 Q = total
+                left = list(range(cols))
             else:
                 m = a + 1
                 Q = total - outer[:, f - a - 1]
+                left = [i for i in range(cols) if i != f - a - 1]
             trQ = Q[:, 0, 0] + Q[:, 1, 1]
+            if m > 0 and len(left) == 1:
+                # rank-one Q = v v^T: det G = m (x x v)^2, linear in (alpha, s beta)
+                v = ms.columns[:, left[0]]
+                c1 = V[:, 0] * v[:, 1] - V[:, 1] * v[:, 0]
+                c2 = Vp[:, 0] * v[:, 1] - Vp[:, 1] * v[:, 0]
+                branchless = bool(np.all(c1 == 0.0) or np.all(c2 == 0.0))
+                self.failures.append((LINEAR_BRANCHLESS if branchless else LINEAR, m, trQ,
+                                      np.zeros_like(trQ), c1, c2, np.zeros_like(trQ)))
+                continue
             detQ = Q[:, 0, 0] * Q[:, 1, 1] - Q[:, 0, 1] ** 2
+            if m == 0:
+                self.failures.append((FIXED, m, trQ, detQ, detQ, detQ, detQ))
+                continue
             P = np.stack([np.stack([Q[:, 1, 1], -Q[:, 0, 1]], -1),
                           np.stack([-Q[:, 0, 1], Q[:, 0, 0]], -1)], -2)
             e1 = np.einsum("ja,jab,jb->j", V, P, V)
@@ -87,17 +107,18 @@ class _Prepared:
             e3 = np.einsum("ja,jab,jb->j", Vp, P, Vp)
             scale = np.abs(e1).max(initial=0.0) + np.abs(e3).max(initial=0.0)
             branchless = bool(np.all(np.abs(e2) <= 1e-14 * max(scale, 1e-300)))
-            self.failures.append((m, trQ, detQ, e1, e2, e3, branchless))
+            self.failures.append((QUADRATIC_BRANCHLESS if branchless else QUADRATIC, m, trQ,
+                                  detQ, e1, e2, e3))
 
     def stacked(self):
         """The per-failure constants as (n, J) arrays for the compiled loop."""
         fs = self.failures
-        mult = np.array([f[0] for f in fs], dtype=np.int64)
-        fixed = np.stack([_sigma2(f[1], f[2]) if f[0] == 0 else np.zeros_like(f[1])
+        mode = np.array([f[0] for f in fs], dtype=np.int64)
+        mult = np.array([f[1] for f in fs], dtype=np.int64)
+        fixed = np.stack([_sigma2(f[2], f[3]) if f[0] == FIXED else np.zeros_like(f[2])
                           for f in fs])
-        arrays = [np.ascontiguousarray(np.stack([f[i] for f in fs])) for i in range(1, 6)]
-        branchless = np.array([f[6] for f in fs], dtype=np.bool_)
-        return mult, fixed, arrays, branchless
+        arrays = [np.ascontiguousarray(np.stack([f[i] for f in fs])) for i in range(2, 7)]
+        return mode, mult, fixed, arrays
 
 
 def _radius2(points: NDArray) -> NDArray:
@@ -108,7 +129,11 @@ def _radius2(points: NDArray) -> NDArray:
 
 def _sigma2(t, det):
     """Twice sigma_min from trace and determinant of a 2x2 Gram (see planar.py)."""
-    s = 2.0 * np.sqrt(np.maximum(det, 0.0))
+    return _sigma2_from_s(t, 2.0 * np.sqrt(np.maximum(det, 0.0)))
+
+
+def _sigma2_from_s(t, s):
+    """Twice sigma_min from the trace and ``s = 2 sqrt(det)`` (``s = 2 |a x b|``)."""
     return np.sqrt(t + s) - np.sqrt(np.maximum(t - s, 0.0))
 
 
@@ -125,13 +150,22 @@ def _block_values(prep: _Prepared, r2: NDArray, sl: slice):
     beta = g * inv
     aa, bb, ab2 = alpha * alpha, beta * beta, 2.0 * alpha * beta
     sig = []
-    for m, trQ, detQ, e1, e2, e3, branchless in prep.failures:
-        if m == 0:
+    for mode, m, trQ, detQ, e1, e2, e3 in prep.failures:
+        if mode == FIXED:
             sig.append(np.broadcast_to(_sigma2(trQ[sl], detQ[sl]), (1, 1, rho2.size)))
             continue
         t = m * r2[:, None] + trQ[sl]
+        if mode in (LINEAR, LINEAR_BRANCHLESS):
+            u, w = alpha * e1[sl], beta * e2[sl]
+            root = np.sqrt(m)
+            if mode == LINEAR_BRANCHLESS:
+                sig.append(_sigma2_from_s(t, (2.0 * root) * np.abs(u + w))[None])
+            else:
+                s = (2.0 * root) * np.abs(np.stack([u + w, u - w]))
+                sig.append(_sigma2_from_s(t[None], s))
+            continue
         common = aa * e1[sl] + bb * e3[sl]
-        if branchless:
+        if mode == QUADRATIC_BRANCHLESS:
             sig.append(_sigma2(t, detQ[sl] + m * common)[None])
         else:
             cross = ab2 * e2[sl]
@@ -231,12 +265,12 @@ def point_maxima(
     if lim is None and resolve_backend(backend) == "numba":
         from ._compiled import maxima_loop
 
-        mult, fixed, (trQ, detQ, e1, e2, e3), branchless = prep.stacked()
+        mode, mult, fixed, (trQ, detQ, e1, e2, e3) = prep.stacked()
         pad = 1e-9 * (prep.la + prep.rho[0])  # generous: feasibility is decided by g^2 >= 0
         k_lo = np.searchsorted(r, np.abs(prep.la - prep.rho) - pad, side="left")
         k_hi = np.searchsorted(r, prep.la + prep.rho + pad, side="right")
-        maxima_loop(r2, k_lo, k_hi, prep.la, prep.rho2, prep.inv_rho2, mult, fixed, trQ,
-                    detQ, e1, e2, e3, branchless, np.ascontiguousarray(cases.weights), out)
+        maxima_loop(r2, k_lo, k_hi, prep.la, prep.rho2, prep.inv_rho2, mode, mult, fixed,
+                    trQ, detQ, e1, e2, e3, np.ascontiguousarray(cases.weights), out)
         return out
     la = prep.la
     neg_rho = -prep.rho  # ascending, for searchsorted
