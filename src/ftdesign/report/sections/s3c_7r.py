@@ -34,9 +34,9 @@ ATOL_DESIGN = 1e-9
 #: Random starts (exact solve, nearest search) per report mode.
 #: In quick mode the printed weights are solved from one start only, the exact design
 #: nearest to eq. (24) (a few seconds in all); the other modes use seeded random starts.
-STARTS = {"quick": (0, 1), "default": (128, 4), "full": (256, 8)}
+STARTS = {"quick": (0, 1), "default": (128, 2), "full": (256, 8)}
 #: Random starts of the equal-probability solve per mode.
-EQUAL_STARTS = {"quick": 8, "default": 64, "full": 256}
+EQUAL_STARTS = {"quick": 8, "default": 32, "full": 256}
 
 
 def run(ctx: ReportContext) -> SectionResult:
@@ -79,9 +79,12 @@ def run(ctx: ReportContext) -> SectionResult:
         "III.C", "eq. (24)", "exact design nearest to printed J: exact",
         "exact", f"exact: {closest.exact}, residual {closest.residual:.1e}",
         f"residual <= {ATOL_EXACT_7R:g}", bool(closest.exact), closest.residual))
-    rows.append(row_close(
+    rows.append(ResultRow(
         "III.C", "eq. (24)", "nearest exact design vs printed J, up to rotation and signs",
-        EQ24_JACOBIAN, al.aligned, ATOL_EQ24_ENTRIES, paper_text="eq. (24)"))
+        "eq. (24), 42 two-digit entries",
+        f"max entry gap {al.max_abs_gap:.4f}, rms {al.rms_gap:.4f}",
+        f"abs {ATOL_EQ24_ENTRIES:g}", bool(al.max_abs_gap <= ATOL_EQ24_ENTRIES),
+        al.max_abs_gap))
     rows.append(row_close(
         "III.C", "eq. (24), footnote 1", "its weights, rounded to two digits",
         EQ24_WEIGHTS, closest.weights, HALF_UNIT, digits=3))
