@@ -65,3 +65,15 @@ def test_atomic_write_leaves_nothing_on_failure(tmp_path):
 
 def test_to_jsonable_types():
     assert to_jsonable({"a": (np.int64(1), np.bool_(True))}) == {"a": [1, True]}
+
+
+def test_atomic_write_honours_umask(tmp_path):
+    import os
+    import stat
+
+    old = os.umask(0o022)
+    try:
+        write_json_atomic(tmp_path / "a.json", {})
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE((tmp_path / "a.json").stat().st_mode) == 0o644

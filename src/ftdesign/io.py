@@ -176,6 +176,9 @@ class atomic_path:
             dir=self.target.parent,
         )
         os.close(fd)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(name, 0o666 & ~umask)  # mkstemp makes 0600; honour the umask like open()
         self.tmp = Path(name)
         return self.tmp
 
