@@ -10,6 +10,7 @@ Spatial Jacobian rows are ``[v; omega]``, linear velocity first.
 
 from __future__ import annotations
 
+from .export import to_rtb, write_urdf
 from .isotropic import (
     IsotropicDesign,
     isotropic_design,
@@ -17,6 +18,7 @@ from .isotropic import (
     isotropic_jacobian,
     isotropic_jacobian_eq18,
 )
+from .kinematics import DHLink, DHRobot, forward_kinematics, geometric_jacobian, joint_transforms
 from .measures import (
     FaultToleranceAnalysis,
     analyze_jacobian,
@@ -35,10 +37,31 @@ from .measures import (
     worst_case,
 )
 from .nullspace import optimal_fault_tolerance, optimal_null_space_row_norms, optimal_null_vector
+from .realize import (
+    RealizationError,
+    RobotDesign,
+    planar_designs,
+    realize_planar,
+    realize_positioning,
+    realize_spatial,
+)
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "DHLink",
+    "DHRobot",
+    "RealizationError",
+    "RobotDesign",
+    "forward_kinematics",
+    "geometric_jacobian",
+    "joint_transforms",
+    "planar_designs",
+    "realize_planar",
+    "realize_positioning",
+    "realize_spatial",
+    "to_rtb",
+    "write_urdf",
     "FaultToleranceAnalysis",
     "IsotropicDesign",
     "analyze_jacobian",
