@@ -16,7 +16,13 @@ from numpy.testing import assert_allclose
 from scipy.spatial.transform import Rotation
 
 from ftdesign.kinematics import DHLink, DHRobot, forward_kinematics, geometric_jacobian
-from ftdesign.robots import analyze_workspace, example_urdf, load_urdf, sample_configurations
+from ftdesign.robots import (
+    EXAMPLE_ROBOTS,
+    analyze_workspace,
+    example_urdf,
+    load_urdf,
+    sample_configurations,
+)
 
 #: The issue's acceptance tolerance between the URDF and DH paths.
 ATOL_URDF_DH = 1e-9
@@ -110,11 +116,10 @@ def _fd_jacobian(chain, q, h=1e-6):
     return np.array(cols).T
 
 
-@pytest.mark.parametrize("name", ["panda", "xarm7"])
+@pytest.mark.parametrize("name", sorted(EXAMPLE_ROBOTS))
 def test_finite_differences_real_arms(name):
-    from ftdesign.robots import EXAMPLE_ROBOTS
-
     chain = load_urdf(example_urdf(name), EXAMPLE_ROBOTS[name][1])
+    assert chain.n in (6, 7) and set(chain.joint_types) == {"revolute"}
     for q in sample_configurations(chain, 4, seed=3):
         assert_allclose(chain.jacobian(q), _fd_jacobian(chain, q), atol=ATOL_FD)
 

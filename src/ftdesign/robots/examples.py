@@ -1,7 +1,9 @@
 """Robot descriptions shipped by installed packages, for examples and tests.
 
 ``example-robot-data`` (a dependency of the ``test`` extra) installs URDF files of real
-arms, such as the Franka Emika Panda and the UFactory xArm7, inside its package data.
+arms inside its package data: the 7-joint Franka Emika Panda and UFactory xArm7, and the
+6-joint Universal Robots UR5, Kinova Jaco2 (j2s6s200) and Unitree Z1 (redundant for
+positioning only).
 """
 
 from __future__ import annotations
@@ -14,7 +16,9 @@ __all__ = ["EXAMPLE_ROBOTS", "example_urdf"]
 #: Arms of example-robot-data: name -> (URDF file inside the package, end-effector frame).
 EXAMPLE_ROBOTS = {
     "panda": ("robots/panda_description/urdf/panda.urdf", "panda_hand_tcp"),
-    "xarm7": ("robots/xarm_description/urdf/xarm7.urdf", "link7"),
+    "xarm7": ("robots/xarm_description/urdf/xarm7.urdf", "link_eef"),
+    "kinova_jaco2_6dof": ("robots/kinova_description/robots/kinova.urdf",
+                          "j2s6s200_end_effector"),
     "ur5": ("robots/ur_description/urdf/ur5_robot.urdf", "tool0"),
     "z1": ("robots/z1_description/urdf/z1.urdf", "link06"),
 }
