@@ -532,3 +532,33 @@ def test_coverage_entries_are_consistent(specs):
         assert e.rows == expected
         assert e.status == ("missing" if not expected else
                             "pass" if all(rows[i].passed for i in expected) else "FAIL")
+
+
+@pytest.mark.parametrize("mode, status, passed", [("quick", "skipped (quick)", True),
+                                                  ("default", "missing", False)])
+def test_declared_skipped_figures(tmp_path, install, mode, status, passed):
+    mods = complete_sections()
+    declared = fake_section("III.B", 30, mods[0].run(ReportContext(tmp_path / "x")).rows,
+                            [("fig2", "Fig. 2")], cheap=True)
+    real_run = declared.run
+
+    def run(ctx):
+        res = real_run(ctx)
+        res.figures_skipped = {"Fig. 1": "drawing skipped in quick mode"}
+        return res
+
+    declared.run = run
+    install([declared, *mods[1:]])
+    doc = build_report(tmp_path, mode=mode)
+    (entry,) = [e for e in doc["coverage"] if e["where"] == "Fig. 1"]
+    assert entry["status"] == status and doc["passed"] is passed
+    assert entry["reason"] == "III.B: drawing skipped in quick mode"
+    assert doc["sections"][0]["figures_skipped"] == {"Fig. 1": "drawing skipped in quick mode"}
+    assert "drawing skipped in quick mode" in (tmp_path / "report.html").read_text()
+
+
+def test_skip_declaration_does_not_hide_a_drawn_figure():
+    figs = [FigureRef("a", "c", "a.png", "a.svg", where="Fig. 1")]
+    (entry,) = [e for e in coverage([], figs, skipped={"Fig. 1": "x"}, mode="quick")
+                if e.where == "Fig. 1"]
+    assert (entry.status, entry.reason) == ("pass", "")

@@ -171,9 +171,12 @@ def test_quick_report_completes_and_every_row_passes(quick):
 
 
 def test_quick_report_covers_every_published_result_and_figure(quick):
+    """Every published result has passing rows; every figure is drawn, or (figures only)
+    declared skipped in quick mode by its section (``SectionResult.figures_skipped``)."""
     _, _, doc, _ = quick
     missing = [f"{e['kind']} {e['where']}: {e['status']}" for e in doc["coverage"]
-               if e["status"] != "pass"]
+               if not (e["status"] == "pass" or (e["kind"] == "figure"
+                                                 and e["status"] == "skipped (quick)"))]
     assert not missing, "\n".join(missing)
 
 
@@ -197,7 +200,8 @@ def test_quick_figures_exist_and_are_readable(quick):
 def test_quick_report_renders_in_chromium(quick):
     out, _, doc, _ = quick
     seen = check_rendered(out)
-    assert seen["images"] >= 7  # at least one per figure of the paper
+    drawn = sum(e["kind"] == "figure" and e["status"] == "pass" for e in doc["coverage"])
+    assert seen["images"] >= drawn  # at least one image per drawn figure of the paper
 
 
 def test_failing_report_renders_its_failures(tmp_path, monkeypatch):

@@ -269,7 +269,9 @@ def build_report(
     env = _environment(mode, seed, time.perf_counter() - t0, only, command, results)
     rows = [r for res in results for r in res.rows]
     figures = [f for res in results for f in res.figures if not _file_problems(f, out)]
-    report = Report(tuple(results), tuple(coverage(rows, figures, only)), env)
+    skipped = {k: f"{res.section}: {v}" for res in results
+               for k, v in res.figures_skipped.items()}
+    report = Report(tuple(results), tuple(coverage(rows, figures, only, skipped, mode)), env)
     doc = {
         "passed": report.passed,
         "rows": [asdict(r) for r in rows],
@@ -283,6 +285,7 @@ def build_report(
                 "figures": [asdict(f) for f in res.figures],
                 "rows": len(res.rows),
                 "error": res.error,
+                "figures_skipped": res.figures_skipped,
             }
             for res in results
         ],

@@ -109,6 +109,11 @@ class SectionResult:
     error : str or None
         Traceback when the section raised, filled in by the report builder; such a
         section carries one failing row saying so.
+    figures_skipped : dict of str to str
+        Paper figures (``"Fig. 1"``) that the section does not draw in this mode, with the
+        reason, e.g. ``{"Fig. 1": "drawing skipped in quick mode"}``. The coverage table
+        shows them as ``skipped (quick)`` in quick mode and as ``missing`` (a failure) in
+        the other modes.
     """
 
     section: str
@@ -119,6 +124,7 @@ class SectionResult:
     parameters: dict[str, Any] = field(default_factory=dict)
     seconds: float = 0.0
     error: str | None = None
+    figures_skipped: dict[str, str] = field(default_factory=dict)
 
 
 @dataclass

@@ -11,7 +11,7 @@ silently absent.
 from __future__ import annotations
 
 import re
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from .core import FigureRef, ResultRow
@@ -25,6 +25,10 @@ __all__ = [
     "coverage",
     "section_matches",
 ]
+
+
+#: Status of a figure that its section does not draw in quick mode, by declaration.
+SKIPPED_QUICK = "skipped (quick)"
 
 
 def section_matches(section: str, selector: str) -> bool:
@@ -156,10 +160,13 @@ class CoverageEntry:
         Indices (from 0) of the covering rows in the report's list of rows.
     figures : tuple of str
         Names of the covering report figures.
-    status : {"pass", "FAIL", "missing", "not run"}
+    status : {"pass", "FAIL", "missing", "not run", "skipped (quick)"}
         ``pass``: covered and every covering row passed; ``FAIL``: a covering row failed;
         ``missing``: in the sections that ran, nothing covers it; ``not run``: its section
-        was left out by ``--only``.
+        was left out by ``--only``; ``skipped (quick)``: a figure that its section declared
+        it does not draw in quick mode (:attr:`SectionResult.figures_skipped`).
+    reason : str
+        Why a figure was skipped (empty otherwise).
     """
 
     kind: str
@@ -168,11 +175,12 @@ class CoverageEntry:
     rows: tuple[int, ...]
     figures: tuple[str, ...]
     status: str
+    reason: str = ""
 
     @property
     def ok(self) -> bool:
         """False for a failing or missing entry."""
-        return self.status in ("pass", "not run")
+        return self.status in ("pass", "not run", SKIPPED_QUICK)
 
 
 def _in_scope(section: str, only: Sequence[str] | None) -> bool:
@@ -187,6 +195,8 @@ def coverage(
     rows: Sequence[ResultRow],
     figures: Sequence[FigureRef],
     only: Sequence[str] | None = None,
+    skipped: Mapping[str, str] | None = None,
+    mode: str = "default",
 ) -> list[CoverageEntry]:
     """Match published results and paper figures with report rows and figures.
 
@@ -198,6 +208,11 @@ def coverage(
         All figures of the report.
     only : sequence of str, optional
         The ``--only`` selection; entries outside it are ``"not run"``.
+    skipped : mapping, optional
+        Paper figures (``"Fig. 1"``) that sections declared they skip, with the reason.
+        In quick mode such a figure, if nothing draws it, is ``"skipped (quick)"``; in the
+        other modes it is ``"missing"``.
+    mode : {"quick", "default", "full"}
 
     Returns
     -------
@@ -227,9 +242,12 @@ def coverage(
         pattern = _figure_pattern(pf.number)
         figs = tuple(f.name for f in figures
                      if re.search(pattern, _figure_where(f), flags=re.IGNORECASE))
+        reason = (skipped or {}).get(pf.label, "")
         if figs:
-            status = "pass"
+            status, reason = "pass", ""
+        elif not _in_scope(pf.section, only):
+            status = "not run"
         else:
-            status = "missing" if _in_scope(pf.section, only) else "not run"
-        out.append(CoverageEntry("figure", pf.label, pf.shows, (), figs, status))
+            status = SKIPPED_QUICK if reason and mode == "quick" else "missing"
+        out.append(CoverageEntry("figure", pf.label, pf.shows, (), figs, status, reason))
     return out

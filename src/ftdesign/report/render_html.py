@@ -18,13 +18,15 @@ from typing import Any
 from ._format import CITATION, DOI, gap_text, status_text, value_text, verdict_text
 from ._style import CSS
 from .core import FIGURE_DPI, FigureRef, Report, ResultRow, SectionResult
+from .coverage import SKIPPED_QUICK
 
 __all__ = ["render_html", "markdown_to_html"]
 
 #: CSS pixels per inch: a figure is shown at its printed size (capped by the page width).
 CSS_PX_PER_INCH = 96
 
-_STATUS_CLASS = {"pass": "pass", "FAIL": "fail", "missing": "fail", "not run": "idle"}
+_STATUS_CLASS = {"pass": "pass", "FAIL": "fail", "missing": "fail", "not run": "idle",
+                 SKIPPED_QUICK: "warn"}
 
 
 def _e(text: Any) -> str:
@@ -158,6 +160,8 @@ def _coverage(report: Report) -> str:
         figs = ", ".join(f"<a href='#fig-{_e(f)}' title='{_e(f)}'>Figure {fig_number[f]}</a>"
                          for f in e.figures) or "&ndash;"
         cls = "fail" if not e.ok else "pass"
+        if e.reason:
+            figs = f"<span class='note'>{_e(e.reason)}</span>"
         body.append(
             f"<tr class='cov {cls}'><td class='where'>{_e(e.where)}</td>"
             f"<td>{_e(e.description)}</td><td>{rows}</td><td>{figs}</td>"
@@ -168,7 +172,9 @@ def _coverage(report: Report) -> str:
         "<p class='note'>Every row of the reading notes' table of published results and "
         "every figure of the paper, with the report rows and figures that reproduce it. "
         "<b>missing</b> means that no section of this run reproduces it, and counts as a "
-        "failure; <b>not run</b> means its section was left out with <code>--only</code>."
+        "failure; <b>not run</b> means its section was left out with <code>--only</code>; "
+        "<b>skipped (quick)</b> marks a figure that its section declares it does not draw "
+        "in quick mode (a failure in the other modes)."
         "</p><div class='table-wrap'><table id='coverage-table'><thead><tr><th>published</th>"
         "<th>result</th><th>report rows</th><th>report figures</th><th>status</th></tr>"
         f"</thead><tbody>{''.join(body)}</tbody></table></div></section>"

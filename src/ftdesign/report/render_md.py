@@ -48,7 +48,7 @@ def render_markdown(report: Report) -> str:
                   "|---|---|---|---|---|"]
         for e in report.coverage:
             nums = ", ".join(str(i + 1) for i in e.rows) or "-"
-            figs = ", ".join(e.figures) or "-"
+            figs = ", ".join(e.figures) or e.reason or "-"
             status = e.status if e.ok else f"**{e.status}**"
             lines.append(f"| {_cell(e.where)} | {_cell(e.description)} | {nums} | "
                          f"{_cell(figs)} | {status} |")
