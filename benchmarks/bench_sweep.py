@@ -62,6 +62,15 @@ def reference_design(lengths, points, samples):
     return out
 
 
+def _cpu_seconds() -> float:
+    """User + system CPU seconds of this process and its finished children."""
+    total = 0.0
+    for who in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN):
+        use = resource.getrusage(who)
+        total += use.ru_utime + use.ru_stime
+    return total
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--reference-designs", type=int, default=2)
@@ -77,11 +86,13 @@ def main() -> None:
     results = {}
     for name, s in runs:
         t0 = time.perf_counter()
+        cpu0 = _cpu_seconds()
         with make_executor(args.workers) as ex:
             res = run_sweep(s, ex)
         results[name] = (res, time.perf_counter() - t0)
         print(f"sweep ({name} kernel, backend {res.parameters['backend']}): {len(res)} designs "
-              f"in {results[name][1]:.2f} s")
+              f"in {results[name][1]:.2f} s wall, {_cpu_seconds() - cpu0:.2f} s CPU "
+              f"(all processes)")
     res, sweep_s = results[runs[0][0]]
     if args.numpy:
         other = results["numpy"][0]

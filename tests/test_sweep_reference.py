@@ -28,13 +28,13 @@ from hypothesis import strategies as st
 
 from ftdesign.sweep import (
     FailureCases,
-    configurations_from_samples,
-    sample_values,
     SweepSpec,
+    configurations_from_samples,
     eq30_cases,
     evaluate_design,
     manifold_samples,
     point_maxima,
+    sample_values,
     workspace_points,
 )
 

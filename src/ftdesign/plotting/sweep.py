@@ -153,7 +153,7 @@ def component_maps_figure(result: SweepResult, variant: str = "any") -> Figure:
     for c in range(C):
         component_map(result, c, fig.add_subplot(rows, cols, c + 1), variant)
     fig.suptitle("Fig. 5: components of eq. (30), each maximized over the workspace "
-                 "(red circles: within %g of the panel's best)" % FAMILY_ATOL, fontsize=11)
+                 f"(red circles: within {FAMILY_ATOL:g} of the panel's best)", fontsize=11)
     return fig
 
 

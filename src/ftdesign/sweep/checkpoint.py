@@ -32,7 +32,7 @@ class Checkpoint:
     >>> import tempfile
     >>> cp = Checkpoint(tempfile.mkdtemp())
     >>> cp.open({"step": 0.5})
-    >>> cp.save(0, {k: np.zeros(1) for k in FIELDS})
+    >>> _ = cp.save(0, {k: np.zeros(1) for k in FIELDS})
     >>> cp.load(0)["same_objective"].tolist(), cp.load(1)
     ([0.0], None)
     """

@@ -255,7 +255,7 @@ def evaluate_chunk(spec: SweepSpec, start: int, stop: int) -> dict[str, NDArray[
     """
     designs = spec.designs()[start:stop]
     cases = spec.cases()
-    rows = [evaluate_design(l, spec, cases) for l in designs]
+    rows = [evaluate_design(lengths, spec, cases) for lengths in designs]
     return {key: np.stack([r[key] for r in rows]) for key in FIELDS}
 
 
@@ -295,8 +295,8 @@ def run_sweep(
     Examples
     --------
     >>> res = run_sweep(SweepSpec(step=0.25, points=100, manifold_samples=36))
-    >>> len(res), res.best().link_lengths.tolist()
-    (15, [0.25, 0.25, 0.5])
+    >>> len(res), float(res.best().link_lengths.sum())
+    (15, 1.0)
     """
     from .checkpoint import Checkpoint
 

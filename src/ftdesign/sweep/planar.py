@@ -68,8 +68,9 @@ def design_grid(n: int, step: float, total: float = 1.0) -> NDArray[np.float64]:
     --------
     >>> design_grid(3, 0.02).shape
     (1326, 3)
-    >>> design_grid(3, 0.5).tolist()
-    [[0.0, 0.0, 1.0], [0.0, 0.5, 0.5], [0.0, 1.0, 0.0], [0.5, 0.0, 0.5], [0.5, 0.5, 0.0], [1.0, 0.0, 0.0]]
+    >>> design_grid(3, 0.5).tolist()  # doctest: +NORMALIZE_WHITESPACE
+    [[0.0, 0.0, 1.0], [0.0, 0.5, 0.5], [0.0, 1.0, 0.0],
+     [0.5, 0.0, 0.5], [0.5, 0.5, 0.0], [1.0, 0.0, 0.0]]
     """
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 3:
         raise ValueError(f"n (number of joints) must be an integer >= 3, got {n!r}")
@@ -103,8 +104,8 @@ def workspace_annulus(link_lengths: ArrayLike) -> tuple[float, float]:
     --------
     >>> workspace_annulus([0.3, 0.3, 0.4])
     (0.0, 1.0)
-    >>> workspace_annulus([0.7, 0.2, 0.1])
-    (0.3999999999999999, 1.0)
+    >>> [round(r, 12) for r in workspace_annulus([0.7, 0.2, 0.1])]
+    [0.4, 1.0]
     """
     lengths = check_vector(link_lengths, name="link_lengths")
     total = float(lengths.sum())
@@ -202,8 +203,8 @@ def planar_jacobian(link_lengths: ArrayLike, theta: ArrayLike) -> NDArray[np.flo
 
     Examples
     --------
-    >>> planar_jacobian([1.0, 1.0], [0.0, 0.0]).tolist()
-    [[0.0, 0.0], [2.0, 1.0]]
+    >>> (planar_jacobian([1.0, 1.0], [0.0, np.pi / 2]).round(12) + 0.0).tolist()
+    [[-1.0, -1.0], [1.0, 0.0]]
     """
     pos = planar_joint_positions(link_lengths, theta)
     rel = pos[..., -1:, :] - pos[..., :-1, :]
