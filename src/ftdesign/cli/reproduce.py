@@ -53,8 +53,9 @@ class _SectionLog:
 
 @click.command("reproduce")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), default="reproduce-out",
-              show_default=True, help="Folder for report.html, report.md, results.json, figures.")
-@click.option("--quick", is_flag=True, help="Coarse resolutions, for CI (a few seconds).")
+              show_default=True, metavar="DIR",
+              help="Folder for report.html, report.md, results.json, figures.")
+@click.option("--quick", is_flag=True, help="Coarse resolutions, for CI.")
 @click.option("--full", is_flag=True, help="The paper's exact resolutions (slow).")
 @click.option("--only", multiple=True, metavar="SECTION",
               help="Run only this section (e.g. III.C, or III for all of III); repeatable.")
