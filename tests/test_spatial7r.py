@@ -223,6 +223,23 @@ def test_realized_robot_matches_rtb(easy):
     assert np.max(np.abs(J0 - easy.jacobian)) < 1e-9
 
 
+def test_realized_robot_matches_pinocchio_via_urdf(easy):
+    pin = pytest.importorskip("pinocchio")
+    from ftdesign.export import urdf_string
+    from ftdesign.realize import realize_spatial
+
+    d = realize_spatial(easy.jacobian)
+    model = pin.buildModelFromXML(urdf_string(d))
+    data = model.createData()
+    q = np.asarray(d.q)
+    qp = np.ravel(np.column_stack([np.cos(q), np.sin(q)])) if model.nq == 2 * q.size else q
+    fid = model.getFrameId("tool")
+    pin.computeJointJacobians(model, data, qp)
+    pin.updateFramePlacements(model, data)
+    J = np.asarray(pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED))
+    assert np.max(np.abs(J - easy.jacobian)) < 1e-9
+
+
 # --- errors ---------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("bad, match", [

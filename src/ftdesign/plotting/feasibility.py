@@ -10,7 +10,8 @@ from matplotlib.figure import Figure
 __all__ = ["plot_feasibility"]
 
 
-def plot_feasibility(study: Any, axes: Any = None, *, reference: dict[str, Any] | None = None) -> Any:
+def plot_feasibility(study: Any, axes: Any = None, *,
+                     reference: dict[str, Any] | None = None) -> Any:
     """Sampled weights over their two leading principal directions, and distances.
 
     Left: each sample projected on the two leading principal directions of the sampled

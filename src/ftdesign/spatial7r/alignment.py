@@ -75,7 +75,9 @@ def align_jacobians(J: ArrayLike, reference: ArrayLike) -> Alignment:
     A = np.asarray(J, dtype=float)
     B = np.asarray(reference, dtype=float)
     if A.shape != B.shape or A.shape[0] != 6:
-        raise ValueError(f"J and reference must both have shape (6, n), got {A.shape} and {B.shape}")
+        raise ValueError(
+            f"J and reference must both have shape (6, n), got {A.shape} and {B.shape}"
+        )
     n = A.shape[1]
     Bs = np.hstack([B[:3], B[3:]])
     best: Alignment | None = None

@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import least_squares
 
-from ..checks import check_probabilities, check_weights
+from ..checks import check_weights
 from ..progress import ProgressCallback, no_progress
 from ._residual import IsotropyProblem, row_norms_from_weights
 from .parameterization import (
@@ -41,7 +41,6 @@ __all__ = [
     "solve_revolute_isotropic",
     "isotropy_defect",
     "achieved_weights",
-    "normalized_weights",
     "check_spatial_weights",
 ]
 
@@ -109,14 +108,9 @@ class RevoluteIsotropicSolution:
     best_start: int
 
 
-def normalized_weights(probabilities: ArrayLike, name: str = "probabilities") -> NDArray[np.float64]:
-    """Weights of eq. (4), summing to one, for ``n >= 7`` joints."""
-    w = check_weights(probabilities, name=name)
-    spatial_sigma(w.size)  # validates n
-    return w / w.sum()
-
-
-def check_spatial_weights(probabilities: ArrayLike, name: str = "probabilities") -> NDArray[np.float64]:
+def check_spatial_weights(
+    probabilities: ArrayLike, name: str = "probabilities"
+) -> NDArray[np.float64]:
     """Validate failure probabilities of a redundant spatial robot (``n >= 7``).
 
     Returns the weights of eq. (4) (summing to one).

@@ -116,8 +116,9 @@ def run(ctx: ReportContext) -> SectionResult:
 A revolute column is [v; omega] with ||omega|| = 1 and v orthogonal to omega (eq. 20), so the
 isotropic Jacobian of eq. (18) is not a 7R Jacobian. ftdesign parameterizes each column by
 eq. (22), fixes ||v_i|| by eq. (23) and solves J J^T = (7/3) I by Levenberg-Marquardt from
-seeded random starts (exact means every condition holds to {ATOL_EXACT_7R:g}). One rotation of the world frame is fixed (3 of the 21 angles);
-of the 21 isotropy equations 3 hold identically, so for given weights the system is square
+seeded random starts (exact means every condition holds to {ATOL_EXACT_7R:g}).
+One rotation of the world frame is fixed (3 of the 21 angles); of the 21 isotropy
+equations 3 hold identically, so for given weights the system is square
 (18 x 18): the realizable weights form a region with a boundary, not a lower-dimensional
 set. Equal weights are outside the region as far as the searches tell.
 
