@@ -69,4 +69,6 @@ def render_markdown(report: Report) -> str:
             lines += ["Parameters: " + _cell(value_text(res.parameters)), ""]
     lines += ["", "## Environment", "", "| key | value |", "|---|---|"]
     lines += [f"| {_cell(k)} | {_cell(value_text(v))} |" for k, v in report.environment.items()]
+    lines += [f"| parameters {_cell(res.section)} | {_cell(value_text(res.parameters or 'none'))} |"
+              for res in report.sections]
     return "\n".join(lines) + "\n"
