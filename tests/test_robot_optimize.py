@@ -173,3 +173,18 @@ def test_panda_optimum_is_stationary_on_its_self_motion_manifold():
          for s in (-0.02, -0.005, 0.005, 0.02)]
     assert max(F) <= r.fault_tolerance + 1e-9
     assert r.fault_tolerance - max(F) < 1e-3  # a smooth maximum, not a kink at a singularity
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_never_worse_than_a_configuration_at_the_pose(seed):
+    """Started from a configuration that holds the pose, the result holds the pose too and
+    its F is at least that configuration's (the start is the first landing point)."""
+    chain = load_urdf(example_urdf("panda"), "panda_hand_tcp")
+    q = sample_configurations(chain, 1, seed=100 + seed)[0]
+    T = chain.forward_kinematics(q)
+    r = optimize_at_pose(chain, T, "full", q0=q, starts=2, seed=seed)
+    F_q = analyze_workspace(chain, q[None], "full").fault_tolerance[0]
+    assert_allclose(r.start, q, atol=1e-12)
+    assert r.start_fault_tolerance == pytest.approx(F_q, abs=1e-12)
+    assert r.fault_tolerance >= F_q - 1e-12
+    assert_allclose(chain.forward_kinematics(r.configuration), T, atol=1e-8)
