@@ -65,7 +65,12 @@ def _pinocchio() -> Any:
 @contextlib.contextmanager
 def _captured_stderr() -> Iterator[list[str]]:
     """Capture what C++ code (urdfdom) writes on file descriptor 2; yields a list that
-    receives the captured lines when the block ends."""
+    receives the captured lines when the block ends.
+
+    The parser's messages become part of the error raised instead of being printed (the
+    library never prints). The redirection is process-wide for the few milliseconds of
+    parsing, so another thread writing to stderr at that moment would be captured too.
+    """
     lines: list[str] = []
     try:
         fd = os.dup(2)
@@ -207,7 +212,8 @@ def load_urdf(
     source : path-like or str
         URDF file, or the URDF text itself when ``text`` is true. Meshes are not read.
     ee_frame : str
-        Name of the end-effector frame: any URDF link or joint name.
+        Name of the end-effector frame: any URDF link or joint name (a link wins over a
+        joint of the same name).
     text : bool
         Treat ``source`` as URDF text instead of a file name.
 
