@@ -29,6 +29,7 @@ from .nearest import (
 from .parameterization import TASK_DIM, columns_from_angles, linear_velocity_norms
 from .solver import (
     ATOL_EXACT_7R,
+    CANDIDATES_KEPT,
     DEFAULT_STARTS,
     RevoluteIsotropicSolution,
     check_spatial_weights,
@@ -109,6 +110,7 @@ def optimal_revolute_jacobian(
     nearest_starts: int = DEFAULT_NEAREST_STARTS,
     progress: ProgressCallback | None = None,
     initial: Sequence[ArrayLike] = (),
+    candidates: int = CANDIDATES_KEPT,
 ) -> OptimalRevoluteJacobian:
     """Optimal isotropic revolute ``6 x n`` Jacobian, or the nearest realizable one.
 
@@ -127,6 +129,9 @@ def optimal_revolute_jacobian(
     initial : sequence of array_like, shape (6, n) each
         Revolute Jacobians whose angles (rotated into the gauge) are tried before the
         random starts, e.g. a design for nearby weights.
+    candidates : int
+        Best non-exact end points of the exact solve handed to the nearest search as its
+        first starts.
 
     Returns
     -------
@@ -171,7 +176,7 @@ def optimal_revolute_jacobian(
     done, target_residual = 0, np.inf
     if s is not None:
         problem = IsotropyProblem(n, gauge=int(np.argmax(s)))
-        run = multistart_exact(problem, x0s, s, lambda k, _: progress(k, total))
+        run = multistart_exact(problem, x0s, s, lambda k, _: progress(k, total), candidates)
         done, target_residual = run.done, run.residual
         if run.residual <= ATOL_EXACT_7R:
             J = columns_from_angles(problem.angles(run.x), s)
@@ -185,7 +190,8 @@ def optimal_revolute_jacobian(
         w_in = inside_norm_bound(w, n - TASK_DIM)
         s_in = linear_velocity_norms(row_norms_from_weights(w_in, n - TASK_DIM))
         problem_in = IsotropyProblem(n, gauge=int(np.argmax(s_in)))
-        run = multistart_exact(problem_in, x0s, s_in, lambda k, _: progress(k, total))
+        run = multistart_exact(problem_in, x0s, s_in, lambda k, _: progress(k, total),
+                               candidates)
         done = run.done
         xs = ((run.x,) if run.residual <= ATOL_EXACT_7R else ()) + run.candidates
         initial = [columns_from_angles(problem_in.angles(x), s_in) for x in xs]

@@ -65,8 +65,9 @@ PENALTY_SCHEDULE = (1e-2, 1e-3, 1e-4)
 #: that follows makes the design exact whatever the stage reached).
 PENALTY_MAX_NFEV = 400
 
-#: Two starts reach "the same" nearest point when their distances differ by less than this.
-ATOL_SAME_DISTANCE = 1e-6
+#: Two starts reach "the same" nearest point when their distances differ by less than this
+#: (the penalty continuation fixes a distance to about 1e-6).
+ATOL_SAME_DISTANCE = 1e-5
 
 #: Largest number of Gauss-Newton projection steps.
 PROJECTION_STEPS = 30

@@ -304,10 +304,11 @@ def multistart_exact(
     x0s: NDArray[np.float64],
     v_norms: NDArray[np.float64],
     progress: ProgressCallback,
+    keep: int = CANDIDATES_KEPT,
 ) -> MultistartRun:
     """Levenberg-Marquardt from each row of ``x0s`` until one start is exact.
 
-    Keeps the :data:`CANDIDATES_KEPT` best non-exact end points (smallest residual) as
+    Keeps the ``keep`` (default :data:`CANDIDATES_KEPT`) best non-exact end points (smallest residual) as
     starting points for :func:`ftdesign.spatial7r.nearest_realizable`.
     """
     ends: list[tuple[float, int, NDArray[np.float64]]] = []
@@ -321,7 +322,7 @@ def multistart_exact(
             break
     ends.sort(key=lambda e: (e[0], e[1]))
     res, k, x = ends[0]
-    cands = tuple(e[2] for e in ends[:CANDIDATES_KEPT] if e[0] > ATOL_EXACT_7R)
+    cands = tuple(e[2] for e in ends[:keep] if e[0] > ATOL_EXACT_7R)
     return MultistartRun(x=x, residual=res, best_start=k, done=done, candidates=cands)
 
 

@@ -35,8 +35,10 @@ ATOL_DESIGN = 1e-9
 #: In quick mode the printed weights are solved from one start only, the exact design
 #: nearest to eq. (24) (a few seconds in all); the other modes use seeded random starts.
 STARTS = {"quick": (0, 1), "default": (128, 2), "full": (256, 8)}
-#: Random starts of the equal-probability solve per mode.
+#: Random starts of the equal-probability solve, and near-misses handed on to the
+#: nearest search, per mode.
 EQUAL_STARTS = {"quick": 8, "default": 32, "full": 256}
+EQUAL_CANDIDATES = {"quick": 1, "default": 4, "full": 4}
 
 
 def run(ctx: ReportContext) -> SectionResult:
@@ -91,7 +93,8 @@ def run(ctx: ReportContext) -> SectionResult:
     # 3. Equal probabilities.
     eq = optimal_revolute_jacobian(np.full(7, 1 / 7), seed=ctx.seed,
                                    starts=EQUAL_STARTS[ctx.mode],
-                                   nearest_starts=near_starts)
+                                   nearest_starts=near_starts,
+                                   candidates=EQUAL_CANDIDATES[ctx.mode])
     ctx.progress(3, 4)
     rows.append(ResultRow(
         "III.C", "Section III.C, [16]", "equal probabilities: no exact design",
