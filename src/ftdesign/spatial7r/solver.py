@@ -308,8 +308,8 @@ def multistart_exact(
 ) -> MultistartRun:
     """Levenberg-Marquardt from each row of ``x0s`` until one start is exact.
 
-    Keeps the ``keep`` (default :data:`CANDIDATES_KEPT`) best non-exact end points (smallest residual) as
-    starting points for :func:`ftdesign.spatial7r.nearest_realizable`.
+    Keeps the ``keep`` (default :data:`CANDIDATES_KEPT`) best non-exact end points
+    (smallest residual) as starting points for :func:`ftdesign.spatial7r.nearest_realizable`.
     """
     ends: list[tuple[float, int, NDArray[np.float64]]] = []
     done = 0
