@@ -5,6 +5,10 @@ world frame (the same rotation applied to the ``v`` rows and to the ``omega`` ro
 some joint directions reversed (column sign flips). :func:`align_jacobians` finds the
 rotation by orthogonal Procrustes (Kabsch, with ``det R = +1``) over the sign patterns and
 reports the remaining difference; used to compare a computed design with eq. (24).
+
+Mirror images need no separate search: the point reflection ``-I`` applied to both blocks
+is the same as flipping every column, so an improper rotation ``-R`` is covered by the
+proper rotation ``R`` with the complementary sign pattern.
 """
 
 from __future__ import annotations
