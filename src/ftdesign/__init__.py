@@ -45,11 +45,33 @@ from .realize import (
     realize_positioning,
     realize_spatial,
 )
+from .robots import (
+    PoseOptimization,
+    WorkspaceAnalysis,
+    analyze_workspace,
+    load_dh,
+    load_urdf,
+    optimize_at_pose,
+    probabilities_from_failure_rates,
+    probabilities_from_mtbf,
+    sample_configurations,
+    task_space,
+)
 
 __version__ = "0.1.0"
 
 __all__ = [
     "DHLink",
+    "PoseOptimization",
+    "WorkspaceAnalysis",
+    "analyze_workspace",
+    "load_dh",
+    "load_urdf",
+    "optimize_at_pose",
+    "probabilities_from_failure_rates",
+    "probabilities_from_mtbf",
+    "sample_configurations",
+    "task_space",
     "DHRobot",
     "RealizationError",
     "RobotDesign",
