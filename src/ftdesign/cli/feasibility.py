@@ -62,6 +62,9 @@ def feasibility_7r(samples: int, seed: int, joints: int, starts: int, nearest_st
     out = console()
     out.print(f"{samples} samples (n = {joints}, seed {seed}): {st.exact.sum()} exactly "
               f"realizable ({100 * st.fraction_exact:.0f} %), tolerance {ATOL_EXACT_7R:g}")
+    if np.any(st.norm_bound_violated):
+        out.print(f"{st.norm_bound_violated.sum()} samples violate the closed-form bound "
+                  f"nu_i^2 <= 1 - 3/n (eq. 23): certainly not realizable")
     if np.any(st.failed):
         out.print(f"{st.failed.sum()} samples: neither search ended at an exact design")
     miss = ~st.exact & ~st.failed
