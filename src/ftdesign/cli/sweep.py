@@ -105,10 +105,10 @@ def _plots(result, plot_dir: str) -> None:
     from ..plotting.sweep import component_maps_figure, configurations_figure, objective_figure
 
     out = Path(plot_dir)
-    figures = {"objective": objective_figure(result)}
-    if result.parameters["joints"] == 3:
+    figures = {"best_configurations": configurations_figure(result.best(), result.labels)}
+    if result.parameters["joints"] == 3:  # heat maps over (l1, l2) need l3 = 1 - l1 - l2
+        figures["objective"] = objective_figure(result)
         figures["components"] = component_maps_figure(result)
-    figures["best_configurations"] = configurations_figure(result.best())
     for name, fig in figures.items():
         with atomic_path(out / f"{name}.png") as tmp:
             fig.savefig(tmp, format="png", dpi=130, bbox_inches="tight")

@@ -36,7 +36,7 @@ from .planar import SAMPLINGS, design_grid, workspace_points
 from .result import FIELDS, VARIANTS, SweepResult
 
 __all__ = ["SweepSpec", "evaluate_design", "evaluate_chunk", "run_sweep", "chunk_ranges",
-           "VALUE_ATOL", "TIE_RTOL"]
+           "VALUE_ATOL", "TIE_RTOL", "TIE_RTOL_MAX"]
 
 #: Samples whose value is within ``TIE_RTOL * (2 pi / samples)^2`` (relative) of a
 #: component's maximum are ties: the sampled manifold cannot tell them apart (a smooth
@@ -47,6 +47,9 @@ __all__ = ["SweepSpec", "evaluate_design", "evaluate_chunk", "run_sweep", "chunk
 #: the robot moves as little as possible when the case changes (as in the paper's Fig. 6).
 #: The reported component value is always the sampled maximum itself.
 TIE_RTOL = 0.5
+#: ... but never more than this (relative), so that coarse sampling does not tie values
+#: that differ visibly.
+TIE_RTOL_MAX = 1e-3
 
 #: The configuration recovered for a component must reproduce its maximum to this
 #: absolute error (the same arithmetic is used twice; the margin covers nothing else).
@@ -210,7 +213,7 @@ def evaluate_design(
         best = float(vals.max())
         if abs(best - G[c, k]) > VALUE_ATOL:  # pragma: no cover - internal consistency
             raise RuntimeError(f"recovered value {best} differs from maximum {G[c, k]}")
-        tol = TIE_RTOL * (2 * np.pi / spec.manifold_samples) ** 2 * abs(best)
+        tol = min(TIE_RTOL * (2 * np.pi / spec.manifold_samples) ** 2, TIE_RTOL_MAX) * abs(best)
         b, j = np.nonzero(vals >= best - tol)
         if reference is None:  # the first case: its exact maximum
             b, j = np.nonzero(vals >= best)
