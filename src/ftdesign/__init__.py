@@ -57,10 +57,24 @@ from .robots import (
     sample_configurations,
     task_space,
 )
+from .spatial7r import (
+    ATOL_EXACT_7R,
+    OptimalRevoluteJacobian,
+    feasibility_study,
+    nearest_realizable,
+    optimal_revolute_jacobian,
+    solve_revolute_isotropic,
+)
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "ATOL_EXACT_7R",
+    "OptimalRevoluteJacobian",
+    "feasibility_study",
+    "nearest_realizable",
+    "optimal_revolute_jacobian",
+    "solve_revolute_isotropic",
     "DHLink",
     "PoseOptimization",
     "WorkspaceAnalysis",

@@ -13,6 +13,9 @@
 - :mod:`~ftdesign.spatial7r.feasibility`: which weight vectors are realizable (sampled).
 """
 
+from .alignment import align_jacobians
+from .design import OptimalRevoluteJacobian, optimal_revolute_jacobian
+from .feasibility import feasibility_study
 from .nearest import NearestRealizable, nearest_realizable
 from .parameterization import (
     angles_from_columns,
@@ -31,6 +34,10 @@ from .solver import (
 
 __all__ = [
     "ATOL_EXACT_7R",
+    "OptimalRevoluteJacobian",
+    "align_jacobians",
+    "feasibility_study",
+    "optimal_revolute_jacobian",
     "NearestRealizable",
     "RevoluteIsotropicSolution",
     "achieved_weights",
