@@ -562,3 +562,15 @@ def test_skip_declaration_does_not_hide_a_drawn_figure():
     (entry,) = [e for e in coverage([], figs, skipped={"Fig. 1": "x"}, mode="quick")
                 if e.where == "Fig. 1"]
     assert (entry.status, entry.reason) == ("pass", "")
+
+
+def test_duplicate_section_ids_fail_and_keep_unique_anchors(tmp_path, install):
+    install([fake_section("IV", 60, [passing_row("IV", "Fig. 4")]),
+             fake_section("IV", 61, [passing_row("IV", "Fig. 5")])])
+    doc = build_report(tmp_path, only=["IV"])
+    assert not doc["passed"]
+    assert [r["item"].startswith("section id unique") for r in doc["rows"]] == [
+        False, False, True]
+    html = (tmp_path / "report.html").read_text()
+    ids = re.findall(r"<section class='paper' id='([^']+)'", html)
+    assert ids == ["sec-IV", "sec-IV-2"]

@@ -48,6 +48,8 @@ nav.toc a { margin-right: 14px; white-space: nowrap; }
 .callout ul { margin: 4px 0 0; padding-left: 20px; }
 .note { color: var(--muted); font-size: 14px; margin: 4px 0 10px; }
 .table-wrap { overflow-x: auto; border: 1px solid var(--line); border-radius: 8px; }
+/* fixed-layout tables never overflow: let their header stick to the top of the window */
+.table-wrap.sticky { overflow: visible; }
 table { border-collapse: collapse; width: 100%; font-size: 13.5px; }
 th, td { padding: 6px 9px; text-align: left; vertical-align: top;
          border-bottom: 1px solid var(--line); overflow-wrap: anywhere; }

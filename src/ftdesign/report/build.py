@@ -164,7 +164,8 @@ def run_sections(
     section_done: SectionDone | None = None,
 ) -> list[SectionResult]:
     """Run each section module, timing it and turning an exception into a failing row."""
-    results = []
+    results: list[SectionResult] = []
+    seen: set[str] = set()
     for i, mod in enumerate(mods):
         ctx = ReportContext(out_dir=out_dir, mode=mode, seed=seed)
         if section_progress is not None:
@@ -176,6 +177,11 @@ def run_sections(
             res = _crashed(mod, exc)
         res.seconds = time.perf_counter() - ts
         res.rows.extend(_inconsistent(res))
+        if mod.SECTION_ID in seen:
+            res.rows.append(ResultRow(str(mod.SECTION_ID), "(whole section)",
+                                      f"section id unique ({mod.__name__})", "unique",
+                                      "used by an earlier section too", "unique", False))
+        seen.add(mod.SECTION_ID)
         _check_figures(res, out_dir)
         results.append(res)
         if section_done is not None:

@@ -37,6 +37,19 @@ def _anchor(section: str) -> str:
     return "sec-" + re.sub(r"[^A-Za-z0-9]+", "-", section).strip("-")
 
 
+def _anchors(report: Report) -> dict[int, str]:
+    """Unique anchor of each section (by ``id``), even if two share a section id."""
+    out: dict[int, str] = {}
+    used: set[str] = set()
+    for k, res in enumerate(report.sections):
+        a = _anchor(res.section)
+        if a in used:
+            a = f"{a}-{k + 1}"
+        used.add(a)
+        out[id(res)] = a
+    return out
+
+
 def _inline(text: str) -> str:
     h = html.escape(text, quote=False)
     h = re.sub(r"`([^`]+)`", r"<code>\1</code>", h)
@@ -96,7 +109,7 @@ def _row_cells(r: ResultRow, number: int, link: str) -> str:
 
 #: Column widths of the tables of rows (percent): #, section, where, item, paper,
 #: ftdesign, tolerance, gap, status.
-ROW_COLUMN_WIDTHS = (3, 6, 10, 26, 17, 17, 8, 7, 6)
+ROW_COLUMN_WIDTHS = (3, 6, 10, 25, 17, 17, 9, 7, 6)
 
 _ROW_HEAD = ("<colgroup>" + "".join(f"<col style='width:{w}%'>" for w in ROW_COLUMN_WIDTHS)
              + "</colgroup>"
@@ -115,9 +128,10 @@ def _numbered(report: Report) -> list[tuple[int, SectionResult, ResultRow]]:
 
 
 def _summary(report: Report) -> str:
+    anchors = _anchors(report)
     body = "".join(
         f"<tr id='row-{n}' class='row {'pass' if r.passed else 'fail'}'>"
-        f"{_row_cells(r, n, '#' + _anchor(res.section))}</tr>"
+        f"{_row_cells(r, n, '#' + anchors[id(res)])}</tr>"
         for n, res, r in _numbered(report)
     )
     return (
@@ -127,8 +141,8 @@ def _summary(report: Report) -> str:
         "value computed here, <b>gap</b> the largest absolute difference between the two "
         "where both are numbers, and <b>tolerance</b> the bound it must respect. Click a "
         "row number to jump to its section.</p>"
-        f"<div class='table-wrap'><table id='summary-table' class='rows'>{_ROW_HEAD}<tbody>{body}"
-        "</tbody></table></div></section>"
+        "<div class='table-wrap sticky'><table id='summary-table' class='rows'>"
+        f"{_ROW_HEAD}<tbody>{body}</tbody></table></div></section>"
     )
 
 
@@ -217,12 +231,13 @@ def _kv_table(items: dict[str, Any], table_id: str = "") -> str:
     return f"<div class='table-wrap'><table class='kv'{ident}><tbody>{rows}</tbody></table></div>"
 
 
-def _section(res: SectionResult, first_row: int, first_fig: int, out: Path) -> str:
+def _section(res: SectionResult, first_row: int, first_fig: int, out: Path,
+             anchor: str) -> str:
     n_pass = sum(r.passed for r in res.rows)
     status = "pass" if n_pass == len(res.rows) else "FAIL"
     meta = (f"<span class='meta'>{n_pass}/{len(res.rows)} rows pass &middot; "
             f"{res.seconds:.1f} s {_pill(status)}</span>")
-    parts = [f"<section class='paper' id='{_anchor(res.section)}'>"
+    parts = [f"<section class='paper' id='{anchor}'>"
              f"<h2><span class='secid'>{_e(res.section)}</span> {_e(res.title)} {meta}</h2>",
              markdown_to_html(res.text)]
     if res.error:
@@ -293,13 +308,14 @@ def render_html(report: Report, out: Path) -> str:
     verdict = verdict_text(len(rows), report.n_failed, len(report.coverage),
                            report.n_uncovered)
     sections, first_row, first_fig = [], 1, 1
+    anchors = _anchors(report)
     for res in report.sections:
-        sections.append(_section(res, first_row, first_fig, out))
+        sections.append(_section(res, first_row, first_fig, out, anchors[id(res)]))
         first_row += len(res.rows)
         first_fig += len(res.figures)
     toc = " ".join(
         ["<a href='#summary'>Summary</a>", "<a href='#coverage'>Coverage</a>"]
-        + [f"<a href='#{_anchor(res.section)}'>{_e(res.section)}</a>" for res in
+        + [f"<a href='#{anchors[id(res)]}'>{_e(res.section)}</a>" for res in
            report.sections]
         + ["<a href='#environment'>Environment</a>"]
     )
