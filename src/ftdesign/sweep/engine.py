@@ -23,6 +23,7 @@ import time
 from collections.abc import Sequence
 from concurrent.futures import Executor, Future, as_completed
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -138,8 +139,8 @@ class SweepSpec:
         return cases
 
     def designs(self) -> NDArray[np.float64]:
-        """The link-length grid, shape (d, n)."""
-        return design_grid(self.n, self.step)
+        """The link-length grid, shape (d, n) (read-only, built once per process)."""
+        return _cached_grid(self.n, self.step)
 
     @property
     def limits(self) -> NDArray[np.float64] | None:
@@ -164,6 +165,13 @@ class SweepSpec:
             else np.degrees(np.asarray(self.joint_limits)).tolist(),
             "chunk_size": self.chunk_size,
         }
+
+
+@lru_cache(maxsize=8)
+def _cached_grid(n: int, step: float) -> NDArray[np.float64]:
+    grid = design_grid(n, step)
+    grid.setflags(write=False)
+    return grid
 
 
 def evaluate_design(
