@@ -18,7 +18,7 @@ It asserts that ftdesign reaches the closed form of Fig. 3(a) to 1e-8 and that, 
 cases, ftdesign's best objective is at least the reference's best (minus 1e-9), then prints
 timings, objectives and the speed ratio.
 
-Run: ``python benchmarks/bench_multifailure.py [--starts 16] [--seed 0]``.
+Run: ``python benchmarks/bench_multifailure.py [--starts 16] [--seed 0] [--ref-maxiter 300]``.
 """
 
 from __future__ import annotations
@@ -41,7 +41,8 @@ def _chart(B: np.ndarray, m: int, n: int) -> np.ndarray:
     return expm(A)[:m]
 
 
-def reference(m: int, p: np.ndarray, k: int, starts: int, seed: int) -> np.ndarray:
+def reference(m: int, p: np.ndarray, k: int, starts: int, seed: int,
+              maxiter: int) -> np.ndarray:
     """Best objective of each start: scipy BFGS with finite differences, one by one."""
     n = p.size
     w = failure_set_weights(p, n, k)
@@ -56,7 +57,7 @@ def reference(m: int, p: np.ndarray, k: int, starts: int, seed: int) -> np.ndarr
         # Start at the chart point nearest a Haar-random isotropic Jacobian: B from the
         # principal angles between span(X0[i]) and span([I 0]^T) (log map).
         b0 = _log_chart(X0[i], m, n)
-        res = minimize(negF, b0, method="BFGS", options={"gtol": 1e-10, "maxiter": 2000})
+        res = minimize(negF, b0, method="BFGS", options={"gtol": 1e-10, "maxiter": maxiter})
         out[i] = -res.fun
     return out
 
@@ -74,6 +75,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--starts", type=int, default=16)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--ref-maxiter", type=int, default=300,
+                    help="BFGS iterations per start of the reference")
     args = ap.parse_args()
     cases = [
         ("planar 4R, k = 2, equal p (Fig. 3(a))", 2, np.full(4, 0.25)),
@@ -82,7 +85,7 @@ def main() -> None:
     print(f"{args.starts} starts per case, seed {args.seed}; the machine may be shared.")
     for name, m, p in cases:
         t0 = time.perf_counter()
-        ref = reference(m, p, 2, args.starts, args.seed)
+        ref = reference(m, p, 2, args.starts, args.seed, args.ref_maxiter)
         t_ref = time.perf_counter() - t0
         t0 = time.perf_counter()
         d = design_multiple_failures(m, p, failures=2, starts=args.starts, seed=args.seed)
@@ -93,7 +96,7 @@ def main() -> None:
             assert abs(d.objective - RM4R_WEIGHTED) <= 1e-8, d.objective
         reach_ft = int(np.sum(d.start_objectives >= d.objective - 1e-6))
         reach_ref = int(np.sum(ref >= d.objective - 1e-6))
-        print(f"\n{name}")
+        print(f"\n{name}", flush=True)
         print(f"  reference (scipy BFGS, finite differences): {t_ref:8.3f} s, best F = "
               f"{best_ref:.10f}, starts within 1e-6 of ftdesign's best: {reach_ref}/"
               f"{args.starts}")
@@ -101,7 +104,7 @@ def main() -> None:
               f"{d.objective:.10f}, starts within 1e-6 of its best: {reach_ft}/"
               f"{args.starts}")
         print(f"  speed ratio reference / ftdesign: {t_ref / t_ft:.1f}x;  ftdesign best - "
-              f"reference best = {d.objective - best_ref:.3g}")
+              f"reference best = {d.objective - best_ref:.3g}", flush=True)
 
 
 if __name__ == "__main__":

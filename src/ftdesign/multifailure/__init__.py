@@ -59,4 +59,5 @@ __all__ = [
     "objective_value",
     "optimize_isotropic_jacobians",
     "random_stiefel",
+    "roberts_maciejewski_4r",
 ]

@@ -5,7 +5,7 @@ angles between the null-space rows of the failed joints, not only on their norms
 (15) has no counterpart. :func:`design_multiple_failures` maximizes the objective of
 :class:`~ftdesign.multifailure.objective.FailureObjective` over isotropic Jacobians
 ``J = sigma Q`` (``Q`` with orthonormal rows: a point of a Stiefel manifold, so there is
-no penalty on ``J J^T - I``) by Riemannian L-BFGS
+no penalty on ``J J^T - I``) by Riemannian BFGS
 (:func:`~ftdesign.multifailure.stiefel.maximize_on_stiefel`) from seeded random starts,
 following the smoothing width ``mu`` down to :data:`MU_FINAL`. The closed-form cases of
 :mod:`ftdesign.multifailure.closed_form` are returned directly.
@@ -18,7 +18,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..checks import check_failures, check_jacobian, check_probabilities, check_sigma, check_task_dim
+from ..checks import (
+    check_failures,
+    check_jacobian,
+    check_probabilities,
+    check_sigma,
+    check_task_dim,
+)
 from ..measures import failure_set_weights, failure_sets, post_failure_sigma_min
 from ..progress import ProgressCallback, no_progress
 from ..tolerances import ATOL_ISOTROPY
@@ -42,7 +48,7 @@ MU_SCHEDULE = tuple(10.0 ** -e for e in range(2, 10))
 MU_FINAL = MU_SCHEDULE[-1]
 #: Random starts when none are asked for.
 DEFAULT_STARTS = 16
-#: L-BFGS iterations allowed per smoothing stage.
+#: BFGS iterations allowed per smoothing stage.
 MAXITER_STAGE = 1000
 #: Starts optimized together in one batch (bounds the memory of the batched arrays).
 BATCH = 64
@@ -185,14 +191,19 @@ def objective_value(
 
 def _optimize_frames(obj: FailureObjective, X0: NDArray[np.float64],
                      progress: ProgressCallback, done: int, total: int) -> NDArray[np.float64]:
+    """Follow the smoothing schedule from ``X0``, keeping each start's best exact point."""
     X = X0
+    best_X, best_f = X0.copy(), obj.value(X0)
     schedule = (MU_SCHEDULE[0],) if obj.kind == "weighted" and obj.failures == 1 else MU_SCHEDULE
     for mu in schedule:
         X = maximize_on_stiefel(lambda Y, mu=mu: obj.smoothed(Y, mu), X,
                                 maxiter=MAXITER_STAGE).X
+        f = obj.value(X)
+        better = f > best_f
+        best_X[better], best_f[better] = X[better], f[better]
         done += 1
         progress(done, total)
-    return X
+    return best_X
 
 
 def _stages(obj: FailureObjective) -> int:
@@ -208,8 +219,9 @@ def optimize_isotropic_jacobians(
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Locally optimize a stack of isotropic Jacobians for ``k`` simultaneous failures.
 
-    Each start is improved independently (batched Riemannian L-BFGS with smoothing
-    continuation); the singular value ``sigma`` of each start is kept.
+    Each start is improved independently (batched Riemannian BFGS with smoothing
+    continuation; the best exact point of the stages is kept); the singular value
+    ``sigma`` of each start is kept.
 
     Parameters
     ----------
@@ -316,8 +328,8 @@ def design_multiple_failures(
     >>> round(d.objective, 6), d.method
     (0.490825, 'optimized')
     >>> d = design_multiple_failures(2, [1, 0, 1, 0], failures=2)
-    >>> d.post_failure_sigma_min[1].round(12), d.method
-    (np.float64(1.0), 'closed form: certain failures')
+    >>> float(d.post_failure_sigma_min[1]), d.method
+    (1.0, 'closed form: certain failures')
     """
     if probabilities is None:
         if n is None:
