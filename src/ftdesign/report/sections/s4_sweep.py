@@ -110,10 +110,12 @@ def run(ctx: ReportContext) -> SectionResult:
         ("Fig. 5(c)", "joint 2: a function of l1 + l2", 2, s12, every),
         ("Fig. 5(d)", "joint 3: a function of l1", 3, l1, every),
     ]
+    spreads = []
     for where, item, c, key, mask in checks:
         spread = _spread(C[:, c], key, mask)
         span = float(np.ptp(C[mask, c]))
         rel = spread / span
+        spreads.append(f"{where} {100 * rel:.2g}%")
         rows.append(ResultRow(
             "IV", where, item + " (spread on level sets / range)", "depends only on it",
             f"spread {spread:.2e} of range {span:.3f} ({100 * rel:.2f}%)",
@@ -182,9 +184,10 @@ the paper says, nothing is lost by keeping all cases at the same location.
 
 Fig. 5: each component is maximized on its own over the workspace. A dependence "only on
 l1 + l2" (or l2, or l1) is measured by the largest spread of the component along a level
-set of that quantity, relative to the component's range. Panel (a) holds to about 2% at
-this resolution (the middle of each level set l1 + l2 = s < 0.6 is slightly below its
-ends), panels (b)-(d) to 0.1% or better.
+set of that quantity, relative to the component's range: {'; '.join(spreads)} (in the
+order of the rows above). Panel (a) is the loosest: the middle of each level set
+l1 + l2 = s < 0.6 lies slightly below its ends, so "a function of l1 + l2" holds to about
+2%, not exactly; the others hold to the sampling error.
 
 Fig. 6: for l = [0.3, 0.3, 0.4] the configurations (rotated about the base by one angle so
 that the equal case's end effector points where the paper's does) are compared with the
