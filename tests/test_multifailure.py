@@ -382,3 +382,40 @@ def test_errors():
         optimize_isotropic_jacobians(np.eye(2, 4))
     with pytest.raises(ValueError, match="give n when probabilities is None"):
         FailureObjective.from_problem(2, None, 2, "weighted")
+
+
+# ---------------------------------------------------------------- brute-force oracle
+
+
+def _planar_4r_grid(points: int) -> np.ndarray:
+    """Every isotropic 2 x 4 Jacobian up to a task rotation, on a grid: Q = [I 0] expm(A).
+
+    With A = [[0, B], [-B^T, 0]] and B = U diag(t) V^T, Q = [U cos(t) U^T, U sin(t) V^T];
+    the principal angles t in [0, pi/2] reach every 2-plane of R^4, and the grid over the
+    four entries of B in [-pi/2, pi/2] covers them.
+    """
+    g = np.linspace(-np.pi / 2, np.pi / 2, points)
+    B = np.stack(np.meshgrid(g, g, g, g, indexing="ij"), axis=-1).reshape(-1, 2, 2)
+    U, t, Vt = np.linalg.svd(B)
+    left = (U * np.cos(t)[:, None, :]) @ np.swapaxes(U, -1, -2)
+    right = (U * np.sin(t)[:, None, :]) @ Vt
+    return np.concatenate([left, right], axis=-1)
+
+
+@pytest.mark.parametrize("seed,kind", [(0, "weighted"), (1, "weighted"), (2, "weighted"),
+                                       (1, "worst")])
+def test_planar_4r_optimizer_beats_brute_force_grid(seed, kind):
+    """Independent oracle: the optimizer is at least as good as a 20^4 grid search, for
+    random unequal probabilities (no closed form). For seeds 1 and 2 the weighted problem
+    has three local optima (the three ways to pair the joints), each drawing about a third
+    of the starts: this test failed with 8 starts, which is why the default is 32."""
+    p = np.random.default_rng(seed).uniform(0.1, 1.0, 4)
+    Q = _planar_4r_grid(20)
+    assert np.max(np.abs(Q @ np.swapaxes(Q, -1, -2) - np.eye(2))) <= 1e-12
+    w = failure_set_weights(p, 4, 2)
+    smin = isotropic_post_failure_sigma_min(Q, 2)
+    grid = smin @ w if kind == "weighted" else smin.min(axis=-1)
+    d = design_multiple_failures(2, p, failures=2, objective=kind, seed=seed)  # 32 starts
+    assert d.objective >= grid.max() - 1e-12
+    # ... and not by an implausible margin: the grid step is pi/19 ~ 0.17 rad.
+    assert d.objective - grid.max() <= 0.05

@@ -47,7 +47,7 @@ MU_SCHEDULE = tuple(10.0 ** -e for e in range(2, 10))
 #: The last smoothing width: the smoothed objective is within ``MU_FINAL log(count)``.
 MU_FINAL = MU_SCHEDULE[-1]
 #: Random starts when none are asked for.
-DEFAULT_STARTS = 16
+DEFAULT_STARTS = 32
 #: BFGS iterations allowed per smoothing stage.
 MAXITER_STAGE = 1000
 #: Starts optimized together in one batch (bounds the memory of the batched arrays).

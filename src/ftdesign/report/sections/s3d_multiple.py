@@ -40,7 +40,7 @@ ATOL_K1 = 1e-8
 #: Random isotropic starts compared with Fig. 3(a), by report mode.
 STARTS = {"quick": 20, "default": 200, "full": 1000}
 #: Starts of each design run.
-DESIGN_STARTS = {"quick": 4, "default": 16, "full": 64}
+DESIGN_STARTS = {"quick": 4, "default": 32, "full": 128}
 
 
 def _line_gaps_deg(J: np.ndarray) -> np.ndarray:
