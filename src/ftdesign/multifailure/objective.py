@@ -31,6 +31,7 @@ taken (``k = 1`` with the weighted objective) the smoothed objective is the exac
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -231,7 +232,7 @@ class FailureObjective:
         G = self._incidence @ dXs.reshape(B, s * k, p)
         return f, G
 
-    @property
+    @cached_property
     def _incidence(self) -> NDArray[np.float64]:
         """``E`` of shape ``(n, s k)`` with ``E[j, (S, i)] = 1`` when ``S[i] = j``."""
         E = np.zeros((self.n, self.sets.size))

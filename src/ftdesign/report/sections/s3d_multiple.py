@@ -179,6 +179,9 @@ def run(ctx: ReportContext) -> SectionResult:
         d5.objective, objective_value(geometric_jacobian(r5.robot, r5.q)[:3], d5.probabilities,
                                       2, "weighted"), ATOL_REALIZATION, digits=10))
     tick()
+    high = da.post_failure_sigma_min > 0.5 * (RM4R_WORST + 1 / np.sqrt(2))
+    perpendicular = " and ".join(
+        "{" + ",".join(str(j + 1) for j in S) + "}" for S in da.failure_sets[high])
     text = f"""
 With k simultaneous failures the post-failure sigma_min of an isotropic J = sigma Q is
 sigma * sigma_min(N_S), where N_S holds the null-space rows of the failed joints: their
@@ -189,9 +192,11 @@ manifold, no penalty on J J^T - I), smoothing the minima by a soft minimum whose
 follows 1e-2 ... {MU_FINAL:g}, from seeded random starts ({dstarts} per design here).
 
 Fig. 3(a) (equal probabilities) is reached from every start tried: four columns of norm
-sigma/sqrt2 whose lines are 45 deg apart, so the failure pairs {{1,3}} and {{2,4}} leave two
-perpendicular columns (sigma_min = sigma/sqrt2) and the other four pairs two columns 45
-deg apart (sigma_min = sigma sin(pi/8)). Its objective is
+sigma/sqrt2 whose lines are 45 deg apart, so two of the six failure pairs (in the design
+drawn here {perpendicular}) leave two perpendicular columns (sigma_min = sigma/sqrt2) and
+the other four pairs two columns 45 deg apart (sigma_min = sigma sin(pi/8)); which pairs
+are perpendicular depends on the start, the designs differing only by a joint
+renumbering. Its objective is
 (sqrt2 + 4 sin(pi/8))/6 = {RM4R_WEIGHTED:.10f} (weighted) and sin(pi/8) =
 {RM4R_WORST:.10f} (worst case); the same design maximizes both. These values are derived
 here (the paper prints none) and confirmed by {nstarts} random isotropic starts, none of
