@@ -6,6 +6,11 @@ manifold sample ``j``, only the contiguous range of radius-sorted points that th
 can reach is visited, and each case keeps a running maximum per point. Compiled without
 ``fastmath``, so the IEEE semantics (and the answer, to rounding) are those of the numpy
 route. Imported only when the ``numba`` backend is requested.
+
+When at most one failure depends on the elbow branch (every planar 3R), the better branch
+of that failure is the better branch of every case, because the weights are non-negative
+and sigma_min grows with ``|x x v|`` (or ``det G``) at fixed trace; only that branch is
+evaluated, which gives the numpy route's maximum over both branches to the last bit.
 """
 
 from __future__ import annotations
@@ -18,7 +23,7 @@ __all__ = ["maxima_loop"]
 
 @njit(cache=True, nogil=True)
 def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, detQ, e1, e2,
-                e3, weights, out):  # pragma: no cover - compiled
+                e3, weights, one_branch, out):  # pragma: no cover - compiled
     K = r2.size
     J = rho2.size
     n = mult.size
@@ -77,10 +82,15 @@ def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, 
                     t = m * rv[i] + tq
                     u = al[i] * a1
                     w = be[i] * a2
-                    s = root2 * abs(u + w)
+                    if one_branch and kind == 3:
+                        # the only branch-dependent failure: with non-negative weights the
+                        # better branch wins every case, max(|u+w|, |u-w|) = |u| + |w|
+                        s = root2 * (abs(u) + abs(w))
+                    else:
+                        s = root2 * abs(u + w)
                     d = t - s
                     s0[i] = np.sqrt(t + s) - np.sqrt(d if d > 0.0 else 0.0)
-                    if kind == 4:
+                    if kind == 4 or one_branch:
                         s1[i] = s0[i]
                     else:
                         s = root2 * abs(u - w)
@@ -90,6 +100,15 @@ def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, 
                 for i in range(size):
                     t = m * rv[i] + tq
                     det = dq + m * (aa[i] * a1 + bb[i] * a3)
+                    s = 2.0 * np.sqrt(det if det > 0.0 else 0.0)
+                    d = t - s
+                    v = np.sqrt(t + s) - np.sqrt(d if d > 0.0 else 0.0)
+                    s0[i] = v
+                    s1[i] = v
+            elif one_branch:  # QUADRATIC, the only branch-dependent failure (see above)
+                for i in range(size):
+                    t = m * rv[i] + tq
+                    det = dq + m * (aa[i] * a1 + bb[i] * a3 + abs(ab2[i] * a2))
                     s = 2.0 * np.sqrt(det if det > 0.0 else 0.0)
                     d = t - s
                     v = np.sqrt(t + s) - np.sqrt(d if d > 0.0 else 0.0)
@@ -111,25 +130,39 @@ def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, 
         for c in range(C):
             for i in range(size):
                 acc0[i] = feas[i]
-                acc1[i] = feas[i]
             for f in range(n):
                 w = weights[c, f]
                 if w == 0.0:
                     continue
                 s0 = sig0[f]
-                s1 = sig1[f]
                 if w == 1.0:
                     for i in range(size):
                         acc0[i] = acc0[i] + s0[i]
-                        acc1[i] = acc1[i] + s1[i]
                 else:
                     for i in range(size):
                         acc0[i] = acc0[i] + w * s0[i]
-                        acc1[i] = acc1[i] + w * s1[i]
+            if not one_branch:
+                for i in range(size):
+                    acc1[i] = feas[i]
+                for f in range(n):
+                    w = weights[c, f]
+                    if w == 0.0:
+                        continue
+                    s1 = sig1[f]
+                    if w == 1.0:
+                        for i in range(size):
+                            acc1[i] = acc1[i] + s1[i]
+                    else:
+                        for i in range(size):
+                            acc1[i] = acc1[i] + w * s1[i]
             ov = out[c, k0:k0 + size]
-            for i in range(size):
-                best = acc0[i] if acc0[i] > acc1[i] else acc1[i]
-                ov[i] = best if best > ov[i] else ov[i]
+            if one_branch:
+                for i in range(size):
+                    ov[i] = acc0[i] if acc0[i] > ov[i] else ov[i]
+            else:
+                for i in range(size):
+                    best = acc0[i] if acc0[i] > acc1[i] else acc1[i]
+                    ov[i] = best if best > ov[i] else ov[i]
     for c in range(C):
         for k in range(K):
             out[c, k] = 0.5 * out[c, k]

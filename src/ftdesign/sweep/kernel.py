@@ -269,8 +269,10 @@ def point_maxima(
         pad = 1e-9 * (prep.la + prep.rho[0])  # generous: feasibility is decided by g^2 >= 0
         k_lo = np.searchsorted(r, np.abs(prep.la - prep.rho) - pad, side="left")
         k_hi = np.searchsorted(r, prep.la + prep.rho + pad, side="right")
+        one_branch = int(np.sum((mode == QUADRATIC) | (mode == LINEAR))) <= 1
         maxima_loop(r2, k_lo, k_hi, prep.la, prep.rho2, prep.inv_rho2, mode, mult, fixed,
-                    trQ, detQ, e1, e2, e3, np.ascontiguousarray(cases.weights), out)
+                    trQ, detQ, e1, e2, e3, np.ascontiguousarray(cases.weights), one_branch,
+                    out)
         return out
     la = prep.la
     neg_rho = -prep.rho  # ascending, for searchsorted
