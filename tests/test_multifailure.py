@@ -25,6 +25,7 @@ from ftdesign.multifailure import (
     design_multiple_failures,
     isotropic_post_failure_sigma_min,
     maximize_on_stiefel,
+    objective_upper_bound,
     objective_value,
     optimize_isotropic_jacobians,
     random_stiefel,
@@ -419,3 +420,42 @@ def test_planar_4r_optimizer_beats_brute_force_grid(seed, kind):
     assert d.objective >= grid.max() - 1e-12
     # ... and not by an implausible margin: the grid step is pi/19 ~ 0.17 rad.
     assert d.objective - grid.max() <= 0.05
+
+
+# ---------------------------------------------------------------- the upper bound
+
+
+@given(st.integers(1, 4), st.integers(1, 3), st.integers(0, 2**32 - 1), st.data())
+def test_upper_bound_holds_for_random_isotropic_jacobians(m, r, seed, data):
+    n = m + r
+    k = data.draw(st.integers(1, r))
+    rng = np.random.default_rng(seed)
+    p = rng.uniform(0.0, 1.0, n)
+    p[rng.random(n) < 0.3] = 0.0
+    if np.count_nonzero(p) < k:
+        p[:k] = 0.5
+    J = np.stack([random_isotropic(m, n, 1.0, rng) for _ in range(20)])
+    for kind in ("weighted", "worst"):
+        bound = objective_upper_bound(m, p, k, kind)
+        assert np.all(objective_value(J, p, k, kind) <= bound + 1e-12)
+
+
+@pytest.mark.parametrize("m,p", K1_CASES)
+def test_upper_bound_k1_is_eq29_before_clamping(m, p):
+    p = np.asarray(p, dtype=float)
+    w = p / p.sum()
+    r = p.size - m
+    bound = objective_upper_bound(m, p, 1)
+    assert abs(bound - min(1.0, np.sqrt(r * np.sum(w**2)))) <= ATOL_EXACT
+    assert bound >= optimal_fault_tolerance(p, 1.0, r) - ATOL_EXACT
+    if np.all(w * np.sqrt(r / np.sum(w**2)) <= 1.0):  # eq. (29) needs no clamping: tight
+        assert abs(bound - optimal_fault_tolerance(p, 1.0, r)) <= ATOL_EXACT
+
+
+def test_upper_bound_reported_and_tight_for_certain_failures():
+    d = design_multiple_failures(2, [1, 0, 1, 0], failures=2, sigma=2.0)
+    assert d.upper_bound == pytest.approx(2.0, abs=ATOL_EXACT) == d.objective
+    d = design_multiple_failures(2, [1, 1, 1, 1], failures=2, starts=2)
+    assert d.upper_bound == pytest.approx((1 / 6) ** 0.25, abs=ATOL_EXACT)
+    assert d.objective < d.upper_bound
+    assert d.to_dict()["objective"]["upper_bound"] == d.upper_bound

@@ -25,8 +25,8 @@ def run(opts: DesignOptions) -> dict[str, Any]:
     ``base``, ``tool``, ``link_lengths`` for planar robots, ``task_rows``,
     ``verification_error``), the design's (``sigma``, ``probabilities``, ``failures_k``,
     ``failures``: one ``{"joints", "weight", "sigma_min"}`` per failure set with 1-based
-    joints, ``objective``: ``{"kind", "value", "weighted", "worst", "method", "starts",
-    "seed", "start_values"}``), ``fault_tolerance`` and ``worst_case`` (both objectives),
+    joints, ``objective``: ``{"kind", "value", "weighted", "worst", "upper_bound", "method",
+    "starts", "seed", "start_values"}``), ``fault_tolerance`` and ``worst_case`` (both objectives),
     ``axis_distances`` (the distance from the end effector to each joint axis, measured on
     the robot) and ``urdf`` / ``plot``, the files written.
     """

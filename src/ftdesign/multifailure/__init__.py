@@ -6,12 +6,13 @@ Public API:
 - :func:`optimize_isotropic_jacobians` (local optimization of given starts) and
   :func:`objective_value` (the weighted or worst-case ``k``-failure objective of any J);
 - closed forms: :func:`closed_form_design`, :func:`certain_failure_jacobian`,
-  :func:`roberts_maciejewski_4r` (Fig. 3(a));
+  :func:`roberts_maciejewski_4r` (Fig. 3(a)), and the bound :func:`objective_upper_bound`;
 - the pieces: :class:`FailureObjective` (exact and smoothed objective on frames),
   :func:`isotropic_post_failure_sigma_min` and the Stiefel optimizer
   :func:`maximize_on_stiefel`.
 """
 
+from .bounds import objective_upper_bound
 from .closed_form import (
     RM4R_COLUMN_ANGLES_DEG,
     RM4R_WEIGHTED,
@@ -56,6 +57,7 @@ __all__ = [
     "design_multiple_failures",
     "isotropic_post_failure_sigma_min",
     "maximize_on_stiefel",
+    "objective_upper_bound",
     "objective_value",
     "optimize_isotropic_jacobians",
     "random_stiefel",

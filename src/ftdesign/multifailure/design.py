@@ -28,6 +28,7 @@ from ..checks import (
 from ..measures import failure_set_weights, failure_sets, post_failure_sigma_min
 from ..progress import ProgressCallback, no_progress
 from ..tolerances import ATOL_ISOTROPY
+from .bounds import objective_upper_bound
 from .closed_form import closed_form_design
 from .objective import FailureObjective, check_objective_kind
 from .stiefel import maximize_on_stiefel, random_stiefel
@@ -79,6 +80,10 @@ class MultiFailureDesign:
         ``sum_S w_S sigma_min(S)`` or ``min_{S: w_S > 0} sigma_min(S)``.
     weighted, worst : float
         Both objectives of ``jacobian``, whichever was optimized.
+    upper_bound : float
+        :func:`~ftdesign.multifailure.bounds.objective_upper_bound` of the optimized
+        objective: no isotropic Jacobian does better (tight for ``k = 1`` without clamping
+        and for certain failures, loose otherwise).
     method : str
         ``"closed form: <rule>"`` or ``"optimized"``.
     starts : int
@@ -99,6 +104,7 @@ class MultiFailureDesign:
     objective: float
     weighted: float
     worst: float
+    upper_bound: float
     method: str
     starts: int
     seed: int | None
@@ -147,6 +153,7 @@ class MultiFailureDesign:
                 "value": self.objective,
                 "weighted": self.weighted,
                 "worst": self.worst,
+                "upper_bound": self.upper_bound,
                 "method": self.method,
                 "starts": self.starts,
                 "seed": self.seed,
@@ -388,6 +395,7 @@ def _design(J, sigma, p, k, kind, method, starts, seed, start_values) -> MultiFa
         objective=weighted if kind == "weighted" else worst,
         weighted=weighted,
         worst=worst,
+        upper_bound=objective_upper_bound(J.shape[0], p, k, kind, sigma),
         method=method,
         starts=starts,
         seed=seed,
