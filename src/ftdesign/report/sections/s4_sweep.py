@@ -19,13 +19,11 @@ TITLE = "Design for several cases of failure probabilities (Section IV, Figs. 4-
 ORDER = 60
 
 #: Resolutions per report mode: (grid step, workspace points, manifold samples per turn,
-#: backend). "default" has the paper's 1,326 designs with 2500 points and 2 degree manifold
-#: sampling (a few seconds on two idle cores; the paper's 5000 points and 1 degree are
-#: `ftdesign sweep`'s defaults and the benchmark's); "full" has 5000 points and half a
-#: degree, finer than the paper.
+#: backend). "default" is the paper's resolution (about 7 s on two cores with the compiled
+#: kernel); "full" halves the manifold spacing, finer than the paper.
 RESOLUTION = {
     "quick": (0.05, 600, 180, "numpy"),
-    "default": (0.02, 2500, 180, "auto"),
+    "default": (0.02, 5000, 360, "auto"),
     "full": (0.02, 5000, 720, "auto"),
 }
 #: Designs within this of the best objective form the optimal family (Fig. 4); above the
