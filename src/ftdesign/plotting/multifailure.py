@@ -106,14 +106,16 @@ def plot_failure_sigma_min(design: Any, ax: Any = None, *, title: str | None = N
     ax.axhline(design.sigma, color="0.3", lw=1, ls=":", label=f"σ = {design.sigma:.3g} (bound)")
     top = 1.3 * max(design.sigma, float(smin.max()))
     for xi, (hi, wi) in enumerate(zip(smin, w, strict=True)):
-        ax.text(xi, hi + 0.02 * top, f"w={wi:.2g}", ha="center", va="bottom", fontsize=7,
-                rotation=90 if len(sets) > 8 else 0)
+        ax.text(xi, hi + 0.02 * top, f"{wi:.2g}", ha="center", va="bottom", fontsize=7,
+                rotation=90 if len(sets) > 12 else 0)
     ax.set_xticks(x, ["{" + ",".join(str(j + 1) for j in s) + "}" for s in sets],
-                  rotation=90 if len(sets) > 8 else 0, fontsize=8)
+                  rotation=90 if len(sets) > 12 else 0, fontsize=8)
     ax.set_ylim(0, top)
-    ax.set_xlabel("failed joints (grey: weight 0, cannot occur)")
+    ax.set_xlabel("failed joints" + (" (grey: weight 0, cannot occur)" if np.any(w == 0)
+                                     else ""))
     ax.set_ylabel("σ_min after the failures (m/rad)")
-    ax.set_title(title or f"{design.failures} simultaneous failures")
+    ax.set_title(title or f"{design.failures} simultaneous failures (above the bars: the "
+                 "set weights w_S)", fontsize=10)
     ax.legend(loc="upper right", fontsize=7.5, framealpha=0.9)
     return ax
 
