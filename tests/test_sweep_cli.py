@@ -226,3 +226,14 @@ def test_kill_and_resume(tmp_path):
     plain = json.loads((tmp_path / "plain.json").read_text())
     assert resumed["designs"] == plain["designs"]
     assert resumed["best"] == plain["best"]
+
+
+def test_four_joints(capsys, tmp_path):
+    argv = ["sweep", "--joints", "4", "--step", "0.25", "--points", "60",
+            "--manifold-samples", "12", "--workers", "1", "--backend", "numpy"]
+    doc = _json(capsys, argv)
+    assert doc["cases"] == ["equal", "joint 1", "joint 2", "joint 3", "joint 4"]
+    assert len(doc["designs"]) == 35
+    assert np.shape(doc["best"]["configurations"]) == (5, 4)
+    assert main(argv + ["--plot", str(tmp_path / "p")]) == 0
+    assert [p.name for p in (tmp_path / "p").iterdir()] == ["best_configurations.png"]
