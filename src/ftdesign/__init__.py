@@ -65,10 +65,26 @@ from .spatial7r import (
     optimal_revolute_jacobian,
     solve_revolute_isotropic,
 )
+from .sweep import (
+    DesignResult,
+    FailureCases,
+    SweepResult,
+    SweepSpec,
+    eq30_cases,
+    evaluate_design,
+    run_sweep,
+)
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "DesignResult",
+    "FailureCases",
+    "SweepResult",
+    "SweepSpec",
+    "eq30_cases",
+    "evaluate_design",
+    "run_sweep",
     "ATOL_EXACT_7R",
     "OptimalRevoluteJacobian",
     "feasibility_study",
