@@ -45,7 +45,7 @@ MODES: tuple[str, ...] = ("quick", "default", "full")
 #: Packages whose versions the environment table lists (when installed).
 ENVIRONMENT_PACKAGES = (
     "ftdesign", "numpy", "scipy", "matplotlib", "click", "rich",
-    "roboticstoolbox-python", "spatialmath-python", "pin", "dask",
+    "roboticstoolbox-python", "spatialmath-python", "pin", "dask", "numba",
 )
 
 #: A passing row's gap may exceed its stated absolute tolerance by this relative slack
