@@ -164,6 +164,29 @@ def test_fig3a_closed_form_geometry_and_values():
     assert abs(RM4R_WORST - 0.3826834324) <= 1e-10
 
 
+def test_fig3a_is_optimal_among_equal_norm_designs():
+    """The closed-form argument of ``closed_form``'s docstring, checked on its family:
+    equal column norms force w = (e^ia, -e^ia, e^ib, -e^ib)/2 (w_i = r_i^2 e^{2 i t_i});
+    with d = (a - b)/2 the objectives are closed forms maximized at d = pi/4."""
+    d = np.linspace(0.0, np.pi / 2, 721)
+    a = 0.3
+    w = np.stack([np.exp(1j * a) + 0 * d, -np.exp(1j * a) + 0 * d, np.exp(1j * (a - 2 * d)),
+                  -np.exp(1j * (a - 2 * d))], axis=-1) / 2
+    t = np.angle(w) / 2
+    J = np.stack([np.cos(t), np.sin(t)], axis=-2) / np.sqrt(2)
+    assert np.max(np.abs(J @ np.swapaxes(J, -1, -2) - np.eye(2))) <= ATOL_EXACT
+    F = objective_value(J, None, 2, "weighted")
+    W = objective_value(J, None, 2, "worst")
+    F_formula = np.sqrt(2) / 6 * (1 + (np.sqrt(2) - 1) * np.sin(d / 2) + np.cos(d / 2))
+    W_formula = np.sqrt((1 - np.maximum(np.abs(np.cos(d)), np.abs(np.sin(d)))) / 2)
+    assert np.max(np.abs(F - F_formula)) <= ATOL_EXACT
+    assert np.max(np.abs(W - W_formula)) <= ATOL_EXACT
+    assert d[np.argmax(F)] == pytest.approx(np.pi / 4, abs=1e-12)
+    assert d[np.argmax(W)] == pytest.approx(np.pi / 4, abs=1e-12)
+    assert F.max() == pytest.approx(RM4R_WEIGHTED, abs=ATOL_EXACT)
+    assert W.max() == pytest.approx(RM4R_WORST, abs=ATOL_EXACT)
+
+
 @pytest.mark.parametrize("kind,best", [("weighted", RM4R_WEIGHTED), ("worst", RM4R_WORST)])
 def test_fig3a_at_least_as_good_as_200_optimized_random_starts(kind, best):
     """No local optimum from 200 Haar-random isotropic starts beats Fig. 3(a)."""

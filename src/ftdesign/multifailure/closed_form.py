@@ -19,11 +19,25 @@ Three cases have an exact answer, used as fast paths by
 
 For the planar 4R robot with two simultaneous failures and equal probabilities (Fig. 3(a),
 Roberts and Maciejewski 1996) :func:`roberts_maciejewski_4r` gives the optimum found by
-the optimizer from every start tried (not proved optimal here): all four columns have
-norm ``sigma / sqrt(2)`` and lie, as lines through the origin, 45 degrees apart. Each
-pair of remaining columns is then either perpendicular (two of the six failure pairs,
-``sigma_min = sigma / sqrt(2)``) or 45 degrees apart (four pairs,
-``sigma_min = sigma sin(pi / 8)``).
+the optimizer from every start tried: all four columns have norm ``sigma / sqrt(2)`` and
+lie, as lines through the origin, 45 degrees apart. Each pair of remaining columns is then
+either perpendicular (two of the six failure pairs, ``sigma_min = sigma / sqrt(2)``) or 45
+degrees apart (four pairs, ``sigma_min = sigma sin(pi / 8)``).
+
+Among designs with equal column norms it is optimal for both objectives, by this argument
+(``sigma = 1``). Write column ``i`` as ``r_i (cos t_i, sin t_i)`` and let
+``w_i = r_i^2 exp(2 i t_i)``. Isotropy is ``sum r_i^2 = 2`` and ``sum w_i = 0``. After the
+pair ``{a, b}`` fails, ``sigma_min^2 = 1 - ||Q_ab||^2 = 1 - (r_a^2 + r_b^2 + |w_a + w_b|)
+/ 2``. With equal norms, four complex numbers of modulus 1/2 that sum to zero form two
+antipodal pairs, ``(e^{i alpha}, -e^{i alpha}, e^{i beta}, -e^{i beta}) / 2``. Their two
+antipodal pairs leave ``sigma_min = 1/sqrt(2)``. With ``d = (alpha - beta) / 2``, two
+pairs have ``|w_a + w_b| = |cos d|`` and two have ``|sin d|``. The worst case
+``sqrt((1 - max(|cos d|, |sin d|)) / 2)`` is largest, ``sin(pi/8)``, when ``|cos d| =
+|sin d|``. For ``d`` in ``[0, pi/2]`` the weighted objective is
+``(sqrt(2) / 6) (1 + (sqrt(2) - 1) sin(d/2) + cos(d/2))``, which is largest at
+``d = pi/4``. Both optima mean column lines 45 degrees apart. Designs with unequal column
+norms are covered only numerically, by 200 random starts and by a brute-force grid in the
+tests.
 """
 
 from __future__ import annotations

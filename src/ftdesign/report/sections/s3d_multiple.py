@@ -86,6 +86,20 @@ def run(ctx: ReportContext) -> SectionResult:
         "III.D.2", "Fig. 3(a)", "planar robot's Jacobian at q equals the designed J",
         da.jacobian, geometric_jacobian(ra.robot, ra.q)[:2], ATOL_REALIZATION,
         paper_text="designed J"))
+    # Among equal-norm designs the optimum is proved (closed_form docstring): check the
+    # one-parameter family w = (e^ia, -e^ia, e^ib, -e^ib)/2, d = (a - b)/2.
+    d = np.linspace(0.0, np.pi / 2, 181)
+    w = np.stack([np.ones_like(d), -np.ones_like(d), np.exp(-2j * d), -np.exp(-2j * d)],
+                 axis=-1) / 2
+    t = np.angle(w) / 2
+    Jd = np.stack([np.cos(t), np.sin(t)], axis=-2) / np.sqrt(2)
+    for kind in ("weighted", "worst"):
+        vals = objective_value(Jd, None, 2, kind)
+        rows.append(row_close(
+            "III.D.2", "Fig. 3(a)", f"equal-norm isotropic designs ({d.size} on the family "
+            f"that contains them all): angle between the lines of columns 1 and 3 at the "
+            f"largest {kind} objective (deg)",
+            45.0, np.degrees(d[np.argmax(vals)]), ATOL_ANGLE_DEG, digits=6))
     tick()
     # No locally optimized random start beats it (both objectives).
     rng = np.random.default_rng(ctx.seed)
@@ -200,8 +214,10 @@ renumbering. Its objective is
 (sqrt2 + 4 sin(pi/8))/6 = {RM4R_WEIGHTED:.10f} (weighted) and sin(pi/8) =
 {RM4R_WORST:.10f} (worst case); the same design maximizes both. These values are derived
 here (the paper prints none) and confirmed by {nstarts} random isotropic starts, none of
-which ends above them after local optimization. Optimality is shown numerically, not
-proved.
+which ends above them after local optimization. Among designs with equal column norms the
+optimality is proved (docs/multiple-failures.md): such designs form a one-parameter family
+whose objectives have closed forms maximized at a line spacing of 45 deg; with unequal
+norms it rests on the random starts (and, in the tests, a brute-force grid).
 
 Fig. 3(b) is a closed form: when at most n - m joints can fail, zeroing their columns
 reaches sigma_min = sigma (the bound) after every possible failure set, and it is the only
