@@ -482,3 +482,17 @@ def test_upper_bound_reported_and_tight_for_certain_failures():
     assert d.upper_bound == pytest.approx((1 / 6) ** 0.25, abs=ATOL_EXACT)
     assert d.objective < d.upper_bound
     assert d.to_dict()["objective"]["upper_bound"] == d.upper_bound
+
+
+def test_generator_seed_and_sigma_are_kept():
+    rng = np.random.default_rng(11)
+    d = design_multiple_failures(3, [0.2, 0.4, 0.1, 0.3, 0.5], failures=2, sigma=1.7,
+                                 starts=3, seed=rng)
+    assert d.seed is None and d.to_dict()["objective"]["seed"] is None
+    J = d.jacobian
+    assert np.max(np.abs(J @ J.T - 1.7**2 * np.eye(3))) <= 1e-10
+    J0 = np.stack([random_isotropic(3, 5, s, rng) for s in (0.5, 2.0)])
+    J1, values = optimize_isotropic_jacobians(J0, None, 2, "worst")
+    for s, Jb in zip((0.5, 2.0), J1, strict=True):
+        assert np.max(np.abs(Jb @ Jb.T - s**2 * np.eye(3))) <= 1e-10
+    assert np.all(values >= objective_value(J0, None, 2, "worst") - 1e-12)
