@@ -4,9 +4,9 @@ For one degree of redundancy the construction of eq. (18) (as corrected in the r
 notes) gives an ``(n - 1) x n`` Jacobian with ``J J^T = sigma^2 I`` whose null vector is
 ``+w / ||w||``. For several degrees of redundancy :func:`isotropic_frame` solves the
 Schur-Horn-type problem exactly: starting from ``U = I`` it applies at most ``n - 1``
-plane rotations to the columns of an orthogonal matrix until the first ``m`` rows have the
-prescribed column norms ``sqrt(1 - nu_i^2)``; the last ``n - m`` rows are then an
-orthonormal null-space basis with row norms ``nu_i``. This is the Chan-Li / Givens
+plane rotations to the columns of an orthogonal matrix until its last ``n - m`` rows have
+the prescribed column norms ``nu_i``; those rows are then an orthonormal null-space basis
+of the first ``m`` rows, whose column norms are ``sqrt(1 - nu_i^2)``. This is the Chan-Li / Givens
 algorithm for matrices with prescribed diagonal and spectrum (Dhillon, Heath, Sustik and
 Tropp, SIAM J. Matrix Anal. Appl. 27(1), 2005), applied to the projector ``J^T J``.
 """
@@ -29,8 +29,6 @@ __all__ = [
     "isotropic_frame",
 ]
 
-#: Slack allowed when comparing squared column norms during the Givens construction.
-_ATOL_ORDER = 1e-12
 
 
 def isotropic_jacobian_eq18(weights: ArrayLike, sigma: float = 1.0) -> NDArray[np.float64]:
@@ -119,24 +117,30 @@ def isotropic_frame(
         raise ValueError(
             f"row_norms must have squares summing to n - m = {r}, got {np.sum(nu**2):.12g}"
         )
-    target = np.clip(1.0 - nu**2, 0.0, 1.0)  # squared column norms of F
+    # Work on the null-space rows U[m:], whose squared column norms must become nu^2, and
+    # fix the smallest targets first: a rotation then sets a small norm to full relative
+    # accuracy (working with 1 - nu^2, or fixing small targets last, would round it away).
+    # Columns not yet fixed stay mutually orthogonal in U[m:] (true at U = I, and a plane
+    # rotation of two of them leaves their inner products with the others zero), which is
+    # what makes the closed-form angle below exact.
+    target = np.clip(nu**2, 0.0, 1.0)
     U = np.eye(n)
-    diag = np.r_[np.ones(m), np.zeros(r)]  # current squared column norms of U[:m]
+    diag = np.r_[np.zeros(m), np.ones(r)]  # current squared column norms of U[m:]
     unfixed = list(range(n))
     joint_of_position = np.empty(n, dtype=int)
-    for joint in np.argsort(-target, kind="stable"):
+    for joint in np.argsort(target, kind="stable"):
         t = target[joint]
         if len(unfixed) == 1:
             p = unfixed[0]
         else:
-            cand_hi = [i for i in unfixed if diag[i] >= t - _ATOL_ORDER]
-            cand_lo = [i for i in unfixed if diag[i] <= t + _ATOL_ORDER]
-            p = min(cand_hi, key=lambda i: diag[i])
-            if abs(diag[p] - t) > _ATOL_ORDER:
-                q = max((i for i in cand_lo if i != p), key=lambda i: diag[i])
-                _rotate_to(U, m, p, q, t)
-                diag[p] = t
-                diag[q] = np.sum(U[:m, q] ** 2)
+            below = [i for i in unfixed if diag[i] <= t]
+            p = (max(below, key=lambda i: diag[i]) if below
+                 else min(unfixed, key=lambda i: diag[i]))  # rounding: t below them all
+            if diag[p] != t:
+                above = [i for i in unfixed if i != p and diag[i] >= t]
+                q = (min(above, key=lambda i: diag[i]) if above
+                     else max((i for i in unfixed if i != p), key=lambda i: diag[i]))
+                _rotate_to(U, m, p, q, t, diag)
         unfixed.remove(p)
         joint_of_position[p] = joint
     out = np.empty_like(U)
@@ -144,19 +148,23 @@ def isotropic_frame(
     return out[:m].copy(), out[m:].T.copy()
 
 
-def _rotate_to(U: NDArray[np.float64], m: int, p: int, q: int, t: float) -> None:
-    """Rotate columns ``p, q`` of ``U`` in place so that ``||U[:m, p]||^2 = t``."""
-    a, c = np.sum(U[:m, p] ** 2), np.sum(U[:m, q] ** 2)
-    b = float(U[:m, p] @ U[:m, q])
-    A = 0.5 * (a - c)
-    R = np.hypot(A, b)
-    phi = np.arctan2(b, A)
-    arg = np.clip((t - 0.5 * (a + c)) / R, -1.0, 1.0) if R > 0 else 1.0
-    theta = 0.5 * (phi + np.arccos(arg))
-    cs, sn = np.cos(theta), np.sin(theta)
+def _rotate_to(U: NDArray[np.float64], m: int, p: int, q: int, t: float,
+               diag: NDArray[np.float64]) -> None:
+    """Rotate columns ``p, q`` of ``U`` so that ``||U[m:, p]||^2 = t``; update ``diag``.
+
+    The columns are orthogonal in ``U[m:]`` and ``diag[p] <= t <= diag[q]``, so the angle
+    has the closed form ``sin^2 = (t - a) / (c - a)``.
+    """
+    a, c = diag[p], diag[q]
+    span = c - a
+    s2 = min(max((t - a) / span, 0.0), 1.0) if span > 0 else 0.0
+    sn, cs = np.sqrt(s2), np.sqrt((c - t) / span if span > 0 else 1.0)
+    cs = min(cs, 1.0)
     up, uq = U[:, p].copy(), U[:, q].copy()
     U[:, p] = cs * up + sn * uq
     U[:, q] = -sn * up + cs * uq
+    diag[p] = t
+    diag[q] = a + c - t
 
 
 @dataclass(frozen=True)
