@@ -93,6 +93,15 @@ def test_worst_objective_uses_equal_null_space(capsys):
     assert doc["worst_case"] == pytest.approx(3**-0.5, abs=1e-12)
 
 
+def test_worst_objective_ignores_joints_that_cannot_fail(capsys):
+    # joint 3 cannot fail: the worst case over joints 1 and 2 is largest with
+    # |n_1| = |n_2| = 1/sqrt(2) and n_3 = 0
+    doc = run_json(capsys, "--robot", "planar", "--probabilities", "0.7", "0.2", "0",
+                   "--objective", "worst")
+    np.testing.assert_allclose(doc["post_failure_sigma_min"], [2**-0.5, 2**-0.5, 0.0],
+                               atol=1e-12)
+
+
 def test_urdf_and_plot_files(capsys, tmp_path):
     urdf, png = tmp_path / "r.urdf", tmp_path / "r.png"
     doc = run_json(capsys, "--robot", "planar", "--probabilities", "1", "0", "0",

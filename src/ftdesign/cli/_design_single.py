@@ -2,10 +2,11 @@
 
 The optimal isotropic Jacobian of Section III.A (eq. 15 and 18) is realized as a robot
 (:mod:`ftdesign.realize`), optionally as another member of its family (``--signs``,
-``--order``). With ``--objective worst`` the weights are taken equal: for an isotropic
-Jacobian the post-failure ``sigma_min`` of joint ``i`` is ``sigma |n_i|`` with
-``sum |n_i|^2 = 1``, so the worst case ``min_i sigma |n_i|`` is largest, ``sigma /
-sqrt(n)``, when all ``|n_i|`` are equal.
+``--order``). With ``--objective worst`` the weights are taken equal over the joints that
+can fail (``p_i > 0``) and zero elsewhere: for an isotropic Jacobian the post-failure
+``sigma_min`` of joint ``i`` is ``sigma |n_i|`` with ``sum |n_i|^2 = 1``, so the worst case
+over the failures that can happen, ``min_{p_i > 0} sigma |n_i|``, is largest when those
+``|n_i|`` are equal and the others zero (the multiple-failure runner uses the same rule).
 """
 
 from __future__ import annotations
@@ -36,7 +37,7 @@ def build(opts: DesignOptions) -> tuple[RobotDesign, np.ndarray]:
     p = check_probabilities(opts.probabilities, name="--probabilities")
     n = p.size
     sigma = 1.0 if opts.sigma is None else opts.sigma
-    design_p = np.full(n, 1.0 / n) if opts.objective == "worst" else p
+    design_p = (p > 0).astype(float) if opts.objective == "worst" else p
     iso = isotropic_design(TASK_DIM[opts.robot], design_p, sigma)
     order = None if opts.order is None else np.asarray(opts.order) - 1
     design = realize(opts.robot, iso.jacobian, opts.signs, order)
