@@ -132,8 +132,20 @@ def print_summary(doc: dict[str, Any]) -> None:
         if doc.get("post_failure_sigma_min") is not None:
             out.print(f"post-failure sigma_min: {np.asarray(doc['post_failure_sigma_min'])}",
                       soft_wrap=True)
+    if isinstance(doc.get("failures"), list) and doc["failures"]:
+        sets = Table(title="post-failure sigma_min per failure set")
+        for col in ("failed joints", "weight", "sigma_min"):
+            sets.add_column(col, justify="right")
+        for f in doc["failures"]:
+            sets.add_row(", ".join(map(str, f["joints"])), f"{f['weight']:.4f}",
+                         f"{f['sigma_min']:.6g}")
+        out.print(sets)
     if doc.get("fault_tolerance") is not None:
         out.print(f"fault tolerance F = {doc['fault_tolerance']:.6g}")
+    if doc.get("worst_case") is not None:
+        out.print(f"worst case        = {doc['worst_case']:.6g}")
+    if doc.get("exact") is not None:
+        out.print(f"exact: {doc['exact']} (residual {doc.get('residual', float('nan')):.2g})")
     if doc.get("verification_error") is not None:
         out.print(f"verified: |J(q) - J_target| = {doc['verification_error']:.2g}")
     for key in ("urdf", "plot"):
