@@ -36,6 +36,12 @@ from .measures import (
     weights_from_probabilities,
     worst_case,
 )
+from .multifailure import (
+    MultiFailureDesign,
+    design_multiple_failures,
+    objective_upper_bound,
+    roberts_maciejewski_4r,
+)
 from .nullspace import optimal_fault_tolerance, optimal_null_space_row_norms, optimal_null_vector
 from .realize import (
     RealizationError,
@@ -79,6 +85,10 @@ __version__ = "0.1.0"
 
 __all__ = [
     "DesignResult",
+    "MultiFailureDesign",
+    "design_multiple_failures",
+    "objective_upper_bound",
+    "roberts_maciejewski_4r",
     "FailureCases",
     "SweepResult",
     "SweepSpec",
