@@ -73,7 +73,7 @@ def _finish_fig2(ctx: ReportContext, fig: Figure, figures: list) -> None:
 def run(ctx: ReportContext) -> SectionResult:
     rows: list[ResultRow] = []
     figures = []
-    draw = ctx.mode != "quick"  # drawing dominates the run time (about 10 s)
+    draw = True  # every mode draws Figs. 1 and 2: the coverage table needs them (about 5 s)
     total = len(FIG1_PROBABILITIES) + len(FIG2_CASES) + 2
     done = 0
     # --- Fig. 1: planar 3R, sigma = 1 ----------------------------------------------------
