@@ -76,7 +76,9 @@ def test_report_section_quick_rows_all_pass(tmp_path):
     assert len(res.rows) == 31 and all(r.passed for r in res.rows)
     wheres = {r.where for r in res.rows}
     assert {"Fig. 1(a)", "Fig. 1(d)", "Fig. 2(a)", "Fig. 2(e)"} <= wheres
-    assert res.figures == []
+    assert {f.where for f in res.figures} == {"Fig. 1", "Fig. 2"}  # drawn in every mode
+    assert all((tmp_path / f.png).is_file() and (tmp_path / f.svg).is_file()
+               for f in res.figures)
 
 
 def test_report_section_default_draws_both_figures(tmp_path):
