@@ -35,7 +35,6 @@ def build(opts: DesignOptions) -> tuple[RobotDesign, np.ndarray]:
     if opts.failures != 1:
         raise ValueError(f"_design_single handles one failure, got --failures {opts.failures}")
     p = check_probabilities(opts.probabilities, name="--probabilities")
-    n = p.size
     sigma = 1.0 if opts.sigma is None else opts.sigma
     design_p = (p > 0).astype(float) if opts.objective == "worst" else p
     iso = isotropic_design(TASK_DIM[opts.robot], design_p, sigma)

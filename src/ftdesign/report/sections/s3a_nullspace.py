@@ -46,7 +46,8 @@ def run(ctx: ReportContext) -> SectionResult:
     sv4 = post_failure_singular_values(d4.jacobian)
     rows.append(row_close(
         "III.B.2", "Fig. 2(a)", "3x4 isotropic J, equal p: singular values after each failure",
-        np.tile([1.0, 1.0, 0.5], (4, 1)), sv4, ATOL_EXACT, paper_text="(1.00, 1.00, 0.50) for all 4",
+        np.tile([1.0, 1.0, 0.5], (4, 1)), sv4, ATOL_EXACT,
+        paper_text="(1.00, 1.00, 0.50) for all 4",
     ))
     ctx.progress(5, 7)
     # Eq. (24): analyze the printed 7R Jacobian.
