@@ -83,3 +83,25 @@ def test_sweep_result_records():
     with pytest.raises(ValueError, match="no design has an admissible configuration"):
         type(res)(res.parameters, res.labels,
                   dict(res.arrays, same_objective=np.full(len(res), np.nan))).best_index()
+
+
+def test_oversized_grid_is_refused_up_front():
+    """7 joints at step 0.02 would be 32 million designs: refused without building them."""
+    import time
+
+    from ftdesign.sweep import SweepSpec
+    from ftdesign.sweep.planar import design_count
+
+    assert design_count(3, 0.02) == 1326
+    t = time.perf_counter()
+    with pytest.raises(ValueError, match=r"7 joints at step 0.02 has 32,468,436 designs"):
+        SweepSpec(n=7, step=0.02)
+    assert time.perf_counter() - t < 1.0
+
+
+def test_cli_oversized_grid_exit_2(capsys):
+    from ftdesign.cli.main import main
+
+    assert main(["sweep", "--joints", "7"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "use a coarser step or fewer joints" in err[0]

@@ -33,7 +33,7 @@ from ..progress import ProgressCallback, no_progress
 from .cases import FailureCases, eq30_cases
 from .kernel import BACKENDS, point_maxima, resolve_backend, sample_values
 from .manifold import configurations_from_samples, manifold_samples, wrap_angle
-from .planar import SAMPLINGS, design_grid, workspace_points
+from .planar import SAMPLINGS, design_count, design_grid, workspace_points
 from .result import FIELDS, VARIANTS, SweepResult
 
 __all__ = ["SweepSpec", "evaluate_design", "evaluate_chunk", "run_sweep", "chunk_ranges",
@@ -113,7 +113,7 @@ class SweepSpec:
             raise ValueError(f"sampling must be one of {SAMPLINGS}, got {self.sampling!r}")
         if self.backend not in BACKENDS:
             raise ValueError(f"backend must be one of {BACKENDS}, got {self.backend!r}")
-        design_grid(self.n, self.step)  # validates the step
+        design_count(self.n, self.step)  # validates the step and the grid size
         self.cases()  # validates probabilities and case weights
         if self.joint_limits is not None:
             lim = np.asarray(self.joint_limits, dtype=float)

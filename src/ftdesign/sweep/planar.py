@@ -28,6 +28,8 @@ from numpy.typing import ArrayLike, NDArray
 from ..checks import check_joint_angles, check_vector
 
 __all__ = [
+    "MAX_GRID_DESIGNS",
+    "design_count",
     "design_grid",
     "workspace_annulus",
     "workspace_points",
@@ -42,6 +44,42 @@ SAMPLINGS = ("sunflower", "random")
 
 #: Golden angle in radians: successive sunflower points turn by this angle.
 GOLDEN_ANGLE = float(np.pi * (3.0 - np.sqrt(5.0)))
+
+
+#: Largest link-length grid a sweep accepts: every design is a row of the result, so a grid
+#: of tens of millions (e.g. 7 joints at step 0.02: 32 million) is refused up front with a
+#: message instead of running for days.
+MAX_GRID_DESIGNS = 2_000_000
+
+
+def design_count(n: int, step: float, total: float = 1.0) -> int:
+    """Number of designs of :func:`design_grid`, validated, without building the grid.
+
+    Raises
+    ------
+    ValueError
+        If ``n < 3``, the step does not divide ``total`` evenly, or the grid has more than
+        :data:`MAX_GRID_DESIGNS` designs.
+
+    Examples
+    --------
+    >>> design_count(3, 0.02), design_count(4, 0.02)
+    (1326, 23426)
+    """
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 3:
+        raise ValueError(f"n (number of joints) must be an integer >= 3, got {n!r}")
+    if not np.isfinite(step) or step <= 0 or step > total:
+        raise ValueError(f"step must be in (0, {total:g}], got {step!r}")
+    N = int(round(total / step))
+    if abs(N * step - total) > 1e-9 * total:
+        raise ValueError(f"step must divide the total length {total:g} evenly, got {step!r}")
+    count = comb(N + n - 1, n - 1)
+    if count > MAX_GRID_DESIGNS:
+        raise ValueError(
+            f"a grid of {n} joints at step {step:g} has {count:,} designs, more than the "
+            f"{MAX_GRID_DESIGNS:,} a sweep accepts; use a coarser step or fewer joints"
+        )
+    return count
 
 
 def design_grid(n: int, step: float, total: float = 1.0) -> NDArray[np.float64]:
@@ -72,14 +110,8 @@ def design_grid(n: int, step: float, total: float = 1.0) -> NDArray[np.float64]:
     [[0.0, 0.0, 1.0], [0.0, 0.5, 0.5], [0.0, 1.0, 0.0],
      [0.5, 0.0, 0.5], [0.5, 0.5, 0.0], [1.0, 0.0, 0.0]]
     """
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 3:
-        raise ValueError(f"n (number of joints) must be an integer >= 3, got {n!r}")
-    if not np.isfinite(step) or step <= 0 or step > total:
-        raise ValueError(f"step must be in (0, {total:g}], got {step!r}")
+    count = design_count(n, step, total)
     N = int(round(total / step))
-    if abs(N * step - total) > 1e-9 * total:
-        raise ValueError(f"step must divide the total length {total:g} evenly, got {step!r}")
-    count = comb(N + n - 1, n - 1)
     out = np.empty((count, n), dtype=np.int64)
     row = 0
 
