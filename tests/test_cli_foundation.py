@@ -134,3 +134,17 @@ def test_console_script_exit_code_no_traceback(tmp_path):
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("cmd", [
+    ["feasibility-7r", "--samples", "2"],
+    ["design", "--robot", "planar", "--probabilities", "1", "1", "1"],
+    ["sweep"],
+    ["reproduce"],
+    ["analyze", "--jacobian", "J.json"],
+])
+def test_negative_seed_is_a_usage_error(capsys, cmd):
+    code, out, err = run(capsys, *cmd, "--seed", "-1")
+    assert code == 2 and out == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "--seed" in lines[0] and "-1" in lines[0]

@@ -46,7 +46,7 @@ DEFAULT_SAMPLES = 2000
               help="Mission time T, in the time unit of --mtbf or --failure-rates.")
 @click.option("--samples", type=int, metavar="N",
               help=f"Random configurations within the joint limits [default: {DEFAULT_SAMPLES}].")
-@click.option("--seed", type=int, default=0, show_default=True, metavar="S",
+@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True, metavar="S",
               help="Seed of the sampled configurations and optimizer starts.")
 @click.option("--configurations", "configurations_file", type=click.Path(dir_okay=False),
               help="Configurations to analyse instead of sampling: .csv, .npy (or .json), "

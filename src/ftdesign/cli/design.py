@@ -84,7 +84,7 @@ def _runner(opts: DesignOptions) -> Any:
 @click.option("--objective", type=click.Choice(["weighted", "worst"]), default="weighted",
               show_default=True,
               help="Maximize the weighted measure F (eq. 3) or the worst-case sigma_min.")
-@click.option("--seed", type=int, default=0, show_default=True,
+@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True,
               help="Seed of the randomized solvers (spatial, several failures).")
 @click.option("--starts", type=int, default=None,
               help="Number of solver starts (spatial, several failures).")

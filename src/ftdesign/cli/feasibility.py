@@ -16,7 +16,8 @@ from ._common import console, emit_json, progress_bar
 @click.command("feasibility-7r")
 @click.option("--samples", type=int, default=20, show_default=True,
               help="Number of sampled weight vectors.")
-@click.option("--seed", type=int, default=0, show_default=True, help="Seed of everything random.")
+@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True,
+              help="Seed of everything random.")
 @click.option("--joints", type=int, default=7, show_default=True, help="Number of joints n >= 7.")
 @click.option("--starts", type=int, default=32, show_default=True,
               help="Random starts of the exact solve per sample.")

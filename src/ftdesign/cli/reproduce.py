@@ -59,7 +59,8 @@ class _SectionLog:
 @click.option("--full", is_flag=True, help="The paper's exact resolutions (slow).")
 @click.option("--only", multiple=True, metavar="SECTION",
               help="Run only this section (e.g. III.C, or III for all of III); repeatable.")
-@click.option("--seed", type=int, default=0, show_default=True, help="Seed of random choices.")
+@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True,
+              help="Seed of random choices.")
 @click.option("--json", "as_json", is_flag=True, help="Print results.json on stdout.")
 def reproduce(out_dir: str, quick: bool, full: bool, only: tuple[str, ...], seed: int,
               as_json: bool) -> None:

@@ -30,7 +30,7 @@ from ._common import UsageFailure, VariadicOption, console, emit_json, floats, p
               help="Weight of each case in the objective (default: all one).")
 @click.option("--sampling", type=click.Choice(["sunflower", "random"]), default="sunflower",
               show_default=True, help="Workspace sampling (uniform by area).")
-@click.option("--seed", type=int, default=0, show_default=True,
+@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True,
               help="Seed of the random workspace sampling.")
 @click.option("--workers", type=int, default=None,
               help="Local worker processes (default: all cores; 1 = in this process).")
