@@ -26,6 +26,18 @@ ATOL_SV_PRINTED = HALF_UNIT * np.sqrt(42)
 ATOL_OMEGA_PRINTED = HALF_UNIT * np.sqrt(3)
 
 
+def rounding_allowance(w: np.ndarray, half_unit: float) -> np.ndarray:
+    """First-order bound on how far ``w/||w||`` moves when each ``w_j`` moves by
+    ``half_unit``: ``half_unit * sum_j |d(w_i/||w||)/dw_j|``, per entry ``i``."""
+    norm = np.linalg.norm(w)
+    jac = np.eye(w.size) / norm - np.outer(w, w) / norm**3
+    return half_unit * np.abs(jac).sum(axis=1)
+
+
+def _vec(x: np.ndarray) -> str:
+    return "[" + ", ".join(f"{v:.3g}" for v in x) + "]"
+
+
 def run(ctx: ReportContext) -> SectionResult:
     rows: list[ResultRow] = []
     # Eq. (15) and (18) for the four planar 3R cases of Fig. 1.
@@ -58,6 +70,16 @@ def run(ctx: ReportContext) -> SectionResult:
         "III.C", "eq. (24), footnote 1",
         "weights implied by the null vector of printed J (normalized to sum 1)",
         EQ24_WEIGHTS, implied, HALF_UNIT, digits=3,
+    ))
+    target = EQ24_WEIGHTS / np.linalg.norm(EQ24_WEIGHTS)
+    gaps = np.abs(n_hat - target)
+    allowed = rounding_allowance(EQ24_WEIGHTS, HALF_UNIT)
+    rows.append(ResultRow(
+        section="III.C", where="eq. (15), (24)",
+        item="null vector of printed J vs w/||w|| (per entry, within the rounding of w)",
+        paper=_vec(target), computed=_vec(n_hat),
+        tolerance=f"per entry {allowed.min():.3f} to {allowed.max():.3f} (rounding of w)",
+        passed=bool(np.all(gaps <= allowed)), gap=float(gaps.max()),
     ))
     rows.append(row_close(
         "III.C", "eq. (21), (24)", "singular values of printed J vs sqrt(7/3)",
@@ -101,10 +123,10 @@ weights (abs {HALF_UNIT:g}); its singular values may differ from sqrt(7/3) by at
 Frobenius norm of the rounding error, {ATOL_SV_PRINTED:.4f} (Weyl's inequality), and each
 joint-axis norm from one by at most {ATOL_OMEGA_PRINTED:.4f}. Compared directly, the null
 vector {np.array2string(n_hat, precision=3)} differs from w/||w|| =
-{np.array2string(EQ24_WEIGHTS / np.linalg.norm(EQ24_WEIGHTS), precision=3)} by
-{np.max(np.abs(n_hat - EQ24_WEIGHTS / np.linalg.norm(EQ24_WEIGHTS))):.4f}, within the
-{np.max(np.abs(n_hat - EQ24_WEIGHTS / np.linalg.norm(EQ24_WEIGHTS))):.4f} that the
-weights' own rounding allows (about 0.013 for entries near 0.38).
+{np.array2string(EQ24_WEIGHTS / np.linalg.norm(EQ24_WEIGHTS), precision=3)} by at most
+{np.max(np.abs(n_hat - EQ24_WEIGHTS / np.linalg.norm(EQ24_WEIGHTS))):.4f}: just above 0.01,
+and well within what the two-digit rounding of w alone allows, {allowed.min():.3f} to
+{allowed.max():.3f} per entry (first-order propagation of +-{HALF_UNIT:g} in every weight).
 """
     return SectionResult(SECTION_ID, TITLE, text=text, rows=rows,
                          parameters={"atol_exact": ATOL_EXACT, "half_unit": HALF_UNIT})
