@@ -155,3 +155,21 @@ def test_design_rejects_bad_arguments():
         ft.isotropic_design(2, [1, 1, 1], sigma=-1)
     with pytest.raises(ValueError, match="redundancy must be between 1 and n - 1"):
         ft.optimal_null_space_row_norms([1, 1, 1], 3)
+
+
+@given(st.integers(1, 6), st.integers(2, 4), st.integers(0, 2**31))
+def test_tiny_and_clamped_norms_keep_full_accuracy(m, r, seed):
+    """Weights spread over many orders of magnitude (regression: a prescribed row norm of
+    1e-9 used to be rounded to 0, and norms near 1e-8 came out ~1e-8 off)."""
+    n = m + r
+    rng = np.random.default_rng(seed)
+    p = rng.random(n) ** rng.integers(1, 30)
+    p[rng.integers(n)] = 1.0
+    d = ft.isotropic_design(m, p)
+    assert_allclose(np.linalg.norm(d.null_space, axis=1), d.row_norms, rtol=1e-9, atol=1e-15)
+    assert_allclose(d.jacobian @ d.jacobian.T, np.eye(m), atol=ATOL_ISOTROPY)
+
+
+def test_row_norm_of_one_in_a_billion():
+    d = ft.isotropic_design(2, [1e-9, 1, 1, 1])
+    assert_allclose(np.linalg.norm(d.null_space[0]), np.sqrt(2 / 3) * 1e-9, rtol=1e-9)
