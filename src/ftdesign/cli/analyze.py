@@ -230,10 +230,13 @@ def _summary_doc(a: Any, threshold: float | None, top: int) -> dict:
     for i in s.best:
         row = {"sample_index": i, **_sample_doc(a, i), "efficiency": a.efficiency[i]}
         best.append(row)
-    per_joint = None
+    per_joint = per_set = None
     if s.tolerant_fraction_per_joint is not None:
-        per_joint = [{"joint": j + 1, "fraction": f}
-                     for j, f in enumerate(s.tolerant_fraction_per_joint)]
+        if a.failures == 1:
+            per_joint = [{"joint": j + 1, "fraction": f}
+                         for j, f in enumerate(s.tolerant_fraction_per_joint)]
+        per_set = [{"joints": [int(j) + 1 for j in S], "fraction": f}
+                   for S, f in zip(a.failure_sets, s.tolerant_fraction_per_joint, strict=True)]
     return {
         "samples": s.samples,
         "fault_tolerance": _stats(s.fault_tolerance),
@@ -244,6 +247,7 @@ def _summary_doc(a: Any, threshold: float | None, top: int) -> dict:
         "tolerant_fraction": s.tolerant_fraction,
         "tolerant_fraction_stderr": s.tolerant_fraction_stderr,
         "tolerant_fraction_per_joint": per_joint,
+        "tolerant_fraction_per_set": per_set,
         "best": best,
     }
 
@@ -261,9 +265,6 @@ def _analyze_robot(*, urdf_file: str | None, ee_frame: str | None, dh_file: str 
     from ..robots.task import task_space
     from ..robots.workspace import analyze_workspace
 
-    if failures != 1:
-        raise UsageFailure("the robot analysis covers single joint failures only: "
-                           "--failures must be 1 with --urdf or --dh")
     if top < 0:
         raise UsageFailure(f"--top must be non-negative, got {top}")
     if threshold is not None and not (np.isfinite(threshold) and threshold >= 0):
@@ -271,6 +272,13 @@ def _analyze_robot(*, urdf_file: str | None, ee_frame: str | None, dh_file: str 
     chain = _load_chain(urdf_file, ee_frame, dh_file)
     tspace = task_space(task_mask if task_mask is not None else task, length_scale)
     p, p_source = _probabilities(chain, probabilities, mtbf, failure_rates, mission_time)
+    from ..checks import check_failures
+    from ..measures import failure_set_weights
+
+    k = failures
+    if tspace.m < chain.n:  # else analyze_workspace explains that the task is not redundant
+        k = check_failures(failures, chain.n, tspace.m, "--failures")
+        failure_set_weights(p, chain.n, k)  # fails before the long part
     q, q_source = _configurations(chain, samples, seed, configurations_file)
     target = floats(optimize_pose, "--optimize-pose")
     if target is not None:  # fail before the long part
@@ -278,7 +286,7 @@ def _analyze_robot(*, urdf_file: str | None, ee_frame: str | None, dh_file: str 
 
         target_position = pose_target(target)[0][:3, 3]
     with progress_bar("Jacobians", enabled=None if not as_json else False) as cb:
-        a = analyze_workspace(chain, q, tspace, p, progress=cb)
+        a = analyze_workspace(chain, q, tspace, p, progress=cb, failures=k)
     r = chain.n - tspace.m
     doc: dict[str, Any] = {
         "robot": {"name": chain.name, "file": urdf_file or dh_file,
@@ -286,7 +294,12 @@ def _analyze_robot(*, urdf_file: str | None, ee_frame: str | None, dh_file: str 
                   "joints": joint_limits_table(chain)},
         "task": {**tspace.to_dict(), "m": tspace.m, "redundancy": r},
         "probabilities": p, "probability_source": p_source, "weights": a.weights,
-        "optimal_fault_tolerance_per_sigma": optimal_fault_tolerance(a.weights, 1.0, r),
+        "failures_k": k,
+        "failure_sets": [{"joints": [int(j) + 1 for j in S], "weight": w}
+                         for S, w in zip(a.failure_sets, a.set_weights, strict=True)],
+        # the optimum sigma_1 F*(w, r) is proved for single failures only
+        "optimal_fault_tolerance_per_sigma": (optimal_fault_tolerance(a.weights, 1.0, r)
+                                              if k == 1 else None),
         "configurations": q_source,
         "summary": _summary_doc(a, threshold, top),
         "samples": [_sample_doc(a, i) for i in range(len(q))],
@@ -299,14 +312,16 @@ def _analyze_robot(*, urdf_file: str | None, ee_frame: str | None, dh_file: str 
         if len(q):  # start from the sample whose end effector is closest to the target
             dist = np.linalg.norm(a.positions - target_position, axis=1)
             q0 = q[int(np.argmin(dist))]
-        opt = optimize_at_pose(chain, target, tspace, p, q0=q0, starts=starts, seed=seed)
+        opt = optimize_at_pose(chain, target, tspace, p, q0=q0, starts=starts, seed=seed,
+                               failures=k)
         doc["optimization"] = {
             "target": target, "constraint": opt.constraint,
             "configuration": opt.configuration, "fault_tolerance": opt.fault_tolerance,
             "start_configuration": opt.start,
             "start_fault_tolerance": opt.start_fault_tolerance, "gain": opt.gain,
             "worst_case": opt.worst_case, "post_failure_sigma_min": opt.post_failure_sigma_min,
-            "bound": opt.bound, "efficiency": opt.fault_tolerance / opt.bound,
+            "bound": opt.bound,
+            "efficiency": opt.fault_tolerance / opt.bound if opt.bound > 0 else None,
             "position_error": opt.position_error, "orientation_error": opt.orientation_error,
             "starts_at_target": opt.starts_at_target,
         }
@@ -317,6 +332,10 @@ def _analyze_robot(*, urdf_file: str | None, ee_frame: str | None, dh_file: str 
         emit_json(doc)
         return
     _print_robot_analysis(doc)
+
+
+def _num(x: Any, fmt: str) -> str:
+    return "n/a" if x is None or not np.isfinite(x) else format(x, fmt)
 
 
 def _save(fig: Any, path: Path) -> str:
@@ -354,21 +373,41 @@ def _print_robot_analysis(doc: dict) -> None:
     st.add_column("measure")
     for col in ("min", "p05", "median", "p95", "max", "mean"):
         st.add_column(col, justify="right")
-    for key, label in (("fault_tolerance", "F, eq. (3)"), ("worst_case", "worst case"),
-                       ("efficiency", "F / bound")):
-        st.add_row(label, *(f"{s[key][c]:.4g}" for c in ("min", "p05", "median", "p95",
-                                                            "max", "mean")))
+    k = doc["failures_k"]
+    rows = [("fault_tolerance", "F, eq. (3)"), ("worst_case", "worst case")]
+    if k == 1:
+        rows.append(("efficiency", "F / bound"))
+    for key, label in rows:
+        st.add_row(label, *(_num(s[key][c], ".4g") for c in ("min", "p05", "median", "p95",
+                                                               "max", "mean")))
+    if k > 1:
+        st.caption = f"{k} simultaneous failures over {len(doc['failure_sets'])} failure sets"
     out.print(st)
-    out.print(f"optimal bound: F <= bound = sigma_1 x F*(w) = sigma_1 x "
-              f"{doc['optimal_fault_tolerance_per_sigma']:.4g}")
+    if k == 1:
+        out.print(f"optimal bound: F <= bound = sigma_1 x F*(w) = sigma_1 x "
+                  f"{doc['optimal_fault_tolerance_per_sigma']:.4g}")
+    else:
+        out.print(f"optimal bound: none (sigma_1 F*(w) is proved for single failures only; "
+                  f"bound and efficiency are null for k = {k})")
+    sets = ["+".join(map(str, f["joints"])) for f in doc["failure_sets"]]
     if s["tolerant_fraction"] is not None:
-        out.print(f"failure-tolerant fraction (every single failure keeps sigma_min >= "
+        what = "every single failure" if k == 1 else f"every set of {k} failed joints"
+        out.print(f"failure-tolerant fraction ({what} keeps sigma_min >= "
                   f"{s['threshold']:g}): {s['tolerant_fraction']:.4f} "
                   f"+/- {s['tolerant_fraction_stderr']:.4f}")
+        if k > 1:
+            worst = min(s["tolerant_fraction_per_set"], key=lambda f: f["fraction"])
+            out.print(f"  weakest set: joints {'+'.join(map(str, worst['joints']))} "
+                      f"({worst['fraction']:.4f})", markup=False)
     for b in s["best"][:3]:
         q = ", ".join(f"{x:.4f}" for x in b["q"])
+        eff = f"efficiency {b['efficiency']:.3f}" if k == 1 else f"worst case {b['worst_case']:.4g}"
         out.print(f"best #{b['sample_index']}: F = {b['fault_tolerance']:.4g} "
-                  f"(efficiency {b['efficiency']:.3f}), q = [{q}]", markup=False)
+                  f"({eff}), q = [{q}]", markup=False)
+        if k > 1:
+            low = np.argsort(b["post_failure_sigma_min"], kind="stable")[:3]
+            out.print("  lowest sigma_min: " + ", ".join(
+                f"{sets[j]}: {b['post_failure_sigma_min'][j]:.4g}" for j in low), markup=False)
     if "optimization" in doc:
         o = doc["optimization"]
         q = ", ".join(f"{x:.4f}" for x in o["configuration"])

@@ -30,6 +30,9 @@ __all__ = [
 #: The workspace map keeps true proportions only when its sides differ less than this.
 MAX_EQUAL_ASPECT = 3.0
 
+#: With more failure sets than this the post-failure bars are drawn horizontally.
+MAX_VERTICAL_BARS = 10
+
 _MEASURES = {
     "fault_tolerance": "fault tolerance F",
     "worst_case": "worst case min_i σ_min",
@@ -84,31 +87,46 @@ def plot_measure_histogram(
     F, W = analysis.fault_tolerance, analysis.worst_case
     hi = float(max(F.max(), W.max(), threshold or 0.0))
     edges = np.linspace(0.0, hi * 1.02 if hi > 0 else 1.0, bins + 1)
-    ax.hist(W, bins=edges, alpha=0.6, color="tab:orange", label="worst case (min over joints)")
+    over = "joints" if analysis.failures == 1 else f"{len(analysis.failure_sets)} failure sets"
+    ax.hist(W, bins=edges, alpha=0.6, color="tab:orange", label=f"worst case (min over {over})")
     ax.hist(F, bins=edges, alpha=0.6, color="tab:blue", label="fault tolerance F, eq. (3)")
     if threshold is not None:
         ax.axvline(threshold, color="k", ls="--", lw=1.2, label=f"threshold {threshold:g}")
     unit = measure_unit(analysis.task)
     ax.set_xlabel(f"post-failure σ_min measure ({unit})")
     ax.set_ylabel("samples")
-    ax.set_title(f"Fault tolerance over {len(F)} configurations")
+    k = analysis.failures
+    ax.set_title(f"Fault tolerance over {len(F)} configurations"
+                 + ("" if k == 1 else f", {k} simultaneous failures"))
     ax.legend(loc="upper right", fontsize="small")
     return ax
 
 
 def plot_efficiency_histogram(analysis: WorkspaceAnalysis, ax: Any = None,
                               bins: int = 40) -> Any:
-    """Histogram of ``F / (sigma_1 F*)``: how close each sample is to the optimum."""
+    """Histogram of ``F / (sigma_1 F*)``: how close each sample is to the optimum.
+
+    Without a finite efficiency (``k > 1`` simultaneous failures, for which no optimum is
+    proved) the panel says so instead of drawing an empty histogram.
+    """
     ax = _axes(ax)
     e = analysis.efficiency
     e = e[np.isfinite(e)]
-    ax.hist(e, bins=np.linspace(0.0, 1.0, bins + 1), color="tab:green", alpha=0.8)
-    ax.axvline(float(np.median(e)), color="k", ls="--", lw=1.2,
-               label=f"median {np.median(e):.3f}")
     ax.set_xlim(0.0, 1.0)
     ax.set_xlabel("efficiency F / (σ₁ F*(w))  (1 = optimally fault tolerant)")
     ax.set_ylabel("samples")
     ax.set_title("Distance from the optimal bound σ₁ F*(w)")
+    if e.size == 0:
+        why = (f"no proved optimal bound for k = {analysis.failures}\nsimultaneous failures: "
+               f"efficiency not defined" if analysis.failures > 1
+               else "no sample with a non-zero bound")
+        ax.text(0.5, 0.5, why, transform=ax.transAxes, ha="center", va="center",
+                fontsize="medium", color="0.3")
+        ax.set_yticks([])
+        return ax
+    ax.hist(e, bins=np.linspace(0.0, 1.0, bins + 1), color="tab:green", alpha=0.8)
+    ax.axvline(float(np.median(e)), color="k", ls="--", lw=1.2,
+               label=f"median {np.median(e):.3f}")
     ax.legend(loc="upper right", fontsize="small")
     return ax
 
@@ -168,13 +186,18 @@ def plot_post_failure_bars(
     values: Mapping[str, ArrayLike], ax: Any = None,
     optimal: ArrayLike | None = None, weights: ArrayLike | None = None,
     joint_labels: Sequence[str] | None = None, unit: str = "",
+    failures: int = 1,
 ) -> Any:
-    """Grouped bars of the post-failure ``sigma_min`` for each joint's failure.
+    """Grouped bars of the post-failure ``sigma_min`` for each failure set.
+
+    With more than ``MAX_VERTICAL_BARS`` sets (e.g. ``C(7, 2) = 21``) the bars are
+    horizontal, one labelled row per set.
 
     Parameters
     ----------
-    values : mapping of str to array_like, shape (n,)
-        One bar series per labelled configuration (e.g. best sample, optimized).
+    values : mapping of str to array_like, shape (s,)
+        One bar series per labelled configuration (e.g. best sample, optimized), one value
+        per failure set (``s = n`` joints for single failures).
     ax : matplotlib Axes, optional
     optimal : array_like, shape (n,), optional
         Per-joint values of the optimally fault-tolerant isotropic Jacobian with the same
@@ -182,30 +205,54 @@ def plot_post_failure_bars(
     weights : array_like, shape (n,), optional
         Failure weights, written under the joint labels.
     joint_labels : sequence of str, optional
-        Default ``joint 1`` ... ``joint n``.
+        Labels of the failure sets; default ``joint 1`` ... ``joint n``.
     unit : str
         Unit of the values, for the axis label.
+    failures : int
+        Number ``k`` of simultaneous failures, for the title and axis labels.
     """
-    ax = _axes(ax, (7.0, 4.4))
     series = {k: np.asarray(v, dtype=float) for k, v in values.items()}
     n = len(next(iter(series.values())))
+    horizontal = n > MAX_VERTICAL_BARS
+    ax = _axes(ax, (7.0, max(4.4, 0.28 * n + 1.6)) if horizontal else (7.0, 4.4))
     x = np.arange(n)
     width = 0.8 / max(len(series), 1)
     for i, (label, v) in enumerate(series.items()):
-        ax.bar(x + (i - (len(series) - 1) / 2) * width, v, width, label=label)
+        shift = (i - (len(series) - 1) / 2) * width
+        if horizontal:  # first set on top
+            ax.barh(x + shift, v, width, label=label)
+        else:
+            ax.bar(x + shift, v, width, label=label)
     if optimal is not None:
-        ax.plot(x, np.asarray(optimal, dtype=float), "k_", ms=22, mew=2.5,
+        marker, xy = ("k|", (np.asarray(optimal, dtype=float), x)) if horizontal else (
+            "k_", (x, np.asarray(optimal, dtype=float)))
+        ax.plot(*xy, marker, ms=22 if not horizontal else 10, mew=2.5,
                 label="optimum σ₁‖n_i*‖ (isotropic, same σ₁)")
     labels = list(joint_labels) if joint_labels is not None else [f"joint {i + 1}" for i in x]
     if weights is not None:
         w = np.asarray(weights, dtype=float)
-        labels = [f"{lab}\nw={wi:.3f}" for lab, wi in zip(labels, w, strict=True)]
-    ax.set_xticks(x, labels, fontsize="small")
-    ax.set_xlabel("failed (locked) joint")
-    ax.set_ylabel(f"σ_min after the failure{f' ({unit})' if unit else ''}")
-    ax.set_title("Post-failure σ_min for each single joint failure")
+        sep = "  " if horizontal else "\n"
+        labels = [f"{lab}{sep}w={wi:.3f}" for lab, wi in zip(labels, w, strict=True)]
+    what = ("failed (locked) joint" if failures == 1
+            else f"failed (locked) joints, {failures} at once")
+    value_label = f"σ_min after the failure{f' ({unit})' if unit else ''}"
+    title = ("Post-failure σ_min for each single joint failure" if failures == 1 else
+             f"Post-failure σ_min for each of the {n} sets of {failures} failed joints")
+    ax.set_title(title)
     top = max([float(np.max(v)) for v in series.values()]
               + ([float(np.max(optimal))] if optimal is not None else []))
+    if horizontal:
+        ax.set_yticks(x, labels, fontsize="small")
+        ax.invert_yaxis()
+        ax.set_ylabel(what)
+        ax.set_xlabel(value_label)
+        ax.set_xlim(0.0, 1.15 * top if top > 0 else 1.0)
+        # beside the axes: inside, it would cover the bars of the first or the last sets
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
+        return ax
+    ax.set_xticks(x, labels, fontsize="small")
+    ax.set_xlabel(what)
+    ax.set_ylabel(value_label)
     ax.set_ylim(0.0, 1.4 * top if top > 0 else 1.0)
     ax.legend(loc="upper center", fontsize="small", ncol=2)
     return ax
@@ -220,7 +267,9 @@ def plot_along_configurations(analysis: WorkspaceAnalysis, ax: Any = None,
     """
     ax = _axes(ax, (8.0, 4.2))
     k = np.arange(len(analysis.fault_tolerance))
-    ax.plot(k, analysis.bound, color="k", ls=":", lw=1.2, label="bound σ₁ F*(w)")
+    finite_bound = np.isfinite(analysis.bound)
+    if np.any(finite_bound):
+        ax.plot(k, analysis.bound, color="k", ls=":", lw=1.2, label="bound σ₁ F*(w)")
     ax.plot(k, analysis.fault_tolerance, color="tab:blue", lw=1.5,
             label="fault tolerance F, eq. (3)")
     ax.plot(k, analysis.worst_case, color="tab:orange", lw=1.2, label="worst case")
@@ -228,8 +277,11 @@ def plot_along_configurations(analysis: WorkspaceAnalysis, ax: Any = None,
         ax.axhline(threshold, color="tab:red", ls="--", lw=1.0, label=f"threshold {threshold:g}")
     ax.set_xlabel("configuration (row of the input file)")
     ax.set_ylabel(f"post-failure σ_min measure ({measure_unit(analysis.task)})")
-    ax.set_title("Fault tolerance along the given configurations")
-    top = float(np.nanmax(analysis.bound)) if len(k) else 1.0
+    ax.set_title("Fault tolerance along the given configurations" + (
+        "" if analysis.failures == 1 else
+        f"\n({analysis.failures} simultaneous failures; no proved bound)"))
+    curves = analysis.bound[finite_bound] if np.any(finite_bound) else analysis.fault_tolerance
+    top = float(np.max(curves)) if len(k) else 1.0
     ax.set_ylim(0.0, 1.35 * max(top, threshold or 0.0) or 1.0)
     ax.legend(loc="upper center", fontsize="small", ncol=2)
     return ax
@@ -281,16 +333,24 @@ def analysis_figures(
     figs["workspace_map"] = fig
     best = int(analysis.best(1)[0])
     r = analysis.configurations.shape[1] - analysis.task.m
-    optimal = analysis.singular_values[best, 0] * optimal_null_space_row_norms(
-        analysis.weights, r)
+    optimal = None
+    if analysis.failures == 1:
+        optimal = analysis.singular_values[best, 0] * optimal_null_space_row_norms(
+            analysis.weights, r)
     series = {f"best sample (#{best}, F = {analysis.fault_tolerance[best]:.3g})":
               analysis.post_failure_sigma_min[best]}
     if optimization is not None:
         series[f"optimized at target (F = {optimization.fault_tolerance:.3g})"] = (
             optimization.post_failure_sigma_min)
-    fig = Figure(figsize=(8.0, 4.6), layout="constrained")
+    s = len(analysis.failure_sets)
+    size = (8.0, 4.6) if s <= MAX_VERTICAL_BARS else (10.0, 0.25 * s * max(1, len(series) / 1.5)
+                                                       + 2.0)
+    labels = None if analysis.failures == 1 else [f"joints {lab}"
+                                                  for lab in analysis.set_labels()]
+    fig = Figure(figsize=size, layout="constrained")
     plot_post_failure_bars(series, ax=fig.add_subplot(), optimal=optimal,
-                           weights=analysis.weights, unit=measure_unit(analysis.task))
+                           weights=analysis.set_weights, unit=measure_unit(analysis.task),
+                           joint_labels=labels, failures=analysis.failures)
     figs["post_failure_sigma_min"] = fig
     if along:
         fig = Figure(figsize=(8.0, 4.2), layout="constrained")

@@ -15,6 +15,10 @@ of the task Jacobian, within the joint limits:
 ``F`` is a weighted sum of smallest singular values, smooth wherever those are simple; the
 result is a local optimum on the manifold, the best of all starts. The gain is reported
 against the first landing point, the configuration closest to the given start.
+
+With ``failures = k > 1`` the objective is the ``k``-failure ``F`` (weighted over the
+``C(n, k)`` failure sets), maximized along the same path; its ``bound`` is NaN (see
+:mod:`ftdesign.robots.workspace`).
 """
 
 from __future__ import annotations
@@ -26,7 +30,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import minimize
 from scipy.spatial.transform import Rotation
 
-from ..checks import check_probabilities, check_vector
+from ..checks import check_failures, check_probabilities, check_vector
 from .chain import KinematicChain, check_configurations
 from .task import TaskSpace, task_jacobian, task_space
 from .workspace import measures_from_jacobians
@@ -76,10 +80,11 @@ class PoseOptimization:
     fault_tolerance, start_fault_tolerance : float
         ``F`` at ``configuration`` and at ``start``.
     worst_case : float
-    post_failure_sigma_min : ndarray, shape (n,)
-        At ``configuration``.
+    post_failure_sigma_min : ndarray, shape (s,)
+        At ``configuration``, one value per failure set (``s = n`` for ``k = 1``).
     bound : float
-        ``sigma_1 F*(w, r)`` at ``configuration`` (see :mod:`ftdesign.robots.workspace`).
+        ``sigma_1 F*(w, r)`` at ``configuration`` (see :mod:`ftdesign.robots.workspace`);
+        NaN for ``k > 1``.
     position_error, orientation_error : float
         Residual distance (m) and rotation angle (rad) from the target.
     starts_at_target : int
@@ -98,6 +103,7 @@ class PoseOptimization:
     position_error: float
     orientation_error: float
     starts_at_target: int
+    failures: int = 1
 
     @property
     def gain(self) -> float:
@@ -171,8 +177,8 @@ class _Problem:
     def __init__(self, chain: KinematicChain, task: TaskSpace, p: NDArray[np.float64],
                  target: NDArray[np.float64], constraint: str,
                  lo: NDArray[np.float64], hi: NDArray[np.float64],
-                 probe: NDArray[np.float64]):
-        self.chain, self.task, self.p = chain, task, p
+                 probe: NDArray[np.float64], failures: int = 1):
+        self.chain, self.task, self.p, self.k = chain, task, p, failures
         self.target, self.constraint = target, constraint
         self.lo, self.hi = lo, hi
         rows = 3 if constraint == "position" else 6
@@ -183,7 +189,8 @@ class _Problem:
         self.rows = len(self.active)
 
     def measures(self, q: NDArray[np.float64]) -> dict:
-        return measures_from_jacobians(task_jacobian(self.chain.jacobian(q), self.task), self.p)
+        return measures_from_jacobians(task_jacobian(self.chain.jacobian(q), self.task), self.p,
+                                       self.k)
 
     def objective(self, q: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
         n = len(q)
@@ -249,6 +256,7 @@ def optimize_at_pose(
     q0: ArrayLike | None = None,
     starts: int = 16,
     seed: int | np.random.Generator | None = 0,
+    failures: int = 1,
 ) -> PoseOptimization:
     """Maximize the fault tolerance along the self-motion manifold at a pose.
 
@@ -267,6 +275,8 @@ def optimize_at_pose(
     starts : int
         Additional seeded random starts within the joint limits.
     seed : int or numpy.random.Generator
+    failures : int
+        Number ``k`` of simultaneous failures whose ``F`` is maximized, ``1 <= k <= n - m``.
 
     Returns
     -------
@@ -284,6 +294,7 @@ def optimize_at_pose(
                          f"joints; fault tolerance needs fewer task rows than joints")
     p = (np.full(chain.n, 1.0 / chain.n) if probabilities is None
          else check_probabilities(probabilities, chain.n))
+    k = check_failures(failures, chain.n, task.m)
     T, constraint = pose_target(target)
     rng = np.random.default_rng(seed)
     lo = np.asarray(chain.lower, dtype=float)
@@ -304,7 +315,7 @@ def optimize_at_pose(
             s_lo[i], s_hi[i] = first[i] - half, first[i] + half
     draws = s_lo + (s_hi - s_lo) * rng.random((int(starts) + PROBE_CONFIGURATIONS, chain.n))
     candidates = [first, *draws[: int(starts)]]
-    prob = _Problem(chain, task, p, T, constraint, lo, hi, draws[int(starts):])
+    prob = _Problem(chain, task, p, T, constraint, lo, hi, draws[int(starts):], k)
     landed = [q for q in (prob.project(c) for c in candidates) if prob.at_target(q)]
     if not landed:
         best_err = min(float(np.linalg.norm(prob.full_residual(prob.project(c))[:3]))
@@ -329,5 +340,5 @@ def optimize_at_pose(
         bound=float(out["bound"][0]),
         position_error=float(np.linalg.norm(e[:3])),
         orientation_error=float(np.linalg.norm(e[3:])) if constraint == "pose" else 0.0,
-        starts_at_target=len(landed),
+        starts_at_target=len(landed), failures=k,
     )

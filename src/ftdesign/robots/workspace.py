@@ -19,6 +19,12 @@ problem (5): ``bound = sigma_1 F*(w, r)`` is the best fault tolerance any arm wi
 pre-failure ``sigma_1`` could have at that configuration, and ``efficiency = F / bound`` lies
 in [0, 1].
 
+With ``failures = k > 1`` the same measures are taken over the ``C(n, k)`` sets of ``k``
+joints that lock at once (:func:`ftdesign.measures.failure_sets`), with the set weights of
+:func:`ftdesign.measures.failure_set_weights`. The optimum ``sigma_1 F*(w, r)`` above is
+proved for single failures only, so for ``k > 1`` ``bound`` and ``efficiency`` are NaN:
+no bound is claimed.
+
 Jacobians are evaluated one configuration at a time by the chain (a loop of C++ calls for
 URDF chains); all the measures are computed on the whole stack at once.
 """
@@ -30,8 +36,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..checks import check_probabilities
-from ..measures import post_failure_sigma_min
+from ..checks import check_failures, check_probabilities
+from ..measures import failure_set_weights, failure_sets, post_failure_sigma_min
 from ..nullspace import optimal_fault_tolerance
 from ..progress import ProgressCallback, no_progress
 from .chain import KinematicChain, check_configurations
@@ -99,9 +105,9 @@ def sample_configurations(
 
 
 def measures_from_jacobians(
-    J: ArrayLike, probabilities: ArrayLike | None = None
+    J: ArrayLike, probabilities: ArrayLike | None = None, failures: int = 1
 ) -> dict[str, NDArray[np.float64]]:
-    """Single-failure measures of a stack of task Jacobians, and the optimal bound.
+    """Fault-tolerance measures of a stack of task Jacobians, and the optimal bound.
 
     Parameters
     ----------
@@ -109,33 +115,48 @@ def measures_from_jacobians(
         Task Jacobians, ``m < n``.
     probabilities : array_like, shape (n,), optional
         Joint failure probabilities; default all equal.
+    failures : int
+        Number ``k`` of simultaneous failures, ``1 <= k <= n - m``.
 
     Returns
     -------
     dict
-        ``singular_values`` (..., m) descending, ``post_failure_sigma_min`` (..., n),
-        ``fault_tolerance`` (...), ``worst_case`` (...), ``bound`` (...) =
-        ``sigma_1 F*(w, n - m)``, and ``weights`` (n,).
+        ``singular_values`` (..., m) descending, ``post_failure_sigma_min`` (..., s) for the
+        ``s = C(n, k)`` failure sets, ``fault_tolerance`` (...), ``worst_case`` (...),
+        ``bound`` (...) = ``sigma_1 F*(w, n - m)`` for ``k = 1`` and NaN for ``k > 1`` (no
+        proved optimum), ``weights`` (n,) = ``p / sum p``, ``failure_sets`` (s, k) 0-based
+        and ``set_weights`` (s,) (equal to ``weights`` for ``k = 1``).
 
     Examples
     --------
     >>> out = measures_from_jacobians([[1.0, 0.0, 1.0], [0.0, 1.0, 1.0]])
     >>> out["post_failure_sigma_min"].round(6).tolist()
     [0.618034, 0.618034, 1.0]
+    >>> out = measures_from_jacobians([[1.0, 0, 0, 1], [0, 1.0, 0, 1]], failures=2)
+    >>> out["failure_sets"].tolist()[:2], bool(np.isnan(out["bound"]))
+    ([[0, 1], [0, 2]], True)
     """
     J = np.asarray(J, dtype=float)
     m, n = J.shape[-2:]
+    k = check_failures(failures, n, m)
     p = np.full(n, 1.0 / n) if probabilities is None else check_probabilities(probabilities, n)
     w = p / p.sum()
-    smin = post_failure_sigma_min(J)
+    ws = w if k == 1 else failure_set_weights(p, n, k)
+    smin = post_failure_sigma_min(J, k)
     sv = np.linalg.svd(J, compute_uv=False)
+    if k == 1:
+        bound = sv[..., 0] * optimal_fault_tolerance(w, 1.0, n - m)
+    else:
+        bound = np.full(sv.shape[:-1], np.nan)
     return {
         "singular_values": sv,
         "post_failure_sigma_min": smin,
-        "fault_tolerance": smin @ w,
+        "fault_tolerance": smin @ ws,
         "worst_case": smin.min(axis=-1),
-        "bound": sv[..., 0] * optimal_fault_tolerance(w, 1.0, n - m),
+        "bound": bound,
         "weights": w,
+        "failure_sets": failure_sets(n, k),
+        "set_weights": ws,
     }
 
 
@@ -180,11 +201,18 @@ class WorkspaceSummary:
         0-based joints whose failure counts for the fractions: those with ``p_i > 0``.
     tolerant_fraction : float or None
         Fraction of samples whose post-failure ``sigma_min`` is at least ``threshold`` for
-        every single failure of a joint that can fail: a failure-tolerant workspace estimate.
+        every failure set that can occur (non-zero weight): a failure-tolerant workspace
+        estimate.
     tolerant_fraction_per_joint : tuple of float or None
-        The same fraction for each joint's failure on its own, all ``n`` joints.
+        The same fraction for each failure set on its own, in the order of
+        ``WorkspaceAnalysis.failure_sets`` (for ``k = 1``: each joint, all ``n`` joints).
     tolerant_fraction_stderr : float or None
         Monte-Carlo standard error ``sqrt(f (1 - f) / N)`` of ``tolerant_fraction``.
+    failures : int
+        Number ``k`` of simultaneous failures.
+    sets_considered : tuple of int
+        0-based indices of the failure sets with non-zero weight (for ``k = 1`` the same as
+        ``joints_considered``).
     """
 
     samples: int
@@ -197,11 +225,13 @@ class WorkspaceSummary:
     tolerant_fraction: float | None
     tolerant_fraction_per_joint: tuple[float, ...] | None
     tolerant_fraction_stderr: float | None = None
+    failures: int = 1
+    sets_considered: tuple[int, ...] | None = None
 
 
 @dataclass(frozen=True, eq=False)
 class WorkspaceAnalysis:
-    """Single-failure fault tolerance of a chain at a set of configurations.
+    """Fault tolerance of a chain at a set of configurations, for ``k`` simultaneous failures.
 
     Attributes
     ----------
@@ -214,11 +244,21 @@ class WorkspaceAnalysis:
         Joint failure probabilities and the weights ``w = p / sum p`` of eq. (4).
     singular_values : ndarray, shape (N, m)
         Pre-failure singular values of the task Jacobian, descending.
-    post_failure_sigma_min : ndarray, shape (N, n)
-        Smallest singular value after joint ``i`` locks (column ``i``).
+    post_failure_sigma_min : ndarray, shape (N, s)
+        Smallest singular value after the joints of failure set ``j`` lock (column ``j``);
+        ``s = n`` for ``k = 1`` (column ``i``: joint ``i`` locks).
     fault_tolerance, worst_case, bound : ndarray, shape (N,)
-        ``F`` of eq. (3), ``min_i ^i sigma_m``, and ``sigma_1 F*(w, r)``.
+        ``F`` of eq. (3), the minimum over all failure sets, and ``sigma_1 F*(w, r)`` (NaN for
+        ``k > 1``: no optimum is proved).
     joint_names : tuple of str
+    failures : int
+        Number ``k`` of simultaneous failures.
+    failure_sets : ndarray of int, shape (s, k), optional
+        0-based joints of each failure set (:func:`ftdesign.measures.failure_sets`); default
+        the single joints.
+    set_weights : ndarray, shape (s,), optional
+        Weight of each failure set (:func:`ftdesign.measures.failure_set_weights`); default
+        ``weights``.
     """
 
     configurations: NDArray[np.float64]
@@ -232,6 +272,19 @@ class WorkspaceAnalysis:
     worst_case: NDArray[np.float64]
     bound: NDArray[np.float64]
     joint_names: tuple[str, ...]
+    failures: int = 1
+    failure_sets: NDArray[np.intp] | None = None
+    set_weights: NDArray[np.float64] | None = None
+
+    def __post_init__(self) -> None:
+        if self.failure_sets is None:
+            object.__setattr__(self, "failure_sets", failure_sets(len(self.weights), 1))
+        if self.set_weights is None:
+            object.__setattr__(self, "set_weights", self.weights)
+
+    def set_labels(self) -> tuple[str, ...]:
+        """1-based labels of the failure sets, such as ``"2+4"``."""
+        return tuple("+".join(str(int(j) + 1) for j in S) for S in self.failure_sets)
 
     @property
     def positions(self) -> NDArray[np.float64]:
@@ -240,9 +293,15 @@ class WorkspaceAnalysis:
 
     @property
     def efficiency(self) -> NDArray[np.float64]:
-        """``F / bound`` in [0, 1], ``nan`` where the Jacobian is zero; shape (N,)."""
+        """``F / bound`` in [0, 1], ``nan`` where the Jacobian is zero or there is no bound
+        (``k > 1``); shape (N,)."""
         with np.errstate(divide="ignore", invalid="ignore"):
             return np.where(self.bound > 0, self.fault_tolerance / self.bound, np.nan)
+
+    @property
+    def has_bound(self) -> bool:
+        """Whether ``bound`` holds the proved optimum (single failures only)."""
+        return bool(np.any(np.isfinite(self.bound)))
 
     def best(self, count: int = 1) -> NDArray[np.intp]:
         """0-based indices of the ``count`` samples with the largest ``F``, best first."""
@@ -251,8 +310,9 @@ class WorkspaceAnalysis:
 
     def tolerant(self, threshold: float) -> NDArray[np.bool_]:
         """Samples whose post-failure ``sigma_min`` is at least ``threshold`` for every
-        joint that can fail (``p_i > 0``); shape (N,)."""
-        can_fail = self.probabilities > 0
+        failure set that can occur (non-zero weight; for ``k = 1`` the joints with
+        ``p_i > 0``); shape (N,)."""
+        can_fail = self.set_weights > 0
         return np.all(self.post_failure_sigma_min[:, can_fail] >= threshold, axis=-1)
 
     def summary(self, threshold: float | None = None, top: int = 5) -> WorkspaceSummary:
@@ -287,6 +347,8 @@ class WorkspaceAnalysis:
             tolerant_fraction=frac,
             tolerant_fraction_per_joint=per_joint,
             tolerant_fraction_stderr=stderr,
+            failures=self.failures,
+            sets_considered=tuple(int(i) for i in np.flatnonzero(self.set_weights > 0)),
         )
 
 
@@ -296,6 +358,7 @@ def analyze_workspace(
     task: TaskSpace | str = "full",
     probabilities: ArrayLike | None = None,
     progress: ProgressCallback | None = None,
+    failures: int = 1,
 ) -> WorkspaceAnalysis:
     """Fault tolerance of ``chain`` at each configuration.
 
@@ -311,6 +374,9 @@ def analyze_workspace(
         Joint failure probabilities (default all equal).
     progress : callable, optional
         ``progress(done, total)``, called as the Jacobians are evaluated.
+    failures : int
+        Number ``k`` of simultaneous failures, ``1 <= k <= n - m``; for ``k > 1`` the bound
+        is NaN (see the module docstring).
 
     Returns
     -------
@@ -347,6 +413,9 @@ def analyze_workspace(
         )
     p = (np.full(chain.n, 1.0 / chain.n) if probabilities is None
          else check_probabilities(probabilities, chain.n))
+    k = check_failures(failures, chain.n, task.m)
+    if k > 1:
+        failure_set_weights(p, chain.n, k)  # fails now if fewer than k joints can fail
     report = progress or no_progress
     N = len(q)
     J = np.empty((N, 6, chain.n))
@@ -357,13 +426,14 @@ def analyze_workspace(
         J[start:stop] = chain.jacobian(q[start:stop])
         poses[start:stop] = chain.forward_kinematics(q[start:stop])
         report(stop, N)
-    out = measures_from_jacobians(task_jacobian(J, task), p)
+    out = measures_from_jacobians(task_jacobian(J, task), p, k)
     return WorkspaceAnalysis(
         configurations=q, poses=poses, task=task, probabilities=p, weights=out["weights"],
         singular_values=out["singular_values"],
         post_failure_sigma_min=out["post_failure_sigma_min"],
         fault_tolerance=out["fault_tolerance"], worst_case=out["worst_case"],
         bound=out["bound"], joint_names=tuple(chain.joint_names),
+        failures=k, failure_sets=out["failure_sets"], set_weights=out["set_weights"],
     )
 
 
