@@ -78,8 +78,9 @@ def analyze(jacobian_file: str | None, urdf_file: str | None, ee_frame: str | No
     set, the measure F of eq. (3), the worst case and the reduced manipulabilities.
 
     With --urdf FILE --ee FRAME or --dh FILE: the same for a robot across its workspace
-    (sampled or given configurations), compared with the optimal bound sigma_1 F*(w), and
-    optionally the most fault-tolerant configuration at an end-effector pose."""
+    (sampled or given configurations), compared with the optimal bound sigma_1 F*(w) (single
+    failures; no bound is claimed for --failures K > 1), and optionally the most
+    fault-tolerant configuration at an end-effector pose."""
     robot_given = [o for o, v in (("--urdf", urdf_file), ("--dh", dh_file)) if v is not None]
     if jacobian_file is not None and robot_given:
         raise UsageFailure(f"give either --jacobian or a robot ({' / '.join(robot_given)}), "

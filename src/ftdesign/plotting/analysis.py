@@ -317,9 +317,11 @@ def analysis_figures(
     -------
     dict of str to Figure
         ``measure_histogram`` (F, worst case and efficiency), ``workspace_map`` (best F per
-        end-effector position) and ``post_failure_sigma_min`` (per-joint bars at the best
-        sample, and at the optimized configuration, against the isotropic optimum with the
-        same sigma_1); with ``along``, also ``along_configurations``.
+        end-effector position) and ``post_failure_sigma_min`` (bars per failure set at the
+        best sample, and at the optimized configuration, against the isotropic optimum with
+        the same sigma_1 for single failures); with ``along``, also
+        ``along_configurations``. For ``k > 1`` failures the efficiency panel says that no
+        bound is proved.
     """
     figs: dict[str, Figure] = {}
     fig = Figure(figsize=(12.0, 4.4), layout="constrained")
