@@ -168,3 +168,35 @@ def test_cli_text_k2_labels_sets(capsys):
     assert re.search(r"lowest sigma_min: [1-7]\+[1-7]: ", out)
     assert re.search(r"weakest set: joints [1-7]\+[1-7]", out)
     assert "F / bound" not in out  # no efficiency row without a bound
+
+
+def test_cli_dh_k2_matches_finite_difference_jacobians(capsys, tmp_path):
+    # Planar 4R from a DH table, planar task (m = 2, r = 2): every pair of failures; the
+    # oracle differentiates the forward kinematics numerically, not the chain's Jacobian.
+    from ftdesign.kinematics import DHLink, DHRobot
+    from ftdesign.robots.dhfile import load_dh
+
+    doc = DHRobot(tuple(DHLink(a, 0.0, 0.0) for a in (0.4, 0.3, 0.2, 0.1)),
+                  name="planar4r").to_dict()
+    path = tmp_path / "p4.json"
+    path.write_text(json.dumps(doc))
+    code = main(["analyze", "--dh", str(path), "--task", "planar", "--failures", "2",
+                 "--samples", "5", "--probabilities", "0.1", "0.2", "0.3", "0.4", "--json"])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    res = json.loads(out)
+    assert [f["joints"] for f in res["failure_sets"]] == [[1, 2], [1, 3], [1, 4], [2, 3],
+                                                           [2, 4], [3, 4]]
+    chain = load_dh(str(path))
+    h = 1e-6
+    for s in res["samples"]:
+        q = np.array(s["q"])
+        dq = h * np.eye(4)
+        plus = chain.forward_kinematics(q + dq)[:, :2, 3]
+        minus = chain.forward_kinematics(q - dq)[:, :2, 3]
+        J = ((plus - minus) / (2 * h)).T  # (2, 4)
+        smin = [np.linalg.svd(np.delete(J, [i - 1, j - 1], axis=1), compute_uv=False)[-1]
+                for i, j in ([1, 2], [1, 3], [1, 4], [2, 3], [2, 4], [3, 4])]
+        assert_allclose(s["post_failure_sigma_min"], smin, atol=1e-8)
+        assert s["fault_tolerance"] == pytest.approx(
+            float(fault_tolerance(J, [0.1, 0.2, 0.3, 0.4], 2)), abs=1e-8)
