@@ -6,9 +6,12 @@ import json
 import re
 import warnings
 from itertools import combinations
+from math import comb
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from numpy.testing import assert_allclose, assert_array_equal
 
 from ftdesign.cli.main import main
@@ -200,3 +203,29 @@ def test_cli_dh_k2_matches_finite_difference_jacobians(capsys, tmp_path):
         assert_allclose(s["post_failure_sigma_min"], smin, atol=1e-8)
         assert s["fault_tolerance"] == pytest.approx(
             float(fault_tolerance(J, [0.1, 0.2, 0.3, 0.4], 2)), abs=1e-8)
+
+
+def test_efficiency_map_rejected_without_bound(k2):
+    from ftdesign.plotting.analysis import plot_workspace_map
+
+    with pytest.raises(ValueError, match="efficiency is not defined for 2 simultaneous"):
+        plot_workspace_map(k2, measure="efficiency")
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(1, 3), st.integers(1, 3), st.integers(0, 2**32 - 1))
+def test_measures_from_jacobians_match_library_measures(m, r, seed):
+    rng = np.random.default_rng(seed)
+    n = m + r
+    k = int(rng.integers(1, r + 1))
+    J = rng.normal(size=(4, m, n))
+    p = rng.uniform(0.01, 1.0, n)
+    out = measures_from_jacobians(J, p, k)
+    assert out["post_failure_sigma_min"].shape == (4, comb(n, k))
+    assert_allclose(out["fault_tolerance"], fault_tolerance(J, p, k), rtol=1e-12)
+    assert_allclose(out["worst_case"], worst_case(J, k), rtol=1e-12)
+    assert_allclose(out["set_weights"].sum(), 1.0)
+    if k == 1:
+        assert np.all(out["fault_tolerance"] <= out["bound"] * (1 + 1e-12))
+    else:
+        assert np.all(np.isnan(out["bound"]))

@@ -162,6 +162,9 @@ def plot_workspace_map(
     """
     if measure not in _MEASURES:
         raise ValueError(f"measure must be one of {', '.join(_MEASURES)}, got {measure!r}")
+    if measure == "efficiency" and not analysis.has_bound:
+        raise ValueError(f"efficiency is not defined for {analysis.failures} simultaneous "
+                         f"failures (no proved bound); map fault_tolerance or worst_case")
     if plane is None:
         plane = "xy" if 2 not in analysis.task.rows else "rz"
     ax = _axes(ax, (6.4, 5.0))
