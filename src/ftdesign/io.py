@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 __all__ = [
+    "check_input_file",
     "load_matrix",
     "load_jacobian",
     "to_jsonable",
@@ -60,6 +61,24 @@ def _read_csv_matrix(path: Path) -> list[list[float]]:
     return rows
 
 
+def check_input_file(path: str | os.PathLike[str]) -> Path:
+    """An existing regular file to read, as a :class:`~pathlib.Path`.
+
+    Raises
+    ------
+    FileNotFoundError
+        If ``path`` does not exist.
+    ValueError
+        If ``path`` is not a regular file (a folder, say).
+    """
+    p = Path(path)
+    if not p.exists():
+        raise FileNotFoundError(f"{p}: no such file")
+    if not p.is_file():
+        raise ValueError(f"{p}: not a regular file")
+    return p
+
+
 def load_matrix(path: str | os.PathLike[str], key: str | None = None) -> NDArray[np.float64]:
     """Load a 2-D numeric array from ``.json``, ``.csv`` or ``.npy``.
 
@@ -84,11 +103,7 @@ def load_matrix(path: str | os.PathLike[str], key: str | None = None) -> NDArray
         If the file cannot be parsed, has an unknown extension, or is not a finite 2-D
         numeric array.
     """
-    p = Path(path)
-    if not p.exists():
-        raise FileNotFoundError(f"{p}: no such file")
-    if not p.is_file():
-        raise ValueError(f"{p}: not a regular file")
+    p = check_input_file(path)
     ext = p.suffix.lower()
     try:
         if ext == ".json":

@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..io import check_input_file
 from ..kinematics import DHLink, DHRobot, check_robot, forward_kinematics, geometric_jacobian
 from .chain import check_configurations
 
@@ -158,11 +159,7 @@ def load_dh(path: str | os.PathLike[str]) -> DHChain:
     ValueError
         If the file cannot be parsed or describes no valid robot; the message names it.
     """
-    p = Path(path)
-    if not p.exists():
-        raise FileNotFoundError(f"{p}: no such file")
-    if not p.is_file():
-        raise ValueError(f"{p}: not a regular file")
+    p = check_input_file(path)
     ext = p.suffix.lower()
     try:
         if ext == ".csv":

@@ -19,12 +19,12 @@ import os
 import tempfile
 from collections.abc import Iterator
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..io import check_input_file
 from .chain import check_configurations
 
 __all__ = ["UrdfChain", "load_urdf", "JOINT_KIND_OF_PINOCCHIO"]
@@ -247,11 +247,7 @@ def load_urdf(
     if text:
         label, where = "URDF text", ""
     else:
-        path = Path(source)
-        if not path.exists():
-            raise FileNotFoundError(f"{path}: no such file")
-        if not path.is_file():
-            raise ValueError(f"{path}: not a regular file")
+        path = check_input_file(source)
         label, where = str(path), str(path)
     with _captured_stderr() as lines:
         try:
