@@ -174,3 +174,15 @@ def test_worst_case_over_all_sets_and_over_possible_sets():
                     ft.measures.worst_case(Js, 2), rtol=0, atol=0)
     with pytest.raises(ValueError, match="at least one positive"):
         ft.measures.min_over_possible_sets([1.0, 2.0], [0.0, 0.0])
+
+
+def test_numpy_route_within_1e10_relative_of_the_svd_loop():
+    # Plain Gram eigenvalues carry about eps * lambda_max / lambda relative error; the numpy
+    # route sends the values below RTOL_GRAM_REFINE_NUMPY to the SVD so that this stays under
+    # 1e-10 on a large random stack (with the compiled route's 1e-6 it reached 1.1e-10 here).
+    rng = np.random.default_rng(0)
+    J = rng.standard_normal((20000, 6, 7))
+    ref = np.stack([np.linalg.svd(np.delete(J, f, axis=2), compute_uv=False)[:, -1]
+                    for f in range(7)], -1)
+    got = ft.post_failure_sigma_min(J, backend="numpy")
+    assert np.max(np.abs(got - ref) / ref) <= 1e-10

@@ -11,8 +11,9 @@ weighted as :func:`ftdesign.probabilities.failure_set_weights` defines.
 All functions take stacks of Jacobians of shape ``(..., m, n)``. Singular values after a
 failure come from the eigenvalues of the ``m x m`` Gram matrix ``J J^T - sum_S j_i j_i^T``,
 which is several times faster than an SVD of each reduced Jacobian; any value whose square
-falls below ``RTOL_GRAM_REFINE`` times the largest eigenvalue of ``J J^T`` is recomputed
-from an SVD of the reduced Jacobian, so small singular values keep full accuracy.
+falls below ``RTOL_GRAM_REFINE_NUMPY`` times the largest eigenvalue of ``J J^T`` is
+recomputed from an SVD of the reduced Jacobian, so small singular values keep full accuracy
+and every value is within 1e-10 relative of the SVD's.
 
 Backends: the functions that compute post-failure values take ``backend`` (``"auto"``,
 ``"numba"`` or ``"numpy"``, :func:`ftdesign._compiled.resolve_backend`). The numpy route
@@ -49,7 +50,7 @@ from .probabilities import (
     probabilities_or_equal,
     weights_from_probabilities,
 )
-from .tolerances import RTOL_GRAM_REFINE, RTOL_RANK
+from .tolerances import RTOL_GRAM_REFINE, RTOL_GRAM_REFINE_NUMPY, RTOL_RANK
 
 __all__ = [
     "FaultToleranceAnalysis",
@@ -221,7 +222,7 @@ def _post_failure_sv_unit(J: NDArray[np.float64], sets: NDArray[np.intp]) -> NDA
         Gs = G[:, None] - outer[:, sets].sum(axis=2)  # (b, s, m, m)
         lam = np.linalg.eigvalsh(Gs)  # ascending
         scale = np.linalg.eigvalsh(G)[:, -1]  # largest eigenvalue of J J^T
-        refine = lam[..., 0] < RTOL_GRAM_REFINE * scale[:, None]
+        refine = lam[..., 0] < RTOL_GRAM_REFINE_NUMPY * scale[:, None]
         sv = np.sqrt(np.clip(lam, 0.0, None))
         if np.any(refine):
             bi, si = np.nonzero(refine)

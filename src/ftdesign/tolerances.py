@@ -40,6 +40,13 @@ ATOL_NULL_SPACE = 1e-10
 #: relative accuracy of tiny singular values).
 RTOL_GRAM_REFINE = 1e-6
 
+#: The same threshold for the numpy route (:mod:`ftdesign.measures`), which keeps plain
+#: eigenvalues of the Gram matrix rather than Rayleigh quotients: such a value carries about
+#: ``eps lambda_max / lambda`` relative error, so values below this fraction go to the SVD
+#: and the route stays within 1e-10 relative of a per-matrix SVD (about 2e-11 at the
+#: threshold).
+RTOL_GRAM_REFINE_NUMPY = 1e-5
+
 #: Relative rank tolerance: a singular value below ``RTOL_RANK * sigma_max`` counts as zero.
 RTOL_RANK = 1e-12
 
