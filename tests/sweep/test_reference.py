@@ -257,3 +257,34 @@ def test_degenerate_designs_are_zero():
         out = evaluate_design(lengths, SweepSpec(points=20, manifold_samples=36))
         assert out["same_objective"] == 0.0
         assert np.all(out["any_components"] == 0.0)
+
+
+@st.composite
+def _designs(draw):
+    """Link lengths (3 or 4 links, some possibly zero) and non-negative case rows."""
+    n = draw(st.sampled_from([3, 3, 4]))
+    lengths = [draw(st.sampled_from([0.0, 0.05, 0.2, 0.3, 0.5, 0.7])) for _ in range(n)]
+    if sum(lengths[1:]) == 0.0:
+        lengths[-1] = 0.4
+    rows = draw(st.lists(st.lists(st.sampled_from([0.0, 0.0, 0.25, 0.5, 1.0]), min_size=n,
+                                  max_size=n).filter(lambda r: sum(r) > 0),
+                         min_size=1, max_size=5))
+    samples = draw(st.sampled_from([24, 36, 90]))
+    points = draw(st.integers(20, 700))
+    return lengths, rows, samples, points
+
+
+@given(_designs())
+def test_compiled_maxima_equal_the_numpy_route_to_the_last_bit(design):
+    # the compiled loop skips samples by a Lipschitz bound and visits only reachable runs of
+    # points; maxima are exact, so it must equal the numpy route's dense maxima bit for bit
+    pytest.importorskip("numba", reason="the fast extra (numba) is not installed")
+    lengths, rows, samples, points = design
+    total = sum(lengths)
+    lengths = [x / total for x in lengths]
+    cases = FailureCases.from_probabilities(rows)
+    ms = manifold_samples(lengths, samples)
+    pts = workspace_points(lengths, points)
+    a = point_maxima(ms, pts, cases, backend="numpy")
+    b = point_maxima(ms, pts, cases, backend="numba")
+    assert np.array_equal(a, b)

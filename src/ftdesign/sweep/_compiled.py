@@ -1,11 +1,13 @@
 """Compiled (numba) loop of :func:`ftdesign.sweep.kernel.point_maxima`.
 
-The arithmetic is that of the numpy route in :mod:`ftdesign.sweep.kernel`, fused into
-loops whose innermost index is the point, so that LLVM can vectorize them: for every
-manifold sample ``j``, only the contiguous range of radius-sorted points that the sample
-can reach is visited, and each case keeps a running maximum per point. Compiled without
-``fastmath``, so the IEEE semantics (and the answer, to rounding) are those of the numpy
-route. Imported only when the ``numba`` backend is requested.
+The arithmetic is that of the numpy route in :mod:`ftdesign.sweep.kernel`, in loops whose
+innermost index is the point, so that LLVM can vectorize them. For every manifold sample
+only the points it reaches are visited: they form one contiguous run of the radius-sorted
+points (found from the ends of the padded band), so no feasibility mask is carried. Each
+case keeps a running maximum per point, and a sample is skipped for a block of points
+when a Lipschitz bound proves it cannot raise any of the block's maxima (see
+:func:`maxima_loop`). Compiled without ``fastmath``, so the IEEE semantics (and the
+answer, to the last bit) are those of the numpy route.
 
 When at most one failure depends on the elbow branch (every planar 3R), the better branch
 of that failure is the better branch of every case, because the weights are non-negative
@@ -22,141 +24,350 @@ __all__ = ["maxima_loop"]
 
 
 @njit(cache=True, nogil=True)
-def _accumulate(acc, feas, wc, sig, size):  # pragma: no cover - compiled
-    """``acc[:size] = feas + sum_f wc[f] sig[f]``: one case's component on one branch."""
-    for i in range(size):
-        acc[i] = feas[i]
-    for f in range(wc.size):
-        w = wc[f]
-        if w == 0.0:
-            continue
-        s = sig[f]
-        if w == 1.0:
-            for i in range(size):
-                acc[i] = acc[i] + s[i]
-        else:
-            for i in range(size):
-                acc[i] = acc[i] + w * s[i]
+def _feasible_range(r2, lo, hi, la2, rj):  # pragma: no cover - compiled
+    """The points ``lo <= i < hi`` of a band that sample ``rj`` reaches (``g^2 >= 0``).
+
+    ``g^2 = l_a^2 rho^2 - h^2`` with ``h = (r^2 - l_a^2 - rho^2) / 2`` is, in floating
+    point too, non-decreasing and then non-increasing along radius-sorted points (every
+    operation is monotone in its argument), so the reachable points are one contiguous run;
+    only its ends are searched.
+    """
+    while lo < hi:
+        h = 0.5 * (r2[lo] - (la2 + rj))
+        if la2 * rj - h * h >= 0.0:
+            break
+        lo += 1
+    while hi > lo:
+        h = 0.5 * (r2[hi - 1] - (la2 + rj))
+        if la2 * rj - h * h >= 0.0:
+            break
+        hi -= 1
+    return lo, hi
 
 
 @njit(cache=True, nogil=True)
+def _max_into(ov, base, size):  # pragma: no cover - compiled
+    """``ov[:size] = max(ov, base)`` for a constant ``base``."""
+    for i in range(size):
+        ov[i] = base if base > ov[i] else ov[i]
+
+
+@njit(cache=True, nogil=True)
+def _max_into_1(ov, base, w, s, size):  # pragma: no cover - compiled
+    """``ov = max(ov, base + w s)``, the sum in the order of the numpy route."""
+    if w == 1.0 and base == 0.0:
+        for i in range(size):
+            v = s[i]
+            ov[i] = v if v > ov[i] else ov[i]
+    else:
+        for i in range(size):
+            v = base + w * s[i]
+            ov[i] = v if v > ov[i] else ov[i]
+
+
+@njit(cache=True, nogil=True)
+def _max_into_2(ov, base, w1, s1, w2, s2, size):  # pragma: no cover - compiled
+    """``ov = max(ov, (base + w1 s1) + w2 s2)``."""
+    for i in range(size):
+        v = (base + w1 * s1[i]) + w2 * s2[i]
+        ov[i] = v if v > ov[i] else ov[i]
+
+
+@njit(cache=True, nogil=True)
+def _accumulate(acc, base, wc, sig, row, size):  # pragma: no cover - compiled
+    """``acc[:size] = base + sum_f wc[f] sig[row[f], f]`` over the failures with
+    ``row[f] >= 0`` (those whose values depend on the point), in the numpy route's order."""
+    for i in range(size):
+        acc[i] = base
+    for f in range(wc.size):
+        w = wc[f]
+        if w == 0.0 or row[f] < 0:
+            continue
+        s = sig[row[f], f]
+        for i in range(size):
+            acc[i] = acc[i] + w * s[i]
+
+
+@njit(cache=True, nogil=True)
+def _linear(rv, al, be, m, tq, a1, a2, sign, both, s0, size):  # pragma: no cover
+    """Twice sigma_min when one column besides ``x`` is left: ``s = 2 sqrt(m) |x x v|``;
+    ``both`` takes the better branch, ``|u| + |w|``, else the branch of ``sign``."""
+    root2 = 2.0 * np.sqrt(m)
+    for i in range(size):
+        t = m * rv[i] + tq
+        u = al[i] * a1
+        w = be[i] * a2
+        if both:
+            s = root2 * (abs(u) + abs(w))
+        else:
+            s = root2 * abs(u + sign * w)
+        d = t - s
+        s0[i] = np.sqrt(t + s) - np.sqrt(d if d > 0.0 else 0.0)
+
+
+@njit(cache=True, nogil=True)
+def _quadratic(rv, al, be, m, tq, dq, a1, a2, a3, sign, both, s0, size):  # pragma: no cover
+    """Twice sigma_min from ``det G = det Q + m (alpha^2 e1 + 2 s alpha beta e2 +
+    beta^2 e3)``; ``both`` takes the better branch (``+ |2 alpha beta e2|``)."""
+    for i in range(size):
+        t = m * rv[i] + tq
+        alpha = al[i]
+        beta = be[i]
+        common = alpha * alpha * a1 + beta * beta * a3
+        cross = 2.0 * alpha * beta * a2
+        if both:
+            det = dq + m * (common + abs(cross))
+        else:
+            det = dq + m * (common + sign * cross)
+        s = 2.0 * np.sqrt(det if det > 0.0 else 0.0)
+        d = t - s
+        s0[i] = np.sqrt(t + s) - np.sqrt(d if d > 0.0 else 0.0)
+
+
+@njit(cache=True, nogil=True)
+def _values(rv, size, la2, rj, ij, j, mode, mult, used, one_branch, trQ, detQ, e1, e2, e3,
+            al, be, sig):  # pragma: no cover - compiled
+    """Twice sigma_min of every used, point-dependent failure at the points ``rv[:size]``
+    (squared radii) reached by sample ``j``: ``sig[0, f]`` (branch +1, or the better branch
+    when at most one failure depends on the branch) and ``sig[1, f]`` (branch -1)."""
+    for i in range(size):
+        h = 0.5 * (rv[i] - (la2 + rj))
+        g2 = la2 * rj - h * h
+        g = np.sqrt(g2 if g2 > 0.0 else 0.0)
+        al[i] = 1.0 + h * ij
+        be[i] = g * ij
+    for f in range(mult.size):
+        kind = mode[f]
+        if kind == 0 or not used[f]:
+            continue
+        m = mult[f]
+        if kind == 3 or kind == 4:  # LINEAR (_BRANCHLESS)
+            # the one branch-dependent failure: with non-negative weights its better branch
+            # is the better branch of every case, max(|u+w|, |u-w|) = |u| + |w|
+            both = one_branch and kind == 3
+            _linear(rv, al, be, m, trQ[f, j], e1[f, j], e2[f, j], 1.0, both, sig[0, f], size)
+            if kind == 3 and not one_branch:
+                _linear(rv, al, be, m, trQ[f, j], e1[f, j], e2[f, j], -1.0, False, sig[1, f],
+                        size)
+        else:  # QUADRATIC (_BRANCHLESS): kind 1 (2)
+            both = one_branch and kind == 1
+            a2 = e2[f, j] if kind == 1 else 0.0
+            _quadratic(rv, al, be, m, trQ[f, j], detQ[f, j], e1[f, j], a2, e3[f, j], 1.0, both,
+                       sig[0, f], size)
+            if kind == 1 and not one_branch:
+                _quadratic(rv, al, be, m, trQ[f, j], detQ[f, j], e1[f, j], a2, e3[f, j], -1.0,
+                           False, sig[1, f], size)
+
+
+@njit(cache=True, nogil=True)
+def _fixed_base(wc, mode, sig_fixed, j):  # pragma: no cover - compiled
+    """A case's terms of the failures that do not depend on the point, summed first as in
+    the numpy route (only joint 0 can be such a failure, so the order of the sum is kept)."""
+    base = 0.0
+    for f in range(wc.size):
+        if wc[f] != 0.0 and mode[f] == 0:
+            base = base + wc[f] * sig_fixed[f, j]
+    return base
+
+
+@njit(cache=True, nogil=True)
+def _case_values(acc0, acc1, base, wc, sig, row0, row1, one_branch, size):
+    """A case's value ``base + sum_f w_f sig_f`` at ``size`` points, into ``acc0`` (the
+    better branch)."""  # pragma: no cover - compiled
+    _accumulate(acc0, base, wc, sig, row0, size)
+    if not one_branch:
+        _accumulate(acc1, base, wc, sig, row1, size)
+        for i in range(size):
+            acc0[i] = acc0[i] if acc0[i] > acc1[i] else acc1[i]
+
+
+@njit(cache=True, nogil=True)
+def _sample_order(J, stride):  # pragma: no cover - compiled
+    """Every ``stride``-th sample first, then the rest: early samples spread over the
+    manifold give good running maxima, which lets later samples be skipped by the bound."""
+    order = np.empty(J, dtype=np.int64)
+    k = 0
+    for j in range(0, J, stride):
+        order[k] = j
+        k += 1
+    for j in range(J):
+        if j % stride != 0:
+            order[k] = j
+            k += 1
+    return order
+
+
+@njit(cache=True, nogil=True)
+def _skip_where_bounded(skip, bound, m, lip, bm, acc0, acc1, base, wc, sigb, row0, row1,
+                        one_branch, nvar, fa, fb):  # pragma: no cover - compiled
+    """``skip[t] &=`` (value at block ``t``'s middle + ``lip * bound[t]`` <= ``bm[t]``)."""
+    if one_branch and nvar <= 2:
+        wa = wc[fa] if nvar >= 1 else 0.0
+        wb = wc[fb] if nvar == 2 else 0.0
+        sa = sigb[0, fa]
+        sb = sigb[0, fb]
+        for t in range(m):
+            v = base
+            if nvar >= 1:
+                v = v + wa * sa[t]
+            if nvar == 2:
+                v = v + wb * sb[t]
+            skip[t] = skip[t] and v + lip * bound[t] + 1e-12 <= bm[t]
+        return
+    _case_values(acc0, acc1, base, wc, sigb, row0, row1, one_branch, m)
+    for t in range(m):
+        skip[t] = skip[t] and acc0[t] + lip * bound[t] + 1e-12 <= bm[t]
+
+
+#: Points per block of the bound that skips a sample for a whole block (see maxima_loop).
+BLOCK = 16
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
 def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, detQ, e1, e2,
                 e3, weights, one_branch, out):  # pragma: no cover - compiled
+    """``out[c, k]``: the largest value of case ``c`` over the samples reaching point ``k``.
+
+    Exact skipping: in the frame of link ``a + 1`` a sample's configurations are the angle
+    ``psi`` between link ``a`` and ``V`` (``h = l_a rho cos psi``), and only the ``m_f``
+    columns equal to ``x`` move with it, at speed ``l_a``; by Weyl's inequality each
+    post-failure sigma_min is ``sqrt(m_f) l_a``-Lipschitz in ``psi``. For a block of
+    radius-sorted points inside a sample's reach, the value at the block's middle point
+    plus that constant times the largest ``|psi - psi_mid|`` (from ``dpsi/dh = -1/g`` and
+    the concavity of ``g``) bounds every value of the block. When the bound does not
+    exceed the smallest running maximum of the block, for every case, the sample cannot
+    change the block's maxima and is skipped there. Maxima are exact, so the answer is the
+    one of evaluating every pair, to the last bit, whatever the order of the samples.
+    """
     K = r2.size
     J = rho2.size
     n = mult.size
     C = weights.shape[0]
     la2 = la * la
-    sig0 = np.empty((n, K))
-    sig1 = np.empty((n, K))
-    feas = np.empty(K)
+    B = BLOCK
+    nb = K // B  # full blocks; a last partial block is never skipped
+    sig = np.empty((2, n, K))
     al = np.empty(K)
     be = np.empty(K)
-    aa = np.empty(K)
-    bb = np.empty(K)
-    ab2 = np.empty(K)
     acc0 = np.empty(K)
     acc1 = np.empty(K)
-    out[:, :] = -np.inf
-    for j in range(J):
-        k0 = k_lo[j]
-        size = k_hi[j] - k0
-        if size <= 0:
-            continue
-        rv = r2[k0:k0 + size]
-        rj = rho2[j]
-        ij = inv_rho2[j]
-        for i in range(size):
-            h = 0.5 * (rv[i] - (la2 + rj))
-            g2 = la2 * rj - h * h
-            feas[i] = 0.0 if g2 >= 0.0 else -np.inf
-            g = np.sqrt(g2 if g2 > 0.0 else 0.0)
-            alpha = 1.0 + h * ij
-            beta = g * ij
-            al[i] = alpha
-            be[i] = beta
-            aa[i] = alpha * alpha
-            bb[i] = beta * beta
-            ab2[i] = 2.0 * alpha * beta
+    sigb = np.empty((2, n, max(nb, 1)))
+    alb = np.empty(max(nb, 1))
+    beb = np.empty(max(nb, 1))
+    bound = np.empty(max(nb, 1))
+    skip = np.zeros(max(nb, 1), dtype=np.bool_)
+    blockmin = np.full((C, max(nb, 1)), -np.inf)
+    r2mid = np.empty(max(nb, 1))
+    r2edge = np.empty(nb + 1)  # first point of each block, and a point past the last
+    hedge = np.empty(nb + 1)
+    gedge = np.empty(nb + 1)
+    for b in range(nb):
+        r2mid[b] = r2[b * B + B // 2]
+        r2edge[b] = r2[b * B]
+    r2edge[nb] = r2[min(nb * B, K - 1)]
+    # which failures are used, which depend on the branch
+    used = np.zeros(n, dtype=np.bool_)
+    for c in range(C):
         for f in range(n):
-            kind = mode[f]
-            m = mult[f]
-            s0 = sig0[f]
-            s1 = sig1[f]
-            if kind == 0:  # FIXED
-                v = sig_fixed[f, j]
-                for i in range(size):
-                    s0[i] = v
-                    s1[i] = v
+            if weights[c, f] != 0.0:
+                used[f] = True
+    branchy = (mode == 1) | (mode == 3)
+    row0 = np.where(mode != 0, 0, -1)  # branch +1 (or the better branch): sig[0]
+    row1 = np.where(branchy, 1, row0)  # branch -1: sig[1] where the branch matters
+    # per case: the point-dependent failures (up to two take a fused loop) and the
+    # Lipschitz constant of its value (twice sigma_min) in psi
+    nvar = np.zeros(C, dtype=np.int64)
+    fa = np.zeros(C, dtype=np.int64)
+    fb = np.zeros(C, dtype=np.int64)
+    lip = np.zeros(C)
+    for c in range(C):
+        for f in range(n):
+            if weights[c, f] != 0.0 and mode[f] != 0:
+                if nvar[c] == 0:
+                    fa[c] = f
+                elif nvar[c] == 1:
+                    fb[c] = f
+                nvar[c] += 1
+                lip[c] += weights[c, f] * 2.0 * la * np.sqrt(mult[f])
+    out[:, :] = -np.inf
+    order = _sample_order(J, 8)
+    first_pass = (J + 7) // 8
+    for jj in range(J):
+        j = order[jj]
+        rj = rho2[j]
+        lo, hi = _feasible_range(r2, k_lo[j], k_hi[j], la2, rj)
+        if hi <= lo:
+            continue
+        ij = inv_rho2[j]
+        lr = la2 * rj
+        # the full blocks inside [lo, hi) and their bounds (none during the first pass,
+        # before every block has running maxima)
+        b0 = (lo + B - 1) // B
+        b1 = hi // B  # blocks b0 .. b1-1
+        m = b1 - b0 if jj >= first_pass else 0
+        if m > 0:
+            _values(r2mid[b0:b1], m, la2, rj, ij, j, mode, mult, used, one_branch, trQ, detQ,
+                    e1, e2, e3, alb, beb, sigb)
+            # |psi - psi_mid| <= |h - h_mid| / min g over the interval (g is concave in h);
+            # block b lies between the first points of blocks b and b + 1
+            for t in range(m + 1):
+                h = 0.5 * (r2edge[b0 + t] - (la2 + rj))
+                hedge[t] = h
+                gedge[t] = np.sqrt(max(lr - h * h, 0.0))
+            for t in range(m):
+                h_md = alb[t] * rj - rj  # h at the middle point, (alpha - 1) rho^2
+                g_md = beb[t] * rj
+                d1 = (h_md - hedge[t]) / min(gedge[t], g_md)
+                d2 = (hedge[t + 1] - h_md) / min(g_md, gedge[t + 1])
+                bound[t] = (d1 if d1 > d2 else d2) * (1.0 + 1e-6)
+                skip[t] = True
+            for c in range(C):
+                _skip_where_bounded(skip, bound, m, lip[c], blockmin[c, b0:b1], acc0, acc1,
+                                    _fixed_base(weights[c], mode, sig_fixed, j), weights[c],
+                                    sigb, row0, row1, one_branch, nvar[c], fa[c], fb[c])
+        # evaluate the runs of points that are not skipped
+        s = lo
+        while s < hi:
+            # advance over skipped full blocks
+            t = s // B - b0
+            if s % B == 0 and 0 <= t < m and skip[t]:
+                s += B
                 continue
-            tq = trQ[f, j]
-            dq = detQ[f, j]
-            a1 = e1[f, j]
-            a2 = e2[f, j]
-            a3 = e3[f, j]
-            if kind == 3 or kind == 4:  # LINEAR (_BRANCHLESS)
-                root2 = 2.0 * np.sqrt(m)
-                for i in range(size):
-                    t = m * rv[i] + tq
-                    u = al[i] * a1
-                    w = be[i] * a2
-                    if one_branch and kind == 3:
-                        # the only branch-dependent failure: with non-negative weights the
-                        # better branch wins every case, max(|u+w|, |u-w|) = |u| + |w|
-                        s = root2 * (abs(u) + abs(w))
-                    else:
-                        s = root2 * abs(u + w)
-                    d = t - s
-                    s0[i] = np.sqrt(t + s) - np.sqrt(d if d > 0.0 else 0.0)
-                    if kind == 4 or one_branch:
-                        s1[i] = s0[i]
-                    else:
-                        s = root2 * abs(u - w)
-                        d = t - s
-                        s1[i] = np.sqrt(t + s) - np.sqrt(d if d > 0.0 else 0.0)
-            elif kind == 2:  # QUADRATIC_BRANCHLESS
-                for i in range(size):
-                    t = m * rv[i] + tq
-                    det = dq + m * (aa[i] * a1 + bb[i] * a3)
-                    s = 2.0 * np.sqrt(det if det > 0.0 else 0.0)
-                    d = t - s
-                    v = np.sqrt(t + s) - np.sqrt(d if d > 0.0 else 0.0)
-                    s0[i] = v
-                    s1[i] = v
-            elif one_branch:  # QUADRATIC, the only branch-dependent failure (see above)
-                for i in range(size):
-                    t = m * rv[i] + tq
-                    det = dq + m * (aa[i] * a1 + bb[i] * a3 + abs(ab2[i] * a2))
-                    s = 2.0 * np.sqrt(det if det > 0.0 else 0.0)
-                    d = t - s
-                    v = np.sqrt(t + s) - np.sqrt(d if d > 0.0 else 0.0)
-                    s0[i] = v
-                    s1[i] = v
-            else:  # QUADRATIC
-                for i in range(size):
-                    t = m * rv[i] + tq
-                    common = aa[i] * a1 + bb[i] * a3
-                    cross = ab2[i] * a2
-                    det = dq + m * (common + cross)
-                    s = 2.0 * np.sqrt(det if det > 0.0 else 0.0)
-                    d = t - s
-                    s0[i] = np.sqrt(t + s) - np.sqrt(d if d > 0.0 else 0.0)
-                    det = dq + m * (common - cross)
-                    s = 2.0 * np.sqrt(det if det > 0.0 else 0.0)
-                    d = t - s
-                    s1[i] = np.sqrt(t + s) - np.sqrt(d if d > 0.0 else 0.0)
-        for c in range(C):
-            _accumulate(acc0, feas, weights[c], sig0, size)
-            if not one_branch:
-                _accumulate(acc1, feas, weights[c], sig1, size)
-            ov = out[c, k0:k0 + size]
-            if one_branch:
-                for i in range(size):
-                    ov[i] = acc0[i] if acc0[i] > ov[i] else ov[i]
-            else:
-                for i in range(size):
-                    best = acc0[i] if acc0[i] > acc1[i] else acc1[i]
-                    ov[i] = best if best > ov[i] else ov[i]
+            e = s
+            while e < hi:
+                t = e // B - b0
+                if e % B == 0 and 0 <= t < m and skip[t]:
+                    break
+                e = min(hi, (e // B + 1) * B)
+            size = e - s
+            rv = r2[s:e]
+            _values(rv, size, la2, rj, ij, j, mode, mult, used, one_branch, trQ, detQ, e1, e2,
+                    e3, al, be, sig)
+            for c in range(C):
+                wc = weights[c]
+                base = _fixed_base(wc, mode, sig_fixed, j)
+                ov = out[c, s:e]
+                if nvar[c] == 0:
+                    _max_into(ov, base, size)
+                elif one_branch and nvar[c] == 1:
+                    _max_into_1(ov, base, wc[fa[c]], sig[0, fa[c]], size)
+                elif one_branch and nvar[c] == 2:
+                    _max_into_2(ov, base, wc[fa[c]], sig[0, fa[c]], wc[fb[c]], sig[0, fb[c]],
+                                size)
+                else:
+                    _case_values(acc0, acc1, base, wc, sig, row0, row1, one_branch, size)
+                    for i in range(size):
+                        v = acc0[i]
+                        ov[i] = v if v > ov[i] else ov[i]
+                # the running minima of the full blocks this run touched
+                bm = blockmin[c]
+                oc = out[c]
+                for b in range(s // B, min((e + B - 1) // B, nb)):
+                    low = oc[b * B]
+                    for i in range(b * B + 1, b * B + B):
+                        low = oc[i] if oc[i] < low else low
+                    bm[b] = low
+            s = e
     for c in range(C):
         for k in range(K):
             out[c, k] = 0.5 * out[c, k]

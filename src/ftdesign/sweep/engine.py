@@ -35,7 +35,7 @@ from ..progress import ProgressCallback, no_progress
 from ..tolerances import TIE_RTOL, TIE_RTOL_MAX, VALUE_ATOL
 from .cases import FailureCases, eq30_cases
 from .checkpoint import Checkpoint, check_chunk
-from .kernel import BACKENDS, point_maxima, resolve_backend, sample_values
+from .kernel import BACKENDS, point_maxima, points_sample_values, resolve_backend
 from .manifold import configurations_from_samples, manifold_samples, wrap_angle
 from .planar import SAMPLINGS, design_count, design_grid, workspace_points
 from .result import FIELDS, VARIANTS, SweepResult
@@ -167,6 +167,13 @@ def _cached_grid(n: int, step: float) -> NDArray[np.float64]:
     return grid
 
 
+def _base_only(point: NDArray[np.float64], n: int) -> NDArray[np.float64]:
+    """The configuration of a degenerate design (only the base joint moves the point)."""
+    q = np.zeros(n)
+    q[0] = np.arctan2(point[1], point[0])
+    return q
+
+
 def evaluate_design(
     link_lengths: ArrayLike, spec: SweepSpec, cases: FailureCases | None = None
 ) -> dict[str, NDArray[np.float64]]:
@@ -201,33 +208,46 @@ def evaluate_design(
     total = np.where(reachable, lam @ np.where(reachable, G, 0.0), -np.inf)
     k_same = int(np.argmax(total))
     k_any = [int(np.argmax(G[c])) for c in range(C)]
-    cache: dict[int, NDArray[np.float64]] = {}
-
-    def configuration(c: int, k: int, reference=None) -> NDArray[np.float64]:
-        if ms.degenerate:
-            q = np.zeros(n)
-            q[0] = np.arctan2(pts[k, 1], pts[k, 0])
-            return q
-        if k not in cache:
-            cache[k] = sample_values(ms, pts[k], cases, limits=limits)
-        vals = cache[k][c]
-        best = float(vals.max())
-        if abs(best - G[c, k]) > VALUE_ATOL:  # pragma: no cover - internal consistency
-            raise RuntimeError(f"recovered value {best} differs from maximum {G[c, k]}")
-        tol = min(TIE_RTOL * (2 * np.pi / spec.manifold_samples) ** 2, TIE_RTOL_MAX) * abs(best)
-        b, j = np.nonzero(vals >= best - tol)
-        if reference is None:  # the first case: its exact maximum
-            b, j = np.nonzero(vals >= best)
-        q = configurations_from_samples(ms, np.broadcast_to(pts[k], (b.size, 2)), j, b)
-        if reference is None or b.size == 1:
-            return q[0]
-        gap = np.abs(wrap_angle(q - reference)).sum(axis=1)
-        return q[int(np.argmin(gap))]
 
     def configurations(ks: list[int]) -> NDArray[np.float64]:
-        first = configuration(0, ks[0])
-        return np.stack([first] + [configuration(c, k, first) for c, k in enumerate(ks)
-                                   if c > 0])
+        """The configuration reaching each case's maximum, case ``c`` at point ``ks[c]``.
+
+        The first case takes its exact maximum (the first such sample); every other case
+        takes, among its samples within the tie tolerance of its maximum, the one closest
+        to the first case's configuration. All cases' samples at all points are evaluated
+        and turned into configurations in one batch.
+        """
+        if ms.degenerate:
+            return np.stack([_base_only(pts[k], n) for k in ks])
+        uniq = sorted(set(ks))
+        vals = points_sample_values(ms, pts[uniq], cases, limits=limits)  # (C, P, 2, J)
+        at = {k: i for i, k in enumerate(uniq)}
+        picks = []
+        for c, k in enumerate(ks):
+            v = vals[c, at[k]]
+            best = float(v.max())
+            if abs(best - G[c, k]) > VALUE_ATOL:  # pragma: no cover - internal consistency
+                raise RuntimeError(f"recovered value {best} differs from maximum {G[c, k]}")
+            if c == 0:  # the first case: its exact maximum
+                b, j = np.nonzero(v >= best)
+            else:
+                tol = min(TIE_RTOL * (2 * np.pi / spec.manifold_samples) ** 2,
+                          TIE_RTOL_MAX) * abs(best)
+                b, j = np.nonzero(v >= best - tol)
+            picks.append((np.full(b.size, k), j, b))
+        kk, jj, bb = (np.concatenate(x) for x in zip(*picks, strict=True))
+        q_all = configurations_from_samples(ms, pts[kk], jj, bb)
+        sizes = np.cumsum([0] + [p[0].size for p in picks])
+        first = q_all[0]
+        rows = [first]
+        for c in range(1, len(ks)):
+            q = q_all[sizes[c]:sizes[c + 1]]
+            if q.shape[0] == 1:
+                rows.append(q[0])
+                continue
+            gap = np.abs(wrap_angle(q - first)).sum(axis=1)
+            rows.append(q[int(np.argmin(gap))])
+        return np.stack(rows)
 
     out["same_objective"] = np.array(total[k_same])
     out["same_components"] = G[:, k_same].copy()

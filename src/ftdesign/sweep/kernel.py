@@ -31,7 +31,8 @@ from ..tolerances import ATOL_JOINT_LIMIT, RTOL_BRANCHLESS, RTOL_REACH_PAD
 from .cases import FailureCases
 from .manifold import ManifoldSamples, configurations_from_samples
 
-__all__ = ["point_maxima", "sample_values", "resolve_backend", "BACKENDS", "BLOCK_ELEMENTS"]
+__all__ = ["point_maxima", "sample_values", "points_sample_values", "resolve_backend",
+           "BACKENDS", "BLOCK_ELEMENTS"]
 
 #: Backends of :func:`point_maxima`: ``"numba"`` (compiled loop, needs the ``fast`` extra),
 #: ``"numpy"`` (blocked arrays), or ``"auto"`` (numba when it is installed).
@@ -319,11 +320,39 @@ def sample_values(
     -------
     ndarray, shape (c, 2, J)
         ``-inf`` where the sample does not reach the point (or violates the limits).
+
+    Examples
+    --------
+    >>> from ftdesign.sweep.cases import eq30_cases
+    >>> from ftdesign.sweep.manifold import manifold_samples
+    >>> ms = manifold_samples([1 / 3, 1 / 3, 1 / 3], samples=36)
+    >>> sample_values(ms, [0.5, 0.0], eq30_cases(3)).shape
+    (4, 2, 19)
     """
     pts = np.asarray(point, dtype=float).reshape(1, 2)
-    C, J = len(cases), len(ms)
+    return points_sample_values(ms, pts, cases, limits)[:, 0]
+
+
+def points_sample_values(
+    ms: ManifoldSamples,
+    points: ArrayLike,
+    cases: FailureCases,
+    limits: ArrayLike | None = None,
+) -> NDArray[np.float64]:
+    """:func:`sample_values` of several points at once (elementwise the same numbers).
+
+    Parameters
+    ----------
+    points : array_like, shape (P, 2)
+
+    Returns
+    -------
+    ndarray, shape (c, P, 2, J)
+    """
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    C, P, J = len(cases), len(pts), len(ms)
     if ms.degenerate or J == 0:
-        return np.full((C, 2, J), 0.0 if ms.degenerate else -np.inf)
+        return np.full((C, P, 2, J), 0.0 if ms.degenerate else -np.inf)
     prep = _prepared(ms)
     r2 = _radius2(pts)
     sl = slice(0, J)
@@ -331,7 +360,7 @@ def sample_values(
     mask = feasible[None]
     if limits is not None:
         mask = mask & _limits_mask(ms, pts, sl, np.asarray(limits, dtype=float))
-    out = np.empty((C, 2, J))
+    out = np.empty((C, 2, P, J))
     for c, comp in enumerate(_components(sig, cases)):
-        out[c] = 0.5 * np.broadcast_to(np.where(mask, comp, -np.inf), (2, 1, J))[:, 0]
-    return out
+        out[c] = 0.5 * np.broadcast_to(np.where(mask, comp, -np.inf), (2, P, J))
+    return out.transpose(0, 2, 1, 3)
