@@ -20,7 +20,9 @@ Backends
 
 Functions that take a ``backend`` argument use it; ``"auto"`` (their default) may be
 overridden for a block of code with :func:`use_backend`, which also selects the route of
-calls that have no ``backend`` argument (the batched kinematics of URDF chains).
+calls that have no ``backend`` argument (the batched kinematics of URDF chains and the
+screw-form kinematics of the spatial failure-tolerant workspace). Large batches of
+kinematics run on numba's threads where that is safe (:mod:`._threads`).
 
 Examples
 --------

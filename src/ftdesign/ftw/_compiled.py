@@ -19,6 +19,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from .._compiled._threads import kernel_threads
 from ..tolerances import ATOL_FTW_ANGLE, ATOL_FTW_LENGTH
 
 TWO_PI = 2.0 * np.pi
@@ -454,7 +455,10 @@ def _and_2r_shared_parallel(d2u, starts, cells, px, py, two, order, half, acc, a
 
 def _pick(serial, parallel, doc: str):
     def run(px, *args):
-        return (parallel if px.size >= PARALLEL_MIN_POINTS else serial)(px, *args)
+        # threads only where they are safe (not in a worker process forked after its parent
+        # started them, not while another thread's kernel holds them): kernel_threads
+        with kernel_threads(px.size if px.size >= PARALLEL_MIN_POINTS else 0) as threads:
+            return (parallel if threads else serial)(px, *args)
 
     run.__doc__ = doc
     return run

@@ -11,7 +11,11 @@ configurations, so the form is exact, not a fit.
 
 Positions then cost a few multiply-adds per joint and configuration, with no 4x4
 matrices; the workspace sampler composes the proximal joints into rigid motions ``(R, t)``
-and applies them to point clouds of the distal joints.
+and applies them to point clouds of the distal joints. With numba installed, batches of at
+least ``AUTO_MIN_BATCH`` configurations take the compiled loops of
+:mod:`ftdesign._compiled.screw` (the same expressions, equal to rounding; threaded for
+large batches); :func:`ftdesign._compiled.use_backend` ``("numpy")`` keeps the numpy route,
+which is the reference.
 """
 
 from __future__ import annotations
@@ -22,6 +26,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._compiled import resolve_backend
 from ..kinematics.chain import KinematicChain
 from ..tolerances import ATOL_SCREW_FORM
 
@@ -113,6 +118,13 @@ class ScrewChain:
                              (*q.shape[:-1], 3))
         lead = q.shape[:-1]
         qf = q.reshape(-1, idx.size)
+        if resolve_backend("auto", batch=qf.shape[0]) == "numba":
+            from .._compiled.screw import screw_positions
+
+            one = self.tip if start is None else np.asarray(start, float)
+            return screw_positions(qf, idx, self.directions, self.points, self.revolute,
+                                   one if one.ndim == 1 else x0.reshape(-1, 3)
+                                   ).reshape(*lead, 3)
         xf = x0.reshape(-1, 3)
         out = np.empty((qf.shape[0], 3))
         for a in range(0, qf.shape[0], POSITION_CHUNK):  # small blocks stay in cache
@@ -140,6 +152,10 @@ class ScrewChain:
         q = np.atleast_2d(np.asarray(q, float))
         idx = np.asarray(joints, int)
         k = q.shape[0]
+        if resolve_backend("auto", batch=k) == "numba":
+            from .._compiled.screw import screw_motions
+
+            return screw_motions(q, idx, self.directions, self.points, self.revolute)
         R = np.broadcast_to(np.eye(3), (k, 3, 3)).copy()
         t = np.zeros((k, 3))
         for col in range(idx.size):

@@ -265,11 +265,13 @@ class UrdfChain(PinocchioFrameChain):
         if self._serial is not None:
             qa = check_configurations(q, self)
             if resolve_backend("auto", batch=qa.size // self.n) == "numba":
-                from .._compiled.kinematics import serial_kinematics
+                from .._compiled.kinematics import serial_kinematics, serial_poses
 
-                J, T = serial_kinematics(qa.reshape(-1, self.n), *self._serial,
-                                         jacobian=jacobian, poses=not jacobian)
-                out = J if jacobian else T
+                if jacobian:
+                    out, _ = serial_kinematics(qa.reshape(-1, self.n), *self._serial,
+                                               poses=False)
+                else:  # poses alone: the threaded pass with the joint axes turned to z
+                    out = serial_poses(qa.reshape(-1, self.n), *self._serial)
                 return out.reshape(*qa.shape[:-1], *out.shape[1:])
         pin = _pinocchio()
         qp = self.pinocchio_configuration(q)
