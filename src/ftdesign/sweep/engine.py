@@ -209,54 +209,59 @@ def evaluate_design(
     k_same = int(np.argmax(total))
     k_any = [int(np.argmax(G[c])) for c in range(C)]
 
-    def configurations(ks: list[int]) -> NDArray[np.float64]:
-        """The configuration reaching each case's maximum, case ``c`` at point ``ks[c]``.
+    def configurations(groups: list[list[int]]) -> list[NDArray[np.float64]]:
+        """For each group ``ks``, the configuration reaching each case's maximum, case ``c``
+        at point ``ks[c]``.
 
         The first case takes its exact maximum (the first such sample); every other case
         takes, among its samples within the tie tolerance of its maximum, the one closest
-        to the first case's configuration. All cases' samples at all points are evaluated
+        to the first case's configuration. The samples of all groups' points are evaluated
         and turned into configurations in one batch.
         """
         if ms.degenerate:
-            return np.stack([_base_only(pts[k], n) for k in ks])
-        uniq = sorted(set(ks))
+            return [np.stack([_base_only(pts[k], n) for k in ks]) for ks in groups]
+        uniq = sorted({k for ks in groups for k in ks})
         vals = points_sample_values(ms, pts[uniq], cases, limits=limits)  # (C, P, 2, J)
         at = {k: i for i, k in enumerate(uniq)}
+        tol_rel = min(TIE_RTOL * (2 * np.pi / spec.manifold_samples) ** 2, TIE_RTOL_MAX)
         picks = []
-        for c, k in enumerate(ks):
-            v = vals[c, at[k]]
-            best = float(v.max())
-            if abs(best - G[c, k]) > VALUE_ATOL:  # pragma: no cover - internal consistency
-                raise RuntimeError(f"recovered value {best} differs from maximum {G[c, k]}")
-            if c == 0:  # the first case: its exact maximum
-                b, j = np.nonzero(v >= best)
-            else:
-                tol = min(TIE_RTOL * (2 * np.pi / spec.manifold_samples) ** 2,
-                          TIE_RTOL_MAX) * abs(best)
-                b, j = np.nonzero(v >= best - tol)
-            picks.append((np.full(b.size, k), j, b))
+        for ks in groups:
+            for c, k in enumerate(ks):
+                v = vals[c, at[k]]
+                best = float(v.max())
+                if abs(best - G[c, k]) > VALUE_ATOL:  # pragma: no cover - consistency
+                    raise RuntimeError(f"recovered value {best} differs from maximum "
+                                       f"{G[c, k]}")
+                # the first case: its exact maximum; the others: near ties
+                b, j = np.nonzero(v >= (best if c == 0 else best - tol_rel * abs(best)))
+                picks.append((np.full(b.size, k), j, b))
         kk, jj, bb = (np.concatenate(x) for x in zip(*picks, strict=True))
         q_all = configurations_from_samples(ms, pts[kk], jj, bb)
-        sizes = np.cumsum([0] + [p[0].size for p in picks])
-        first = q_all[0]
-        rows = [first]
-        for c in range(1, len(ks)):
-            q = q_all[sizes[c]:sizes[c + 1]]
-            if q.shape[0] == 1:
-                rows.append(q[0])
-                continue
-            gap = np.abs(wrap_angle(q - first)).sum(axis=1)
-            rows.append(q[int(np.argmin(gap))])
-        return np.stack(rows)
+        ends = np.cumsum([0] + [p[0].size for p in picks])
+        result = []
+        for g, ks in enumerate(groups):
+            base = g * len(ks)
+            first = q_all[ends[base]]
+            rows = [first]
+            for c in range(1, len(ks)):
+                q = q_all[ends[base + c]:ends[base + c + 1]]
+                if q.shape[0] == 1:
+                    rows.append(q[0])
+                    continue
+                gap = np.abs(wrap_angle(q - first)).sum(axis=1)
+                rows.append(q[int(np.argmin(gap))])
+            result.append(np.stack(rows))
+        return result
 
+    q_same, q_any = configurations([[k_same] * C, k_any])
     out["same_objective"] = np.array(total[k_same])
     out["same_components"] = G[:, k_same].copy()
-    out["same_configurations"] = configurations([k_same] * C)
+    out["same_configurations"] = q_same
     out["same_locations"] = np.tile(pts[k_same], (C, 1))
     comp_any = np.array([G[c, k] for c, k in enumerate(k_any)])
     out["any_objective"] = np.array(lam @ comp_any)
     out["any_components"] = comp_any
-    out["any_configurations"] = configurations(k_any)
+    out["any_configurations"] = q_any
     out["any_locations"] = pts[k_any]
     return out
 

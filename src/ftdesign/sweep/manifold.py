@@ -27,6 +27,7 @@ representative of each mirror pair of parameter vectors is kept (about half).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from itertools import product
 
 import numpy as np
@@ -87,7 +88,15 @@ class ManifoldSamples:
         return int(self.rho2.size)
 
 
+@lru_cache(maxsize=16)
 def _grid_indices(p: int, samples: int, mirror: bool) -> NDArray[np.int64]:
+    """Grid indices of the parameters (read-only, shared by designs)."""
+    idx = _grid_indices_uncached(p, samples, mirror)
+    idx.setflags(write=False)
+    return idx
+
+
+def _grid_indices_uncached(p: int, samples: int, mirror: bool) -> NDArray[np.int64]:
     if p == 0:
         return np.zeros((1, 0), dtype=np.int64)
     idx = np.array(list(product(range(samples), repeat=p)), dtype=np.int64)

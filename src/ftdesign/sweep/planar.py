@@ -20,6 +20,7 @@ has no ``1 / sigma`` and no cancellation worse than ``eps * sigma_max`` in absol
 
 from __future__ import annotations
 
+from functools import lru_cache
 from math import comb
 
 import numpy as np
@@ -188,14 +189,25 @@ def workspace_points(
         raise ValueError(f"sampling must be one of {SAMPLINGS}, got {sampling!r}")
     r_min, r_max = workspace_annulus(link_lengths)
     if sampling == "sunflower":
-        u = (np.arange(count) + 0.5) / count
-        angle = np.mod(np.arange(count) * GOLDEN_ANGLE, 2 * np.pi)
+        u, cos, sin = _sunflower(count)
     else:
         rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
         u = np.sort(rng.random(count))
         angle = rng.random(count) * 2 * np.pi
+        cos, sin = np.cos(angle), np.sin(angle)
     radius = np.sqrt(r_min**2 + u * (r_max**2 - r_min**2))
-    return np.stack([radius * np.cos(angle), radius * np.sin(angle)], axis=-1)
+    return np.stack([radius * cos, radius * sin], axis=-1)
+
+
+@lru_cache(maxsize=4)
+def _sunflower(count: int) -> tuple[NDArray[np.float64], ...]:
+    """Area fractions and direction cosines of the sunflower pattern (shared by designs)."""
+    u = (np.arange(count) + 0.5) / count
+    angle = np.mod(np.arange(count) * GOLDEN_ANGLE, 2 * np.pi)
+    out = (u, np.cos(angle), np.sin(angle))
+    for a in out:
+        a.setflags(write=False)
+    return out
 
 
 def planar_joint_positions(link_lengths: ArrayLike, theta: ArrayLike) -> NDArray[np.float64]:
