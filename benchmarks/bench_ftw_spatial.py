@@ -10,15 +10,17 @@ shrinks A to that fraction of each physical range about its middle.
    ``volume_error_bound``, and the voxels where W(A) or a W(A) ∩ T_i differ must number
    no more than the stated error in voxels of that set; then both times, their ratio, and
    the reference time extrapolated to the fine grid (it grows with the number of voxels).
-2. *Forward kinematics.* The chain's own batched ``forward_kinematics`` (full poses: a
-   pinocchio call per configuration, or compiled batched kinematics when numba is
-   installed) against the screw form the sampler uses (positions only), on the same
-   configurations, each timed after a warm-up call.
+2. *Forward kinematics.* ``compare_routes`` of ``benchmarks/bench_fk.py`` on
+   ``--fk-configs`` configurations (default 10^6): the chain's own batched
+   ``forward_kinematics`` (full poses, threaded compiled kernel when numba is installed)
+   and the screw form the sampler uses (positions and proximal motions), each against
+   the route it replaced, checked first, timed after a warm-up call.
 3. *The fine grid.* ``spatial_workspace`` on a ``--resolution``^3 grid (default 64) with
    ``--workers`` local processes (default 2); the target is under 2 minutes on 2 cores.
 
 Run: ``python benchmarks/bench_ftw_spatial.py [--resolution 64] [--lock-samples 17]
-[--coarse 12] [--coarse-lock-samples 9] [--workers 2] [--fraction 1.0] [--skip-check]``.
+[--coarse 12] [--coarse-lock-samples 9] [--workers 2] [--fraction 1.0] [--skip-check]
+[--fk-configs 1000000]``.
 """
 
 from __future__ import annotations
@@ -27,8 +29,8 @@ import argparse
 import time
 
 import numpy as np
+from bench_fk import compare_routes  # the script's own directory is on sys.path
 
-from ftdesign.ftw._spatial_kinematics import screw_chain
 from ftdesign.ftw.spatial import spatial_reference, spatial_workspace
 from ftdesign.interop import load_urdf
 from ftdesign.interop.examples import example_urdf
@@ -88,24 +90,6 @@ def check_coarse(chain, A, resolution: int, lock_samples: int, workers: int,
           f"angles: about {t_ref * scale / 60:.0f} min (voxels x lock angles)")
 
 
-def compare_forward_kinematics(chain, n: int = 20_000) -> None:
-    q = np.random.default_rng(0).uniform(chain.lower, chain.upper, (n, chain.n))
-    sc = screw_chain(chain)
-    chain.forward_kinematics(q)  # warm up (a compiled route compiles on its first call)
-    sc.positions(q)
-    t = time.perf_counter()
-    p_chain = chain.forward_kinematics(q)[:, :3, 3]
-    t_chain = time.perf_counter() - t
-    t = time.perf_counter()
-    p_screw = sc.positions(q)
-    t_screw = time.perf_counter() - t
-    err = float(np.abs(p_chain - p_screw).max())
-    assert err < 1e-9, f"screw form and pinocchio differ by {err:.3g} m"
-    print(f"forward kinematics, {n} configurations: the chain's own {t_chain:.3f} s "
-          f"({n / t_chain / 1e6:.2f} M/s), screw form (positions only) {t_screw:.3f} s "
-          f"({n / t_screw / 1e6:.2f} M/s); max difference {err:.1e} m")
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--resolution", type=int, default=64)
@@ -116,6 +100,8 @@ def main() -> None:
     ap.add_argument("--fraction", type=float, default=1.0,
                     help="A as this fraction of each physical range (1: A = C)")
     ap.add_argument("--skip-check", action="store_true", help="skip the coarse reference check")
+    ap.add_argument("--fk-configs", type=int, default=10**6,
+                    help="configurations of the forward-kinematics comparison")
     args = ap.parse_args()
     chain = load_urdf(example_urdf("panda"), "panda_hand_tcp")
     A = _limits(chain, args.fraction)
@@ -123,7 +109,7 @@ def main() -> None:
     if not args.skip_check:
         check_coarse(chain, A, args.coarse, args.coarse_lock_samples, args.workers,
                      args.resolution, args.lock_samples)
-    compare_forward_kinematics(chain)
+    compare_routes(chain, args.fk_configs)
     t = time.perf_counter()
     r = spatial_workspace(chain, artificial_limits=A, resolution=args.resolution,
                           lock_samples=args.lock_samples, workers=args.workers)
