@@ -199,24 +199,23 @@ def _sample_order(J, stride):  # pragma: no cover - compiled
 
 @njit(cache=True, nogil=True)
 def _skip_where_bounded(skip, bound, m, lip, bm, acc0, acc1, base, wc, sigb, row0, row1,
-                        one_branch, nvar, fa, fb):  # pragma: no cover - compiled
-    """``skip[t] &=`` (value at block ``t``'s middle + ``lip * bound[t]`` <= ``bm[t]``)."""
+                        one_branch, nvar, fa, fb, zeros):  # pragma: no cover - compiled
+    """``skip[t] &=`` (value at block ``t``'s middle + ``lip * bound[t]`` <= ``bm[t]``).
+
+    A bound, not an answer: the order of the sum does not matter (a margin covers
+    rounding), so one branch-free loop serves every case of at most two terms."""
     if one_branch and nvar <= 2:
         wa = wc[fa] if nvar >= 1 else 0.0
         wb = wc[fb] if nvar == 2 else 0.0
-        sa = sigb[0, fa]
-        sb = sigb[0, fb]
+        sa = sigb[0, fa] if nvar >= 1 else zeros
+        sb = sigb[0, fb] if nvar == 2 else zeros
         for t in range(m):
-            v = base
-            if nvar >= 1:
-                v = v + wa * sa[t]
-            if nvar == 2:
-                v = v + wb * sb[t]
-            skip[t] = skip[t] and v + lip * bound[t] + 1e-12 <= bm[t]
+            v = base + wa * sa[t] + wb * sb[t] + lip * bound[t] + 1e-12
+            skip[t] = skip[t] & (v <= bm[t])
         return
     _case_values(acc0, acc1, base, wc, sigb, row0, row1, one_branch, m)
     for t in range(m):
-        skip[t] = skip[t] and acc0[t] + lip * bound[t] + 1e-12 <= bm[t]
+        skip[t] = skip[t] & (acc0[t] + lip * bound[t] + 1e-12 <= bm[t])
 
 
 #: Points per block of the bound that skips a sample for a whole block (see maxima_loop).
@@ -256,6 +255,7 @@ def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, 
     beb = np.empty(max(nb, 1))
     bound = np.empty(max(nb, 1))
     skip = np.zeros(max(nb, 1), dtype=np.bool_)
+    zeros = np.zeros(max(nb, 1))
     blockmin = np.full((C, max(nb, 1)), -np.inf)
     r2mid = np.empty(max(nb, 1))
     r2edge = np.empty(nb + 1)  # first point of each block, and a point past the last
@@ -317,14 +317,17 @@ def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, 
             for t in range(m):
                 h_md = alb[t] * rj - rj  # h at the middle point, (alpha - 1) rho^2
                 g_md = beb[t] * rj
-                d1 = (h_md - hedge[t]) / min(gedge[t], g_md)
-                d2 = (hedge[t + 1] - h_md) / min(g_md, gedge[t + 1])
+                ga = gedge[t]
+                gb = gedge[t + 1]
+                d1 = (h_md - hedge[t]) / (ga if ga < g_md else g_md)
+                d2 = (hedge[t + 1] - h_md) / (gb if gb < g_md else g_md)
                 bound[t] = (d1 if d1 > d2 else d2) * (1.0 + 1e-6)
                 skip[t] = True
             for c in range(C):
                 _skip_where_bounded(skip, bound, m, lip[c], blockmin[c, b0:b1], acc0, acc1,
                                     _fixed_base(weights[c], mode, sig_fixed, j), weights[c],
-                                    sigb, row0, row1, one_branch, nvar[c], fa[c], fb[c])
+                                    sigb, row0, row1, one_branch, nvar[c], fa[c], fb[c],
+                                    zeros)
         # evaluate the runs of points that are not skipped
         s = lo
         while s < hi:
