@@ -288,3 +288,21 @@ def test_compiled_maxima_equal_the_numpy_route_to_the_last_bit(design):
     a = point_maxima(ms, pts, cases, backend="numpy")
     b = point_maxima(ms, pts, cases, backend="numba")
     assert np.array_equal(a, b)
+
+
+@given(_designs(), st.integers(0, 2**32 - 1))
+def test_compiled_sample_values_equal_the_numpy_route_to_the_last_bit(design, seed):
+    # the configuration recovery reads these values for ties, so they must be identical
+    pytest.importorskip("numba", reason="the fast extra (numba) is not installed")
+    from ftdesign.sweep.kernel import points_sample_values
+
+    lengths, rows, samples, points = design
+    total = sum(lengths)
+    lengths = [x / total for x in lengths]
+    cases = FailureCases.from_probabilities(rows)
+    ms = manifold_samples(lengths, samples)
+    pts = workspace_points(lengths, points)
+    pick = pts[np.random.default_rng(seed).choice(len(pts), size=min(4, len(pts)))]
+    a = points_sample_values(ms, pick, cases, backend="numpy")
+    b = points_sample_values(ms, pick, cases, backend="numba")
+    assert np.array_equal(a, b)

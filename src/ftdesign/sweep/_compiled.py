@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["maxima_loop"]
+__all__ = ["maxima_loop", "sample_values_loop"]
 
 
 @njit(cache=True, nogil=True)
@@ -374,3 +374,74 @@ def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, 
     for c in range(C):
         for k in range(K):
             out[c, k] = 0.5 * out[c, k]
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def sample_values_loop(r2, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, detQ, e1, e2, e3,
+                       weights, single, out):  # pragma: no cover - compiled
+    """Every case's value at every (point, branch, sample), the numpy route's
+    :func:`~ftdesign.sweep.kernel.points_sample_values` to the last bit.
+
+    Both branches are evaluated explicitly (the configuration of a maximum needs its
+    branch); ``single[c]`` is the one failure of a case with one non-zero weight (its value
+    is that failure's, unweighted, as in the numpy route) or -1. ``out`` has shape
+    ``(C, P, 2, J)`` and holds half the sums of twice sigma_min, ``-inf`` out of reach.
+    """
+    P = r2.size
+    J = rho2.size
+    n = mult.size
+    C = weights.shape[0]
+    la2 = la * la
+    sig = np.empty((2, n))
+    for p in range(P):
+        for j in range(J):
+            rj = rho2[j]
+            h = 0.5 * (r2[p] - (la2 + rj))
+            g2 = la2 * rj - h * h
+            if not g2 >= 0.0:
+                for c in range(C):
+                    out[c, p, 0, j] = -np.inf
+                    out[c, p, 1, j] = -np.inf
+                continue
+            g = np.sqrt(g2 if g2 > 0.0 else 0.0)
+            alpha = 1.0 + h * inv_rho2[j]
+            beta = g * inv_rho2[j]
+            for f in range(n):
+                kind = mode[f]
+                m = mult[f]
+                if kind == 0:
+                    sig[0, f] = sig_fixed[f, j]
+                    sig[1, f] = sig_fixed[f, j]
+                    continue
+                t = m * r2[p] + trQ[f, j]
+                for b in range(2):
+                    if kind == 3 or kind == 4:
+                        u = alpha * e1[f, j]
+                        w = beta * e2[f, j]
+                        x = u + w if (b == 0 or kind == 4) else u - w
+                        s = (2.0 * np.sqrt(m)) * abs(x)
+                    else:
+                        common = alpha * alpha * e1[f, j] + beta * beta * e3[f, j]
+                        if kind == 2:
+                            det = detQ[f, j] + m * common
+                        else:
+                            cross = 2.0 * alpha * beta * e2[f, j]
+                            det = detQ[f, j] + m * (common + cross if b == 0
+                                                    else common - cross)
+                        s = 2.0 * np.sqrt(det if det > 0.0 else 0.0)
+                    d = t - s
+                    sig[b, f] = np.sqrt(t + s) - np.sqrt(d if d > 0.0 else 0.0)
+            for c in range(C):
+                for b in range(2):
+                    if single[c] >= 0:
+                        v = sig[b, single[c]]
+                    else:
+                        v = 0.0
+                        first = True
+                        for f in range(n):
+                            w = weights[c, f]
+                            if w == 0.0:
+                                continue
+                            v = w * sig[b, f] if first else v + w * sig[b, f]
+                            first = False
+                    out[c, p, b, j] = 0.5 * v

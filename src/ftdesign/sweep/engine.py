@@ -221,7 +221,8 @@ def evaluate_design(
         if ms.degenerate:
             return [np.stack([_base_only(pts[k], n) for k in ks]) for ks in groups]
         uniq = sorted({k for ks in groups for k in ks})
-        vals = points_sample_values(ms, pts[uniq], cases, limits=limits)  # (C, P, 2, J)
+        vals = points_sample_values(ms, pts[uniq], cases, limits=limits,
+                                    backend=spec.backend)  # (C, P, 2, J)
         at = {k: i for i, k in enumerate(uniq)}
         tol_rel = min(TIE_RTOL * (2 * np.pi / spec.manifold_samples) ** 2, TIE_RTOL_MAX)
         picks = []

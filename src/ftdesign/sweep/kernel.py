@@ -23,6 +23,7 @@ reach the point. The work is a grid (point x sample x elbow branch) evaluated in
 from __future__ import annotations
 
 import importlib.util
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -57,7 +58,13 @@ def resolve_backend(backend: str) -> str:
                 raise ImportError(f"the numba backend needs numba: pip install "
                                   f"'ftdesign[fast]' ({exc})") from None
         return backend
-    return "numba" if importlib.util.find_spec("numba") is not None else "numpy"
+    return "numba" if _numba_installed() else "numpy"
+
+
+@lru_cache(maxsize=1)
+def _numba_installed() -> bool:
+    """Whether numba can be imported (looked up once, not imported)."""
+    return importlib.util.find_spec("numba") is not None
 
 #: How sigma_min after a failure is computed from the sample constants: a constant of the
 #: sample (no column equals x), a quadratic form for det G, or (one column left besides
@@ -117,14 +124,17 @@ class _Prepared:
                                   detQ, e1, e2, e3))
 
     def stacked(self):
-        """The per-failure constants as (n, J) arrays for the compiled loop."""
+        """The per-failure constants as (n, J) arrays for the compiled loops (cached)."""
+        if getattr(self, "_stacked", None) is not None:
+            return self._stacked
         fs = self.failures
         mode = np.array([f[0] for f in fs], dtype=np.int64)
         mult = np.array([f[1] for f in fs], dtype=np.int64)
         fixed = np.stack([_sigma2(f[2], f[3]) if f[0] == FIXED else np.zeros_like(f[2])
                           for f in fs])
         arrays = [np.ascontiguousarray(np.stack([f[i] for f in fs])) for i in range(2, 7)]
-        return mode, mult, fixed, arrays
+        self._stacked = (mode, mult, fixed, arrays)
+        return self._stacked
 
 
 def _radius2(points: NDArray) -> NDArray:
@@ -338,12 +348,15 @@ def points_sample_values(
     points: ArrayLike,
     cases: FailureCases,
     limits: ArrayLike | None = None,
+    backend: str = "numpy",
 ) -> NDArray[np.float64]:
     """:func:`sample_values` of several points at once (elementwise the same numbers).
 
     Parameters
     ----------
     points : array_like, shape (P, 2)
+    backend : {"auto", "numba", "numpy"}
+        The compiled loop gives the numpy route's values to the last bit (without limits).
 
     Returns
     -------
@@ -355,6 +368,16 @@ def points_sample_values(
         return np.full((C, P, 2, J), 0.0 if ms.degenerate else -np.inf)
     prep = _prepared(ms)
     r2 = _radius2(pts)
+    if limits is None and resolve_backend(backend) == "numba":
+        from ._compiled import sample_values_loop
+
+        mode, mult, fixed, (trQ, detQ, e1, e2, e3) = prep.stacked()
+        single = np.array([-1 if s is None else s for s in cases.single_joint()],
+                          dtype=np.int64)
+        out = np.empty((C, P, 2, J))
+        sample_values_loop(r2, prep.la, prep.rho2, prep.inv_rho2, mode, mult, fixed, trQ,
+                           detQ, e1, e2, e3, np.ascontiguousarray(cases.weights), single, out)
+        return out
     sl = slice(0, J)
     sig, feasible = _block_values(prep, r2, sl)
     mask = feasible[None]
