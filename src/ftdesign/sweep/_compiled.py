@@ -4,8 +4,8 @@ The arithmetic is that of the numpy route in :mod:`ftdesign.sweep.kernel`, in lo
 innermost index is the point, so that LLVM can vectorize them. For every manifold sample
 only the points it reaches are visited: they form one contiguous run of the radius-sorted
 points (found from the ends of the padded band), so no feasibility mask is carried. Each
-case keeps a running maximum per point, and a sample is skipped for a block of points
-when a Lipschitz bound proves it cannot raise any of the block's maxima (see
+case keeps a running maximum per point, and a sample is skipped for a block of points and
+a case when a Lipschitz bound proves it cannot raise that case's maxima there (see
 :func:`maxima_loop`). Compiled without ``fastmath``, so the IEEE semantics (and the
 answer, to the last bit) are those of the numpy route.
 
@@ -198,9 +198,10 @@ def _sample_order(J, stride):  # pragma: no cover - compiled
 
 
 @njit(cache=True, nogil=True)
-def _skip_where_bounded(skip, bound, m, lip, bm, acc0, acc1, base, wc, sigb, row0, row1,
-                        one_branch, nvar, fa, fb, zeros):  # pragma: no cover - compiled
-    """``skip[t] &=`` (value at block ``t``'s middle + ``lip * bound[t]`` <= ``bm[t]``).
+def _need_where_unbounded(need, bit, bound, m, lip, bm, acc0, acc1, base, wc, sigb, row0,
+                          row1, one_branch, nvar, fa, fb, zeros):  # pragma: no cover
+    """``need[t] |= bit`` unless (value at block ``t``'s middle + ``lip * bound[t]``) is at
+    most ``bm[t]``, the smallest running maximum of the case in block ``t``.
 
     A bound, not an answer: the order of the sum does not matter (a margin covers
     rounding), so one branch-free loop serves every case of at most two terms."""
@@ -211,11 +212,12 @@ def _skip_where_bounded(skip, bound, m, lip, bm, acc0, acc1, base, wc, sigb, row
         sb = sigb[0, fb] if nvar == 2 else zeros
         for t in range(m):
             v = base + wa * sa[t] + wb * sb[t] + lip * bound[t] + 1e-12
-            skip[t] = skip[t] & (v <= bm[t])
+            need[t] = need[t] | (0 if v <= bm[t] else bit)
         return
     _case_values(acc0, acc1, base, wc, sigb, row0, row1, one_branch, m)
     for t in range(m):
-        skip[t] = skip[t] & (acc0[t] + lip * bound[t] + 1e-12 <= bm[t])
+        v = acc0[t] + lip * bound[t] + 1e-12
+        need[t] = need[t] | (0 if v <= bm[t] else bit)
 
 
 #: Points per block of the bound that skips a sample for a whole block (see maxima_loop).
@@ -234,8 +236,9 @@ def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, 
     radius-sorted points inside a sample's reach, the value at the block's middle point
     plus that constant times the largest ``|psi - psi_mid|`` (from ``dpsi/dh = -1/g`` and
     the concavity of ``g``) bounds every value of the block. When the bound does not
-    exceed the smallest running maximum of the block, for every case, the sample cannot
-    change the block's maxima and is skipped there. Maxima are exact, so the answer is the
+    exceed the smallest running maximum of a case in the block, the sample cannot change
+    that case's maxima there; the block is evaluated only for the other cases and their
+    failures, and skipped when none is left. Maxima are exact, so the answer is the
     one of evaluating every pair, to the last bit, whatever the order of the samples.
     """
     K = r2.size
@@ -254,7 +257,7 @@ def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, 
     alb = np.empty(max(nb, 1))
     beb = np.empty(max(nb, 1))
     bound = np.empty(max(nb, 1))
-    skip = np.zeros(max(nb, 1), dtype=np.bool_)
+    need = np.zeros(max(nb, 1), dtype=np.int64)
     zeros = np.zeros(max(nb, 1))
     blockmin = np.full((C, max(nb, 1)), -np.inf)
     r2mid = np.empty(max(nb, 1))
@@ -291,6 +294,10 @@ def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, 
                 lip[c] += weights[c, f] * 2.0 * la * np.sqrt(mult[f])
     out[:, :] = -np.inf
     order = _sample_order(J, 8)
+    # cases as bits of a mask (one bit for all of them when there are too many)
+    percase = C <= 62
+    every = (1 << C) - 1 if percase else 1
+    run_used = np.zeros(n, dtype=np.bool_)
     first_pass = (J + 7) // 8
     for jj in range(J):
         j = order[jj]
@@ -322,31 +329,42 @@ def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, 
                 d1 = (h_md - hedge[t]) / (ga if ga < g_md else g_md)
                 d2 = (hedge[t + 1] - h_md) / (gb if gb < g_md else g_md)
                 bound[t] = (d1 if d1 > d2 else d2) * (1.0 + 1e-6)
-                skip[t] = True
+                need[t] = 0
             for c in range(C):
-                _skip_where_bounded(skip, bound, m, lip[c], blockmin[c, b0:b1], acc0, acc1,
-                                    _fixed_base(weights[c], mode, sig_fixed, j), weights[c],
-                                    sigb, row0, row1, one_branch, nvar[c], fa[c], fb[c],
-                                    zeros)
-        # evaluate the runs of points that are not skipped
+                _need_where_unbounded(need, (1 << c) if percase else 1, bound, m, lip[c],
+                                      blockmin[c, b0:b1], acc0, acc1,
+                                      _fixed_base(weights[c], mode, sig_fixed, j),
+                                      weights[c], sigb, row0, row1, one_branch, nvar[c],
+                                      fa[c], fb[c], zeros)
+        # evaluate runs of points with the same cases left to update (partial blocks and
+        # blocks without a bound: every case), each for those cases' failures only
         s = lo
         while s < hi:
-            # advance over skipped full blocks
             t = s // B - b0
-            if s % B == 0 and 0 <= t < m and skip[t]:
-                s += B
+            mask = need[t] if (s % B == 0 and 0 <= t < m) else every
+            e = min(hi, (s // B + 1) * B)
+            if mask == 0:
+                s = e
                 continue
-            e = s
             while e < hi:
                 t = e // B - b0
-                if e % B == 0 and 0 <= t < m and skip[t]:
+                if (need[t] if (e % B == 0 and 0 <= t < m) else every) != mask:
                     break
                 e = min(hi, (e // B + 1) * B)
             size = e - s
             rv = r2[s:e]
-            _values(rv, size, la2, rj, ij, j, mode, mult, used, one_branch, trQ, detQ, e1, e2,
-                    e3, al, be, sig)
+            for f in range(n):
+                run_used[f] = False
             for c in range(C):
+                if mask == every or (percase and (mask >> c) & 1):
+                    for f in range(n):
+                        if weights[c, f] != 0.0:
+                            run_used[f] = True
+            _values(rv, size, la2, rj, ij, j, mode, mult, run_used, one_branch, trQ, detQ, e1,
+                    e2, e3, al, be, sig)
+            for c in range(C):
+                if not (mask == every or (percase and (mask >> c) & 1)):
+                    continue
                 wc = weights[c]
                 base = _fixed_base(wc, mode, sig_fixed, j)
                 ov = out[c, s:e]
