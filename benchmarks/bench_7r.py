@@ -11,9 +11,12 @@
    Both must find exact designs, and every exact design of either is checked by the plain
    reference test (``U`` orthogonal, columns revolute).
 3. The equal-probability design (all 256 starts of the exact solve fail, then the
-   nearest-weights search), timed with the compiled residuals (numba, the ``fast`` extra)
-   and with the numpy reference in the same run; both must reach the nearest realizable
-   weights at distance 0.0861, with a design exact for them (plain reference test).
+   nearest-weights search), timed with the compiled residuals and Levenberg-Marquardt
+   (numba, the ``fast`` extra; best of three runs) and with the numpy reference in the
+   same run; both must reach the nearest realizable weights at distance 0.0861, with a
+   design exact for them (plain reference test). Then its 256 exact-solve starts two ways
+   on the same compiled residuals: scipy's ``leastsq`` (the reference) and the compiled
+   ``lmder``, which must end at the same points bit for bit.
 
 Run: ``python benchmarks/bench_7r.py [--starts 120] [--seed 0]``.
 """
@@ -33,7 +36,14 @@ from ftdesign.spatial7r import ATOL_EXACT_7R
 from ftdesign.spatial7r._residual import IsotropyProblem, row_norms_from_weights
 from ftdesign.spatial7r.design import optimal_revolute_jacobian
 from ftdesign.spatial7r.parameterization import linear_velocity_norms
-from ftdesign.spatial7r.solver import LM_MAX_NFEV_PER_UNKNOWN, solve_angles
+from ftdesign.spatial7r.solver import (
+    DEFAULT_STARTS,
+    LM_FACTOR,
+    LM_MAX_NFEV_PER_UNKNOWN,
+    LM_TOL,
+    lm_fit,
+    solve_angles,
+)
 
 
 def reference_columns(theta: np.ndarray, w: np.ndarray) -> np.ndarray:
@@ -135,12 +145,16 @@ def main() -> None:
     # 3. Equal probabilities, the default search (256 starts, then the nearest search),
     # with the compiled residuals (numba) and with the numpy reference, in the same run.
     optimal_revolute_jacobian(np.ones(7), seed=0, starts=2, nearest_starts=1)  # load kernels
-    runs = {}
-    for backend in ("numba", "numpy"):
+    runs, walls = {}, {}
+    for backend, repeats in (("numba", 3), ("numpy", 1)):
+        times = []
         with use_backend(backend):
-            t, c = time.perf_counter(), time.process_time()
-            e = optimal_revolute_jacobian(np.ones(7), seed=0)
-            runs[backend] = (e, time.perf_counter() - t, time.process_time() - c)
+            for _ in range(repeats):
+                t, c = time.perf_counter(), time.process_time()
+                e = optimal_revolute_jacobian(np.ones(7), seed=0)
+                times.append((time.perf_counter() - t, time.process_time() - c))
+        runs[backend] = (e, *min(times))
+        walls[backend] = [w for w, _ in times]
         assert not e.exact and e.residual <= ATOL_EXACT_7R
         assert reference_is_exact(e.jacobian, e.weights), f"{backend}: design not exact"
         assert round(e.distance, 4) == 0.0861, f"{backend}: distance {e.distance}"
@@ -149,7 +163,27 @@ def main() -> None:
     print(f"equal probabilities ({ef.starts} starts + nearest search), exact {ef.exact}:")
     print(f"  numpy residuals : {tn:.2f} s wall, {cn:.2f} s CPU, distance {en.distance:.6f}")
     print(f"  numba residuals : {tf:.2f} s wall, {cf:.2f} s CPU, distance {ef.distance:.6f}  "
-          f"({tn / tf:.1f}x wall, {cn / cf:.1f}x CPU)")
+          f"({tn / tf:.1f}x wall, {cn / cf:.1f}x CPU; best of "
+          f"{', '.join(f'{w:.2f}' for w in walls['numba'])} s)")
+
+    # The same 256 exact-solve starts (the design's: seed 0), compiled residuals both ways:
+    # scipy's leastsq calling them (reference) and the compiled lmder, bit for bit.
+    s_eq = linear_velocity_norms(row_norms_from_weights(np.full(7, 1 / 7), 1))
+    with use_backend("numba"):
+        prob = IsotropyProblem(7, int(np.argmax(s_eq)))
+    starts_eq = np.random.default_rng(0).uniform(-np.pi, np.pi, size=(DEFAULT_STARTS, 18))
+    nfev = LM_MAX_NFEV_PER_UNKNOWN * 18
+    t = time.perf_counter()
+    ref_ends = [lm_fit(prob.residual, prob.jacobian_angles, x0, (s_eq,), nfev)[0]
+                for x0 in starts_eq]
+    t_scipy = time.perf_counter() - t
+    t = time.perf_counter()
+    ends = [prob.fit(x0, s_eq, LM_TOL, nfev, LM_FACTOR)[0] for x0 in starts_eq]
+    t_lmder = time.perf_counter() - t
+    assert all(np.array_equal(a, b) for a, b in zip(ends, ref_ends, strict=True)),\
+        "lmder != leastsq"
+    print(f"  its {DEFAULT_STARTS} exact-solve starts: scipy leastsq {t_scipy:.2f} s, compiled "
+          f"lmder {t_lmder:.2f} s, same end points bit for bit ({t_scipy / t_lmder:.1f}x)")
 
 
 if __name__ == "__main__":

@@ -29,6 +29,9 @@ GAUGE_ANGLES = (0.0, np.pi / 2, 0.0)
 
 _IU = np.triu_indices(TASK_DIM)
 
+#: Entries of the residual, the upper triangle of a 6 x 6 matrix.
+RESIDUAL_SIZE = _IU[0].size
+
 
 class IsotropyProblem:
     """Residual ``J J^T / sigma^2 - I`` (upper triangle) as a function of the free angles.
@@ -67,6 +70,16 @@ class IsotropyProblem:
         fn(np.asarray(x, dtype=np.float64), np.asarray(v_norms, dtype=np.float64),
            *self._consts, out)
         return out
+
+    def fit(self, x0: NDArray[np.float64], v_norms: NDArray[np.float64], tol: float,
+            max_nfev: int, factor: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Compiled MINPACK ``lmder`` from ``x0`` (compiled residuals only): the end point
+        and its residual, as :func:`ftdesign.spatial7r.solver.lm_fit` returns them."""
+        x = np.array(x0, dtype=np.float64)
+        fvec = np.empty(RESIDUAL_SIZE)
+        self._kernels.fit_isotropy(x, np.ascontiguousarray(v_norms, dtype=np.float64),
+                                   *self._consts, tol, int(max_nfev), factor, fvec)
+        return x, fvec
 
     def residual(self, x: NDArray[np.float64], v_norms: NDArray[np.float64]) -> NDArray[np.float64]:
         if self._kernels is not None:

@@ -34,10 +34,16 @@ from scipy.optimize import least_squares
 from ..probabilities import probabilities_or_equal
 from ..progress import ProgressCallback
 from ..tolerances import ATOL_SAME_DISTANCE, FLOOR_V_SQUARED, NORM_BOUND_MARGIN, RCOND_PROJECTION
-from ._residual import IsotropyProblem, row_norms_derivative, row_norms_from_weights
+from ._residual import (
+    RESIDUAL_SIZE,
+    IsotropyProblem,
+    row_norms_derivative,
+    row_norms_from_weights,
+)
 from .parameterization import TASK_DIM, angles_from_columns, columns_from_angles
 from .solver import (
     ATOL_EXACT_7R,
+    LM_FACTOR,
     LM_TOL,
     RevoluteIsotropicSolution,
     achieved_weights,
@@ -137,17 +143,44 @@ class _PenaltyProblem:
         ds = (-s2 * nu / s)[:, None] * dnu_dw @ self.P
         return s, ds
 
+    def _penalty(self, mu: float) -> NDArray[np.float64]:
+        """``[r, floor, mu]``, the constants of the compiled penalty residual."""
+        return np.array([self.r, FLOOR_V_SQUARED, mu], dtype=np.float64)
+
     def residual(self, y: NDArray[np.float64], mu: float) -> NDArray[np.float64]:
+        if self.iso._kernels is not None:  # one compiled call, the same values
+            out = np.empty(RESIDUAL_SIZE + self.n - 1)
+            self.iso._kernels.penalty_residual(np.ascontiguousarray(y, dtype=np.float64),
+                                               self.w, self.P, self._penalty(mu),
+                                               *self.iso._consts, out)
+            return out
         x, z = y[: self.nx], y[self.nx :]
         s, _ = self.norms(z)
         return np.concatenate([self.iso.residual(x, s), mu * z])
 
     def jacobian(self, y: NDArray[np.float64], mu: float) -> NDArray[np.float64]:
+        if self.iso._kernels is not None:  # one compiled call, the same values to rounding
+            out = np.empty((RESIDUAL_SIZE + self.n - 1, self.nx + self.n - 1))
+            self.iso._kernels.penalty_jacobian(np.ascontiguousarray(y, dtype=np.float64),
+                                               self.w, self.P, self._penalty(mu),
+                                               *self.iso._consts, out)
+            return out
         x, z = y[: self.nx], y[self.nx :]
         s, ds = self.norms(z)
         top = np.hstack([self.iso.jacobian_angles(x, s), self.iso.jacobian_norms(x, s) @ ds])
         bottom = np.hstack([np.zeros((z.size, self.nx)), mu * np.eye(z.size)])
         return np.vstack([top, bottom])
+
+    def fit(self, y: NDArray[np.float64], mu: float, max_nfev: int) -> NDArray[np.float64]:
+        """Levenberg-Marquardt on ``[R; mu z]`` from ``y``: compiled with the compiled
+        residuals (MINPACK's iterates), through scipy (:func:`lm_fit`) otherwise."""
+        if self.iso._kernels is None:
+            return lm_fit(self.residual, self.jacobian, y, (mu,), max_nfev)[0]
+        y = np.array(y, dtype=np.float64)
+        fvec = np.empty(RESIDUAL_SIZE + self.n - 1)
+        self.iso._kernels.fit_penalty(y, self.w, self.P, self._penalty(mu), *self.iso._consts,
+                                      LM_TOL, int(max_nfev), LM_FACTOR, fvec)
+        return y
 
     def solution(self, y: NDArray[np.float64], starts: int,
                  best_start: int) -> RevoluteIsotropicSolution:
@@ -161,7 +194,7 @@ class _PenaltyProblem:
 
     def project(self, y: NDArray[np.float64]) -> NDArray[np.float64]:
         """Minimum-norm Gauss-Newton steps onto ``R(theta, z) = 0``."""
-        m = 21
+        m = RESIDUAL_SIZE
         for _ in range(PROJECTION_STEPS):
             r = self.residual(y, 0.0)[:m]
             if np.max(np.abs(r)) <= ATOL_EXACT_7R * 1e-3:
@@ -260,7 +293,7 @@ def nearest_realizable(
     for k, x0 in enumerate(x0s):
         y = np.concatenate([x0, z0])
         for mu in PENALTY_SCHEDULE:
-            y = lm_fit(prob.residual, prob.jacobian, y, (mu,), PENALTY_MAX_NFEV)[0]
+            y = prob.fit(y, mu, PENALTY_MAX_NFEV)
         y = prob.project(y)
         wz = prob.weights(y[prob.nx :])
         s, _ = prob.norms(y[prob.nx :])

@@ -9,9 +9,11 @@ are independent. For ``n = 7`` the system is square (18 x 18): for given weights
 finitely many solutions modulo the gauge, and real ones exist only for some weights (see
 :mod:`ftdesign.spatial7r.nearest` and ``docs/7r.md``).
 
-The solver is Levenberg-Marquardt (MINPACK ``lmder`` through :func:`scipy.optimize.leastsq`,
-analytic Jacobian, :func:`lm_fit`) from seeded random starts; it stops at the first start
-whose residual is below :data:`ATOL_EXACT_7R`.
+The solver is Levenberg-Marquardt (MINPACK ``lmder``, analytic Jacobian) from seeded random
+starts; it stops at the first start whose residual is below :data:`ATOL_EXACT_7R`. With
+the compiled residuals (numba, the ``fast`` extra) ``lmder`` itself is compiled too
+(:func:`ftdesign._compiled.spatial7r.lmder`, MINPACK's iterates; for 7 joints scipy's bit
+for bit); otherwise it runs through :func:`scipy.optimize.leastsq` (:func:`lm_fit`).
 """
 
 from __future__ import annotations
@@ -59,6 +61,10 @@ LM_MAX_NFEV_PER_UNKNOWN = 12
 
 #: Number of the best non-exact starts kept as starting points of the nearest search.
 CANDIDATES_KEPT = 4
+
+#: MINPACK's step bound factor (the initial trust region is this times the scaled norm of
+#: the start), scipy's default.
+LM_FACTOR = 100.0
 
 
 @dataclass(frozen=True)
@@ -243,22 +249,30 @@ def lm_fit(fun: Any, jac: Any, x0: NDArray[np.float64], args: tuple,
     """Levenberg-Marquardt with an analytic Jacobian; returns the end point and its residual.
 
     MINPACK ``lmder`` with the tolerances :data:`~ftdesign.tolerances.LM_TOL`, step bound
-    factor 100 and scaling by the Jacobian's column norms: the very call
+    factor :data:`LM_FACTOR` and scaling by the Jacobian's column norms: the very call
     ``scipy.optimize.least_squares(method="lm")`` makes (scipy >= 1.16), without the
     wrappers it runs around every evaluation, which cost more than the 7R residual itself.
+    The reference of the compiled ``lmder`` (:func:`ftdesign._compiled.spatial7r.lmder`).
     """
     x, _, info, _, _ = leastsq(fun, x0, args=args, Dfun=jac, full_output=True, col_deriv=0,
                                ftol=LM_TOL, xtol=LM_TOL, gtol=LM_TOL, maxfev=int(max_nfev),
-                               factor=100.0, diag=None)
+                               factor=LM_FACTOR, diag=None)
     return x, info["fvec"]
 
 
 def solve_angles(
     problem: IsotropyProblem, x0: NDArray[np.float64], v_norms: NDArray[np.float64]
 ) -> tuple[NDArray[np.float64], float]:
-    """One Levenberg-Marquardt solve from ``x0``; returns the angles and max |residual|."""
-    x, fun = lm_fit(problem.residual, problem.jacobian_angles, x0, (v_norms,),
-                    LM_MAX_NFEV_PER_UNKNOWN * x0.size)
+    """One Levenberg-Marquardt solve from ``x0``; returns the angles and max |residual|.
+
+    Compiled when ``problem`` has the compiled residuals, through scipy otherwise: for 7
+    joints the same iterates either way (``tests/_compiled/test_spatial7r.py``).
+    """
+    max_nfev = LM_MAX_NFEV_PER_UNKNOWN * x0.size
+    if problem._kernels is not None:
+        x, fun = problem.fit(x0, v_norms, LM_TOL, max_nfev, LM_FACTOR)
+    else:
+        x, fun = lm_fit(problem.residual, problem.jacobian_angles, x0, (v_norms,), max_nfev)
     return x, float(np.max(np.abs(fun)))
 
 
