@@ -293,12 +293,12 @@ def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, 
                 nvar[c] += 1
                 lip[c] += weights[c, f] * 2.0 * la * np.sqrt(mult[f])
     out[:, :] = -np.inf
-    order = _sample_order(J, 8)
+    order = _sample_order(J, 16)
     # cases as bits of a mask (one bit for all of them when there are too many)
     percase = C <= 62
     every = (1 << C) - 1 if percase else 1
     run_used = np.zeros(n, dtype=np.bool_)
-    first_pass = (J + 7) // 8
+    first_pass = (J + 15) // 16
     for jj in range(J):
         j = order[jj]
         rj = rho2[j]
