@@ -49,7 +49,8 @@ def test_k2_equals_svd_of_each_reduced_jacobian(panda, k2):
     w = np.array([P[i] * P[j] for i, j in sets])
     assert_allclose(k2.set_weights, w / w.sum(), rtol=1e-14)
     assert_allclose(k2.fault_tolerance, smin @ (w / w.sum()), rtol=1e-12)
-    assert_allclose(k2.worst_case, smin.min(axis=1), rtol=1e-12)
+    # the Gram route's contract: 1e-10 relative (tiny values carry eps * sigma_1^2 / sigma)
+    assert_allclose(k2.worst_case, smin.min(axis=1), rtol=1e-10, atol=1e-14)
     # ... and the library's own k-failure measures on the same Jacobians
     assert_allclose(k2.fault_tolerance, fault_tolerance(J, P, 2), rtol=1e-12)
     assert_allclose(k2.worst_case, worst_case(J, 2), rtol=1e-12)
