@@ -17,9 +17,11 @@ each other on all N (``|a - b| <= 1e-10 |b| + 8 n eps sigma_1``, 1e-10 relative 
 SVD's own rounding; for the numpy route, whose Gram eigenvalues just above its refinement
 threshold are accurate to about ``1e-13 sigma_1``, ``1e-12 sigma_1``).
 
-The wall time and the CPU time of the process are both printed: on a machine shared with
-other jobs the CPU time is the better estimate of the idle-machine speed (the numba route
-is single-threaded; the numpy route's BLAS may use more threads, counted in its CPU time).
+The numba route runs its large loops on numba's threads (all of them by default); it is
+timed a second time on one thread (``numba.set_num_threads(1)``: the serial kernels) and
+both runs must agree to the last bit. The wall time and the CPU time of the process are
+both printed: on a machine shared with other jobs the CPU time is the better estimate of
+the idle-machine speed (it counts every thread, of numba and of the numpy route's BLAS).
 
 Run: ``python benchmarks/bench_urdf.py [--n 100000] [--task full|position] [--failures 1|2]``.
 """
@@ -30,6 +32,7 @@ import argparse
 import itertools
 import time
 
+import numba
 import numpy as np
 import pinocchio as pin
 
@@ -87,12 +90,27 @@ def main() -> None:
     k = args.failures
 
     t = time.perf_counter()
-    analyze_workspace(chain, q[:1000], args.task, p, failures=k)  # loads the kernels
+    # loads the kernels (the threaded ones too) and touches the memory of all N once, so
+    # that the two timed numba runs below start alike
+    analyze_workspace(chain, q, args.task, p, failures=k)
     t_load = time.perf_counter() - t
 
     t, c0 = time.perf_counter(), time.process_time()
     fast = analyze_workspace(chain, q, args.task, p, failures=k)
     t_fast, c_fast = time.perf_counter() - t, time.process_time() - c0
+
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)  # the serial kernels (ftdesign._compiled._threads)
+    try:
+        t, c0 = time.perf_counter(), time.process_time()
+        one = analyze_workspace(chain, q, args.task, p, failures=k)
+        t_one, c_one = time.perf_counter() - t, time.process_time() - c0
+    finally:
+        numba.set_num_threads(threads)
+    for name in ("post_failure_sigma_min", "singular_values", "fault_tolerance", "poses",
+                 "bound"):
+        np.testing.assert_array_equal(getattr(one, name), getattr(fast, name),
+                                      err_msg=f"{name}: one thread vs {threads}")
 
     with use_backend("numpy"):
         t, c0 = time.perf_counter(), time.process_time()
@@ -134,10 +152,14 @@ def main() -> None:
     print(f"  analyze_workspace, backend numba (compiled kinematics and measures)      : "
           f"{t_fast:8.3f} s  {args.n / t_fast:9.0f} configurations/s  ({t_ref / t_fast:5.1f}x reference, "
           f"{t_slow / t_fast:4.1f}x backend numpy)")
-    print(f"    (first call on 1000 configurations, loading the kernels: {t_load:.3f} s)")
+    print(f"  analyze_workspace, backend numba on one thread (same values, to the bit)   : "
+          f"{t_one:8.3f} s  {args.n / t_one:9.0f} configurations/s  ({threads} threads: "
+          f"{t_one / t_fast:4.2f}x faster)")
+    print(f"    (first call, loading the kernels and touching the memory: {t_load:.3f} s)")
     print(f"  CPU time of this process (all threads): numba {c_fast:.3f} s = "
-          f"{args.n / c_fast:.0f} configurations per CPU-second, numpy {c_slow:.3f} s = "
-          f"{args.n / c_slow:.0f}; ratio {c_slow / c_fast:.1f}x")
+          f"{args.n / c_fast:.0f} configurations per CPU-second ({threads} threads), one thread "
+          f"{c_one:.3f} s = {args.n / c_one:.0f}, numpy {c_slow:.3f} s = "
+          f"{args.n / c_slow:.0f}; ratio numpy / numba {c_slow / c_fast:.1f}x")
     print(f"  max |difference| / sigma_1: numba vs reference {worst['numba']:.1e}, numpy vs "
           f"reference {worst['numpy']:.1e}, numba vs numpy {between:.1e}")
 

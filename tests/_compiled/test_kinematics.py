@@ -4,8 +4,9 @@
 straightforward numpy product of 4 x 4 transforms and against the Jacobian kernel's poses
 (:func:`~ftdesign._compiled.kinematics.serial_kinematics`), on hypothesis-generated chains:
 random placements, unit axes (random or signed coordinate axes), prismatic joints mixed
-in, angles up to hundreds of radians; its serial and threaded loops bit for bit; and the
-Panda's poses against pinocchio, one configuration per call.
+in, angles up to hundreds of radians; its serial and threaded loops bit for bit, and so
+for the Jacobian kernel's; and the Panda's poses against pinocchio, one configuration per
+call.
 """
 
 from __future__ import annotations
@@ -101,6 +102,30 @@ def test_threaded_loop_equals_the_serial_loop_bit_for_bit(monkeypatch, poses):
         assert parallel
     threaded = serial_poses(q, *chain, poses=poses)
     assert np.array_equal(serial, threaded)
+
+
+@given(st.integers(0, 2**32 - 1), st.integers(1, 9), st.sampled_from([1.0, 300.0]),
+       st.sampled_from([1, 511, 1500]), st.booleans())
+def test_threaded_jacobian_loop_equals_the_serial_loop_bit_for_bit(seed, n, span, B, poses):
+    chain = random_chain(seed, n)
+    q = np.random.default_rng(seed + 2).uniform(-span, span, (B, n))
+    q[:, chain[2]] = np.clip(q[:, chain[2]], -2.0, 2.0)
+    runs = []
+    old = _threads.PARALLEL_MIN_BATCH
+    try:
+        for minimum in (10**12, 1):  # refused, then forced
+            _threads.PARALLEL_MIN_BATCH = minimum
+            with _threads.kernel_threads(B) as parallel:
+                assert parallel == (minimum == 1)
+            runs.append(serial_kinematics(q, *chain, poses=poses))
+    finally:
+        _threads.PARALLEL_MIN_BATCH = old
+    (J0, T0), (J1, T1) = runs
+    assert np.array_equal(J0.view(np.uint64), J1.view(np.uint64))  # signed zeros too
+    if poses:
+        assert np.array_equal(T0.view(np.uint64), T1.view(np.uint64))
+    else:
+        assert T0 is None and T1 is None
 
 
 def test_one_joint_and_refusals():

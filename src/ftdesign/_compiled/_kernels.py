@@ -38,16 +38,24 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
-__all__ = ["RAYLEIGH_LEVEL", "single_failure_kernel", "failure_set_kernel", "eigh",
-           "compress", "merge_close_poles", "outer_root", "inner_root"]
+__all__ = ["RAYLEIGH_LEVEL", "PARALLEL_BLOCK", "single_failure_kernel", "failure_set_kernel",
+           "single_failure_parallel", "failure_set_parallel", "eigh", "compress",
+           "merge_close_poles", "outer_root", "inner_root"]
 
 #: Unit roundoff of float64.
 EPS = float(np.finfo(np.float64).eps)
 
 #: QR steps per eigenvalue before giving up (one to three are needed).
 MAX_QR_STEPS = 40
+
+#: Jacobians per block of the threaded kernels: each block allocates its own work arrays
+#: (microseconds, against a millisecond or more of work); handed out one at a time
+#: (``numba.set_parallel_chunksize(1)``, set by the caller: calling it in a kernel would
+#: keep the kernel out of the disk cache), they keep both threads busy when a core is
+#: shared with another process.
+PARALLEL_BLOCK = 256
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -654,11 +662,11 @@ def _diagonalize(A, V, d, e, refine):  # pragma: no cover - compiled
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def single_failure_kernel(J, refine, want_all, want_sv, vals, flag, sv,
-                           sv_flag):  # pragma: no cover - compiled
-    """``k = 1`` by the secular equation. ``vals`` is ``(B, n, m)`` (descending) when
-    ``want_all``, else ``(B, n, 1)`` (sigma_min)."""
-    B, m, n = J.shape
+def _single_failure_range(J, lo, hi, refine, want_all, want_sv, vals, flag, sv,
+                          sv_flag):  # pragma: no cover - compiled
+    """:func:`single_failure_kernel` on the Jacobians ``lo`` to ``hi - 1``, with work
+    arrays of its own (every one is written for a Jacobian before it is read)."""
+    m, n = J.shape[1], J.shape[2]
     Js = np.empty((m, n))
     A = np.empty((m, m))
     V = np.empty((m, m))
@@ -676,7 +684,7 @@ def single_failure_kernel(J, refine, want_all, want_sv, vals, flag, sv,
     org = np.empty(m, dtype=np.int64)  # >= 0: pole of the root; < 0: deflated d[-1 - org]
     off = np.empty(m)
     keep = np.ones(n, dtype=np.bool_)
-    for b in range(B):
+    for b in range(lo, hi):
         sc = scaled_copy(J, b, Js)
         if sc == 0.0:
             _zero_jacobian(b, want_sv, vals, flag, sv, sv_flag)
@@ -717,6 +725,28 @@ def single_failure_kernel(J, refine, want_all, want_sv, vals, flag, sv,
             else:
                 vals[b, i, 0] = math.sqrt(max(lam[jmin], 0.0)) / sc
             keep[i] = True
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def single_failure_kernel(J, refine, want_all, want_sv, vals, flag, sv,
+                          sv_flag):  # pragma: no cover - compiled
+    """``k = 1`` by the secular equation. ``vals`` is ``(B, n, m)`` (descending) when
+    ``want_all``, else ``(B, n, 1)`` (sigma_min)."""
+    _single_failure_range(J, 0, J.shape[0], refine, want_all, want_sv, vals, flag, sv,
+                          sv_flag)
+
+
+@njit(cache=True, nogil=True, error_model="numpy", parallel=True)
+def single_failure_parallel(J, refine, want_all, want_sv, vals, flag, sv,
+                            sv_flag):  # pragma: no cover - compiled
+    """:func:`single_failure_kernel` on numba's threads, one block of
+    :data:`PARALLEL_BLOCK` Jacobians per iteration (the same values). Run it with
+    ``numba.set_parallel_chunksize(1)``, so that free threads take the next block."""
+    B = J.shape[0]
+    blocks = (B + PARALLEL_BLOCK - 1) // PARALLEL_BLOCK
+    for k in prange(blocks):
+        _single_failure_range(J, k * PARALLEL_BLOCK, min(B, (k + 1) * PARALLEL_BLOCK), refine,
+                              want_all, want_sv, vals, flag, sv, sv_flag)
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -819,11 +849,11 @@ def _vector3(A, x, V):  # pragma: no cover - compiled
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def failure_set_kernel(J, keeps, refine, want_all, want_sv, vals, flag, sv,
-                        sv_flag):  # pragma: no cover - compiled
-    """Any ``k``: each reduced Gram matrix diagonalized. ``vals`` as for
-    :func:`single_failure_kernel`, with one row per failure set."""
-    B, m, n = J.shape
+def _failure_set_range(J, lo, hi, keeps, refine, want_all, want_sv, vals, flag, sv,
+                       sv_flag):  # pragma: no cover - compiled
+    """:func:`failure_set_kernel` on the Jacobians ``lo`` to ``hi - 1``, with work arrays
+    of its own (every one is written for a Jacobian before it is read)."""
+    m, n = J.shape[1], J.shape[2]
     S = keeps.shape[0]
     Js = np.empty((m, n))
     G = np.empty((m, m))
@@ -836,7 +866,7 @@ def failure_set_kernel(J, keeps, refine, want_all, want_sv, vals, flag, sv,
     v = np.empty(m)
     lam = np.empty(m)
     full = np.ones(n, dtype=np.bool_)
-    for b in range(B):
+    for b in range(lo, hi):
         sc = scaled_copy(J, b, Js)
         if sc == 0.0:
             _zero_jacobian(b, want_sv, vals, flag, sv, sv_flag)
@@ -872,3 +902,23 @@ def failure_set_kernel(J, keeps, refine, want_all, want_sv, vals, flag, sv,
                     vals[b, j, k] = math.sqrt(max(lam[m - 1 - k], 0.0)) / sc
             else:
                 vals[b, j, 0] = math.sqrt(max(lam[0], 0.0)) / sc
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def failure_set_kernel(J, keeps, refine, want_all, want_sv, vals, flag, sv,
+                       sv_flag):  # pragma: no cover - compiled
+    """Any ``k``: each reduced Gram matrix diagonalized. ``vals`` as for
+    :func:`single_failure_kernel`, with one row per failure set."""
+    _failure_set_range(J, 0, J.shape[0], keeps, refine, want_all, want_sv, vals, flag, sv,
+                       sv_flag)
+
+
+@njit(cache=True, nogil=True, error_model="numpy", parallel=True)
+def failure_set_parallel(J, keeps, refine, want_all, want_sv, vals, flag, sv,
+                         sv_flag):  # pragma: no cover - compiled
+    """:func:`failure_set_kernel` on numba's threads, as :func:`single_failure_parallel`."""
+    B = J.shape[0]
+    blocks = (B + PARALLEL_BLOCK - 1) // PARALLEL_BLOCK
+    for k in prange(blocks):
+        _failure_set_range(J, k * PARALLEL_BLOCK, min(B, (k + 1) * PARALLEL_BLOCK), keeps,
+                           refine, want_all, want_sv, vals, flag, sv, sv_flag)

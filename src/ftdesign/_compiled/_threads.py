@@ -13,8 +13,9 @@ Two hazards decide it, besides the batch size:
   is held while a kernel of ftdesign runs on threads; a second caller meanwhile runs the
   serial kernel instead of waiting.
 
-The serial and the parallel kernel of a pair run the same per-item arithmetic, so the
-choice never changes a value.
+With one numba thread (``NUMBA_NUM_THREADS=1``, or ``numba.set_num_threads(1)`` in the
+calling thread) the serial kernel runs. The serial and the parallel kernel of a pair run the
+same per-item arithmetic, so the choice never changes a value.
 """
 
 from __future__ import annotations
@@ -41,6 +42,14 @@ def _threads_allowed() -> bool:
     return not _THREADS_PID or _THREADS_PID[0] == os.getpid()
 
 
+def _one_thread() -> bool:
+    """Whether numba may use one thread only (``NUMBA_NUM_THREADS=1`` or
+    ``numba.set_num_threads(1)``): then the serial kernel runs, as if threads were refused."""
+    import numba  # only here: the callers are compiled kernels, which import it anyway
+
+    return numba.config.NUMBA_NUM_THREADS < 2 or numba.get_num_threads() < 2
+
+
 @contextlib.contextmanager
 def kernel_threads(batch: int) -> Iterator[bool]:
     """Whether the kernel of this call may run in parallel; held for the block.
@@ -63,6 +72,10 @@ def kernel_threads(batch: int) -> Iterator[bool]:
     False
     """
     if batch < PARALLEL_MIN_BATCH or not _threads_allowed() or not _LOCK.acquire(False):
+        yield False
+        return
+    if _one_thread():
+        _LOCK.release()
         yield False
         return
     try:

@@ -11,8 +11,10 @@ for a revolute joint and ``[w_j; 0]`` for a prismatic one, where ``w_j`` is the 
 axis after ``P_j`` and ``o_j`` the origin of that frame.
 
 Each configuration is one pass over the joints with 3 x 3 rotations and 3-vectors; the
-loop over configurations is compiled (no fastmath). :mod:`ftdesign.interop.urdf` builds
-the description from the pinocchio model and checks it against pinocchio.
+loop over configurations is compiled (no fastmath) and, for large stacks, runs on numba's
+threads with the same per-configuration arithmetic (the same values to the last bit).
+:mod:`ftdesign.interop.urdf` builds the description from the pinocchio model and checks it
+against pinocchio.
 
 Poses alone (:func:`serial_poses`) take a cheaper pass. Each joint frame is turned once,
 outside the loop, so that its axis becomes ``z``: with ``Q_j`` a rotation taking ``z`` to
@@ -40,18 +42,23 @@ from ._threads import kernel_threads
 
 __all__ = ["aligned_description", "serial_kinematics", "serial_poses"]
 
+#: Configurations per block of the threaded Jacobian loop (each block allocates its own
+#: work arrays: a fraction of a microsecond per configuration at most).
+_BLOCK = 512
+
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _serial_kernel(q, placements, axes, prismatic, tool, want_jac, want_pose, Jout,
-                   Tout):  # pragma: no cover - compiled
-    B, n = q.shape
+def _serial_range(q, lo, hi, placements, axes, prismatic, tool, want_jac, want_pose, Jout,
+                  Tout):  # pragma: no cover - compiled
+    # configurations lo to hi - 1, with work arrays of their own (each written before read)
+    n = q.shape[1]
     R = np.empty((3, 3))
     Rn = np.empty((3, 3))
     M = np.empty((3, 3))
     p = np.empty(3)
     w = np.empty((n, 3))
     o = np.empty((n, 3))
-    for b in range(B):
+    for b in range(lo, hi):
         for r in range(3):
             for c in range(3):
                 R[r, c] = 1.0 if r == c else 0.0
@@ -136,6 +143,23 @@ def _serial_kernel(q, placements, axes, prismatic, tool, want_jac, want_pose, Jo
                     Jout[b, 5, j] = w2
 
 
+@njit(cache=True, nogil=True, error_model="numpy")
+def _serial_kernel(q, placements, axes, prismatic, tool, want_jac, want_pose, Jout,
+                   Tout):  # pragma: no cover - compiled
+    _serial_range(q, 0, q.shape[0], placements, axes, prismatic, tool, want_jac, want_pose,
+                  Jout, Tout)
+
+
+@njit(cache=True, nogil=True, error_model="numpy", parallel=True)
+def _serial_parallel(q, placements, axes, prismatic, tool, want_jac, want_pose, Jout,
+                     Tout):  # pragma: no cover - compiled
+    # the same loop on numba's threads, _BLOCK configurations at a time
+    B = q.shape[0]
+    for k in prange((B + _BLOCK - 1) // _BLOCK):
+        _serial_range(q, k * _BLOCK, min(B, (k + 1) * _BLOCK), placements, axes, prismatic,
+                      tool, want_jac, want_pose, Jout, Tout)
+
+
 def serial_kinematics(
     q: NDArray[np.float64], placements: NDArray[np.float64], axes: NDArray[np.float64],
     prismatic: NDArray[np.bool_], tool: NDArray[np.float64], *, jacobian: bool = True,
@@ -179,10 +203,12 @@ def serial_kinematics(
     B, n = q.shape
     Jout = np.empty((B, 6, n) if jacobian else (0, 6, n))
     Tout = np.empty((B, 4, 4) if poses else (0, 4, 4))
-    _serial_kernel(q, np.ascontiguousarray(placements, dtype=np.float64),
-                   np.ascontiguousarray(axes, dtype=np.float64),
-                   np.ascontiguousarray(prismatic, dtype=np.bool_),
-                   np.ascontiguousarray(tool, dtype=np.float64), jacobian, poses, Jout, Tout)
+    with kernel_threads(B) as parallel:
+        (_serial_parallel if parallel else _serial_kernel)(
+            q, np.ascontiguousarray(placements, dtype=np.float64),
+            np.ascontiguousarray(axes, dtype=np.float64),
+            np.ascontiguousarray(prismatic, dtype=np.bool_),
+            np.ascontiguousarray(tool, dtype=np.float64), jacobian, poses, Jout, Tout)
     return (Jout if jacobian else None), (Tout if poses else None)
 
 

@@ -34,8 +34,11 @@ over the Jacobians so that no ``(B, s, m, m)`` stack is ever built. For each Jac
    an SVD of the reduced Jacobian, exactly as the numpy route does. Likewise for the
    singular values of ``J`` itself.
 
-Compiled without ``fastmath`` (IEEE semantics) and cached on disk. Imported only when the
-``numba`` backend runs (:func:`ftdesign._compiled.resolve_backend`).
+The loop over the stack runs on numba's threads for large stacks
+(:func:`ftdesign._compiled._threads.kernel_threads`), in blocks with work arrays of their
+own; each Jacobian's arithmetic is the serial loop's, so the values are the same to the
+last bit. Compiled without ``fastmath`` (IEEE semantics) and cached on disk. Imported only
+when the ``numba`` backend runs (:func:`ftdesign._compiled.resolve_backend`).
 
 References
 ----------
@@ -47,10 +50,18 @@ R.-C. Li, "Solving secular equations stably and efficiently", LAPACK Working Not
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from ._kernels import RAYLEIGH_LEVEL, failure_set_kernel, single_failure_kernel
+from ._kernels import (
+    RAYLEIGH_LEVEL,
+    failure_set_kernel,
+    failure_set_parallel,
+    single_failure_kernel,
+    single_failure_parallel,
+)
+from ._threads import kernel_threads
 
 __all__ = ["RAYLEIGH_LEVEL", "evaluate"]
 
@@ -142,12 +153,20 @@ def evaluate(
     sv_flag = np.zeros(B if singular_values else 0, dtype=np.bool_)
     # single failures by the secular equation, except sigma_min with three task rows,
     # which the characteristic polynomial of each 3 x 3 Gram matrix gives faster
-    if _is_single(n, sets) and (all_values or m != 3):
-        single_failure_kernel(Jf, float(refine), all_values, singular_values, vals, flag,
-                               sv, sv_flag)
-    else:
-        failure_set_kernel(Jf, keeps, float(refine), all_values, singular_values, vals,
-                            flag, sv, sv_flag)
+    # (large stacks on numba's threads: the same per-Jacobian arithmetic, the same values)
+    with kernel_threads(B) as parallel:
+        before = numba.set_parallel_chunksize(1) if parallel else 0  # one block at a time
+        try:
+            if _is_single(n, sets) and (all_values or m != 3):
+                (single_failure_parallel if parallel else single_failure_kernel)(
+                    Jf, float(refine), all_values, singular_values, vals, flag, sv, sv_flag)
+            else:
+                (failure_set_parallel if parallel else failure_set_kernel)(
+                    Jf, keeps, float(refine), all_values, singular_values, vals, flag, sv,
+                    sv_flag)
+        finally:
+            if parallel:
+                numba.set_parallel_chunksize(before)
     if flag.any():
         bi, si = np.nonzero(flag)
         exact = _svd_rows(Jf, keeps, bi, si)

@@ -62,8 +62,10 @@ __all__ = [
     "sample_configurations",
 ]
 
-#: Configurations whose Jacobians are evaluated between two progress reports.
-CHUNK_CONFIGURATIONS = 512
+#: Configurations whose Jacobians are evaluated between two progress reports: enough for the
+#: compiled kinematics of URDF chains to run on numba's threads (twice
+#: ``ftdesign._compiled._threads.PARALLEL_MIN_BATCH``).
+CHUNK_CONFIGURATIONS = 8192
 
 
 def sampling_limits(chain: KinematicChain) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
