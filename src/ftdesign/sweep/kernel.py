@@ -337,7 +337,7 @@ def sample_values(
     >>> from ftdesign.sweep.manifold import manifold_samples
     >>> ms = manifold_samples([1 / 3, 1 / 3, 1 / 3], samples=36)
     >>> sample_values(ms, [0.5, 0.0], eq30_cases(3)).shape
-    (4, 2, 19)
+    (4, 2, 18)
     """
     pts = np.asarray(point, dtype=float).reshape(1, 2)
     return points_sample_values(ms, pts, cases, limits)[:, 0]
