@@ -274,17 +274,21 @@ def _designs(draw):
     return lengths, rows, samples, points
 
 
+def _built(design):
+    """The manifold samples, workspace points and cases of a drawn design."""
+    lengths, rows, samples, points = design
+    total = sum(lengths)
+    lengths = [x / total for x in lengths]
+    return (manifold_samples(lengths, samples), workspace_points(lengths, points),
+            FailureCases.from_probabilities(rows))
+
+
 @given(_designs())
 def test_compiled_maxima_equal_the_numpy_route_to_the_last_bit(design):
     # the compiled loop skips samples by a Lipschitz bound and visits only reachable runs of
     # points; maxima are exact, so it must equal the numpy route's dense maxima bit for bit
     pytest.importorskip("numba", reason="the fast extra (numba) is not installed")
-    lengths, rows, samples, points = design
-    total = sum(lengths)
-    lengths = [x / total for x in lengths]
-    cases = FailureCases.from_probabilities(rows)
-    ms = manifold_samples(lengths, samples)
-    pts = workspace_points(lengths, points)
+    ms, pts, cases = _built(design)
     a = point_maxima(ms, pts, cases, backend="numpy")
     b = point_maxima(ms, pts, cases, backend="numba")
     assert np.array_equal(a, b)
@@ -296,12 +300,7 @@ def test_compiled_sample_values_equal_the_numpy_route_to_the_last_bit(design, se
     pytest.importorskip("numba", reason="the fast extra (numba) is not installed")
     from ftdesign.sweep.kernel import points_sample_values
 
-    lengths, rows, samples, points = design
-    total = sum(lengths)
-    lengths = [x / total for x in lengths]
-    cases = FailureCases.from_probabilities(rows)
-    ms = manifold_samples(lengths, samples)
-    pts = workspace_points(lengths, points)
+    ms, pts, cases = _built(design)
     pick = pts[np.random.default_rng(seed).choice(len(pts), size=min(4, len(pts)))]
     a = points_sample_values(ms, pick, cases, backend="numpy")
     b = points_sample_values(ms, pick, cases, backend="numba")

@@ -171,9 +171,10 @@ def _fixed_base(wc, mode, sig_fixed, j):  # pragma: no cover - compiled
 
 
 @njit(cache=True, nogil=True)
-def _case_values(acc0, acc1, base, wc, sig, row0, row1, one_branch, size):
+def _case_values(acc0, acc1, base, wc, sig, row0, row1, one_branch,
+                 size):  # pragma: no cover - compiled
     """A case's value ``base + sum_f w_f sig_f`` at ``size`` points, into ``acc0`` (the
-    better branch)."""  # pragma: no cover - compiled
+    better branch)."""
     _accumulate(acc0, base, wc, sig, row0, size)
     if not one_branch:
         _accumulate(acc1, base, wc, sig, row1, size)

@@ -348,7 +348,7 @@ def points_sample_values(
     points: ArrayLike,
     cases: FailureCases,
     limits: ArrayLike | None = None,
-    backend: str = "numpy",
+    backend: str = "auto",
 ) -> NDArray[np.float64]:
     """:func:`sample_values` of several points at once (elementwise the same numbers).
 
