@@ -17,7 +17,7 @@ from ftdesign.ftw import planar_ftw
 from ftdesign.realize import realize_planar
 from ftdesign.schemas import validate
 from ftdesign.viewer import planar_arm, scene_from, workspace_cloud, write_workspace_html
-from tests.viewer.test_cli_html import page_scene
+from tests.cli.test_html import page_scene
 from tests.viewer.test_page import _canvas_box, _crop
 
 #: A (degrees) of the planar 3R arm of these tests: FTW(A) is not empty.
