@@ -8,6 +8,10 @@ importing anything, and checked against the layer table of the architecture page
 - no upward imports: a unit imports only units of its own layer or of lower layers;
 - matplotlib only under ``plotting/`` and ``report/``; pinocchio, roboticstoolbox,
   spatialmath and mujoco only under ``interop/``;
+- the kernel rule: numba only under ``_compiled/`` (every compiled kernel lives there, one
+  module per package it serves), dask only in ``executor``; neither is imported at module
+  level by a module outside those homes, nor by their front modules; one backend policy
+  (``_compiled.resolve_backend``) and one executor factory (``executor.make_executor``);
 - the front door ``ftdesign.__all__`` has at most 20 names.
 """
 
@@ -26,8 +30,10 @@ PACKAGE = SRC / "ftdesign"
 #: module of ftdesign; ``ftdesign`` itself is the front door (``__init__.py``).
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("checks", "tolerances", "probabilities", "outputs", "progress", "limits", "paper_data",
-     "schemas", "display", "_compiled"),
+     "schemas", "display", "_compiled", "exceptions",
+     "executor"),
     ("kinematics",),
+    ("arm",),
     ("measures", "nullspace", "isotropic"),
     ("realize", "spatial7r", "multifailure", "sweep", "analysis", "ftw"),
     ("interop",),
@@ -48,7 +54,15 @@ CONFINED = {
     "roboticstoolbox": ("interop",),
     "spatialmath": ("interop",),
     "mujoco": ("interop",),
+    "numba": ("_compiled",),
+    "dask": ("executor",),
+    "distributed": ("executor",),
 }
+
+#: Modules that may import an optional accelerator, but only inside a function: the
+#: backend policy looks numba up without importing it, the executor imports dask when a
+#: scheduler is given.
+LAZY_HOMES = {"ftdesign._compiled": "numba", "ftdesign.executor": "distributed"}
 
 
 def module_name(path: Path) -> str:
@@ -177,6 +191,67 @@ def test_third_party_libraries_stay_in_their_packages(library):
     outside = sorted(m for m, (_, external) in GRAPH.items()
                      if library in external and unit_of(m) not in CONFINED[library])
     assert outside == []
+
+
+def module_level_imports(path: Path) -> set[str]:
+    """Top-level packages imported when a module is imported (its statements outside
+    functions and classes, including ``if``, ``try`` and ``with`` blocks)."""
+    found: set[str] = set()
+    todo = list(ast.parse(path.read_text(encoding="utf-8")).body)
+    while todo:
+        node = todo.pop()
+        if isinstance(node, ast.Import):
+            found |= {alias.name.split(".")[0] for alias in node.names}
+        elif isinstance(node, ast.ImportFrom) and not node.level:
+            found.add((node.module or "").split(".")[0])
+        elif isinstance(node, (ast.If, ast.Try, ast.With)):
+            todo.extend(ast.iter_child_nodes(node))
+    return found
+
+
+def test_optional_accelerators_are_imported_lazily():
+    eager = sorted(name for name, library in LAZY_HOMES.items()
+                   if library in module_level_imports(MODULES[name]))
+    assert eager == []
+
+
+def test_kernel_modules_are_imported_only_where_a_kernel_runs():
+    """A module that imports numba at import time is imported, outside ``_compiled/``,
+    only inside the function that runs the kernel (so ``import ftdesign.sweep`` never
+    loads numba)."""
+    kernels = {m for m, p in MODULES.items() if "numba" in module_level_imports(p)}
+    assert kernels and all(unit_of(m) == "_compiled" for m in kernels)
+    eager = []
+    for m, path in MODULES.items():
+        if unit_of(m) == "_compiled":
+            continue
+        package = m if path.name == "__init__.py" else m.rpartition(".")[0]
+        for node in ast.parse(path.read_text(encoding="utf-8")).body:
+            if isinstance(node, ast.Import):
+                names = {alias.name for alias in node.names}
+            elif isinstance(node, ast.ImportFrom):
+                module = node.module or ""
+                if node.level:
+                    base = package.split(".")[: len(package.split(".")) - node.level + 1]
+                    module = ".".join(base + ([node.module] if node.module else []))
+                names = {module} | {f"{module}.{alias.name}" for alias in node.names}
+            else:
+                continue
+            eager += [(m, t) for t in sorted(names & kernels)]
+    assert eager == []
+
+
+@pytest.mark.parametrize(("function", "home"), [
+    ("resolve_backend", "ftdesign._compiled"),
+    ("use_backend", "ftdesign._compiled"),
+    ("make_executor", "ftdesign.executor"),
+    ("default_workers", "ftdesign.executor"),
+])
+def test_one_backend_policy_and_one_executor_factory(function, home):
+    homes = sorted(m for m, path in MODULES.items()
+                   for node in ast.walk(ast.parse(path.read_text(encoding="utf-8")))
+                   if isinstance(node, ast.FunctionDef) and node.name == function)
+    assert homes == [home]
 
 
 def test_math_never_imports_the_edges():

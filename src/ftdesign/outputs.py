@@ -36,6 +36,8 @@ from typing import Any
 
 import numpy as np
 
+from .exceptions import OutputError
+
 __all__ = [
     "OutputError",
     "to_jsonable",
@@ -48,13 +50,6 @@ __all__ = [
     "atomic_path",
     "check_output_path",
 ]
-
-
-class OutputError(OSError):
-    """An output file or folder could not be written; the message is one complete line."""
-
-    def __str__(self) -> str:
-        return str(self.args[0]) if self.args else "cannot write the output"
 
 
 def to_jsonable(obj: Any) -> Any:

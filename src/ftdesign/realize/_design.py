@@ -11,6 +11,7 @@ from numpy.typing import NDArray
 
 from ..checks import check_jacobian, check_joint_angles
 from ..display import html_for
+from ..exceptions import RealizationError
 from ..kinematics import DHLink, DHRobot, geometric_jacobian
 from ..kinematics.task import check_robot_kind, robot_task
 from ..limits import check_scale
@@ -18,11 +19,6 @@ from ..tolerances import ATOL_REALIZATION
 
 __all__ = ["RobotDesign", "RealizationError", "verified_design", "realization_scale",
            "scaled_robot"]
-
-
-class RealizationError(ValueError):
-    """A generated robot does not reproduce its target Jacobian to ``ATOL_REALIZATION``
-    relative to the Jacobian's largest entry."""
 
 
 def realization_scale(J: NDArray[np.float64], name: str = "J") -> float:

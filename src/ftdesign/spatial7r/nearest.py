@@ -31,6 +31,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.linalg import null_space
 from scipy.optimize import least_squares
 
+from ..exceptions import NearestSearchFailed
 from ..probabilities import probabilities_or_equal
 from ..progress import ProgressCallback
 from ..tolerances import ATOL_SAME_DISTANCE, FLOOR_V_SQUARED, NORM_BOUND_MARGIN, RCOND_PROJECTION
@@ -78,10 +79,6 @@ PENALTY_MAX_NFEV = 400
 
 #: Largest number of Gauss-Newton projection steps.
 PROJECTION_STEPS = 30
-
-
-class NearestSearchFailed(RuntimeError):
-    """No start of :func:`nearest_realizable` ended at an exact design."""
 
 
 @dataclass(frozen=True)

@@ -34,6 +34,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..exceptions import CheckpointError
 from ..outputs import atomic_path, to_jsonable, write_json_atomic
 from .result import FIELDS
 
@@ -46,10 +47,6 @@ FORMAT = "ftdesign-sweep-checkpoint/2"
 FIX = "rerun with --restart (or delete the folder)"
 
 _CHUNK_NAME = re.compile(r"chunk-(\d+)\.npz")
-
-
-class CheckpointError(ValueError):
-    """A checkpoint file that cannot be trusted; the message names it and the fix."""
 
 
 def parameters_digest(parameters: dict[str, Any]) -> str:
