@@ -27,6 +27,7 @@ __all__ = [
     "check_task_dim",
     "check_joint_angles",
     "check_joint_limits",
+    "JointLimitsError",
     "check_transform",
     "check_revolute_jacobian",
     "short_repr",
@@ -353,6 +354,23 @@ def check_joint_angles(
     return arr
 
 
+class JointLimitsError(ValueError):
+    """A joint range refused by :func:`check_joint_limits` (or by a check of A inside C).
+
+    Attributes
+    ----------
+    name : str
+        The argument checked.
+    joint : int or None
+        The first joint (0-based) at fault, None when the whole argument is (its size).
+    """
+
+    def __init__(self, message: str, name: str, joint: int | None = None):
+        super().__init__(message)
+        self.name = name
+        self.joint = joint
+
+
 def check_joint_limits(limits: ArrayLike, n: int, name: str = "joint_limits"
                        ) -> NDArray[np.float64]:
     """Validate joint ranges, one ``[lo, hi]`` pair per joint, as an ``(n, 2)`` array.
@@ -381,18 +399,21 @@ def check_joint_limits(limits: ArrayLike, n: int, name: str = "joint_limits"
     >>> check_joint_limits([[1.0, 0.0]], 1)
     Traceback (most recent call last):
     ...
-    ValueError: joint_limits of joint 0 must have lo <= hi, got [1. 0.]
+    ftdesign.checks.JointLimitsError: joint_limits of joint 0 must have lo <= hi, got [1. 0.]
     """
     arr = np.asarray(limits, dtype=float)
     if arr.size != 2 * n:
-        raise ValueError(f"{name} must give one [lo, hi] pair per joint ({n} pairs), "
-                         f"got {short_repr(arr)}")
+        raise JointLimitsError(f"{name} must give one [lo, hi] pair per joint ({n} pairs), "
+                               f"got {short_repr(arr)}", name)
     arr = arr.reshape(n, 2)
-    if np.any(np.isnan(arr)):
-        raise ValueError(f"{name} must not contain NaN, got {short_repr(arr)}")
+    nan = np.flatnonzero(np.isnan(arr).any(axis=1))
+    if nan.size:
+        raise JointLimitsError(f"{name} must not contain NaN, got {short_repr(arr)}", name,
+                               int(nan[0]))
     bad = np.flatnonzero(arr[:, 0] > arr[:, 1])
     if bad.size:
-        raise ValueError(f"{name} of joint {bad[0]} must have lo <= hi, got {arr[bad[0]]}")
+        raise JointLimitsError(f"{name} of joint {bad[0]} must have lo <= hi, got "
+                               f"{arr[bad[0]]}", name, int(bad[0]))
     return arr
 
 
