@@ -3,7 +3,10 @@
 import os
 
 import matplotlib
+import pytest
 from hypothesis import HealthCheck, settings
+
+from tests._extras import EXAMPLE_ROBOTS_REASON, has_example_robots, reason
 
 matplotlib.use("Agg")
 os.environ.setdefault("MPLBACKEND", "Agg")
@@ -16,3 +19,18 @@ settings.register_profile(
     derandomize=True,
 )
 settings.load_profile("ftdesign")
+
+
+@pytest.fixture(scope="session")
+def panda_urdf() -> str:
+    """Path of example-robot-data's Panda URDF (its tool frame is ``panda_hand_tcp``).
+
+    Skips the test, naming what to install, when example-robot-data or pinocchio is
+    missing; the lookup happens when a test asks for it, not at import.
+    """
+    if not has_example_robots():
+        pytest.skip(EXAMPLE_ROBOTS_REASON)
+    pytest.importorskip("pinocchio", reason=reason("pinocchio"))
+    from ftdesign.interop.examples import example_urdf
+
+    return str(example_urdf("panda"))

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from ftdesign._compiled import resolve_backend
 from ftdesign.cli.main import main
 from ftdesign.sweep import (
     Checkpoint,
@@ -24,7 +25,6 @@ from ftdesign.sweep import (
     point_maxima,
     run_sweep,
 )
-from ftdesign.sweep.kernel import resolve_backend
 
 SMALL = ["sweep", "--step", "0.1", "--points", "200", "--manifold-samples", "72",
          "--backend", "numpy", "--workers", "1"]
@@ -241,3 +241,11 @@ def test_four_joints(capsys, tmp_path):
     assert np.shape(doc["best"]["configurations"]) == (5, 4)
     assert main(argv + ["--plot", str(tmp_path / "p")]) == 0
     assert [p.name for p in (tmp_path / "p").iterdir()] == ["best_configurations.png"]
+
+
+def test_cli_oversized_grid_exit_2(capsys):
+    from ftdesign.cli.main import main
+
+    assert main(["sweep", "--joints", "7"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "use a coarser step or fewer joints" in err[0]

@@ -341,25 +341,3 @@ def test_panda_urdf_runs_and_finds_its_idle_flange_joint():
     assert r.extra["idle_joints"] == [7]
     assert r.pre_failure_area > 0
     assert r.tolerant[3].sum() == 0  # the elbow fixes the shoulder-wrist distance
-
-
-def test_command_line_runs_a_dh_arm_through_the_spatial_code(capsys, tmp_path):
-    """``ftdesign workspace --dh`` reaches spatial_workspace: the document validates and
-    its volumes are the library's (same defaults, same seed)."""
-    from ftdesign.cli.main import main
-    from ftdesign.schemas import validate
-
-    path = tmp_path / "arm4r.json"
-    path.write_text(json.dumps(ARM_4R.to_dict()))
-    code = main(["workspace", "--dh", str(path), "--resolution", "8", "--probabilities",
-                 "0.1", "0.2", "0.3", "0.4", "--plot", str(tmp_path / "figs"), "--json"])
-    out, err = capsys.readouterr()
-    assert code == 0, err
-    doc = json.loads(out)
-    validate(doc)
-    lib = spatial_workspace(dh_chain(ARM_4R), [0.1, 0.2, 0.3, 0.4], resolution=8)
-    assert doc["dimension"] == 3 and doc["estimate_direction"] == "two-sided"
-    assert doc["tolerant_area"] == pytest.approx(lib.tolerant_area.tolist())
-    assert doc["pre_failure_area"] == pytest.approx(lib.pre_failure_area)
-    assert [p.rsplit("/", 1)[-1] for p in doc["plots"]] == ["workspace_sets.png",
-                                                            "workspace_reliability.png"]

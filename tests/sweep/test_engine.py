@@ -97,11 +97,3 @@ def test_oversized_grid_is_refused_up_front():
     with pytest.raises(ValueError, match=r"7 joints at step 0.02 has 32,468,436 designs"):
         SweepSpec(n=7, step=0.02)
     assert time.perf_counter() - t < 1.0
-
-
-def test_cli_oversized_grid_exit_2(capsys):
-    from ftdesign.cli.main import main
-
-    assert main(["sweep", "--joints", "7"]) == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "use a coarser step or fewer joints" in err[0]
