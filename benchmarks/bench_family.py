@@ -30,11 +30,11 @@ import time
 import numpy as np
 
 from ftdesign import isotropic_jacobian
+from ftdesign.executor import make_executor
 from ftdesign.family import FamilySettings, enumerate_family, study_family
 from ftdesign.ftw.planar import planar_ftw
 from ftdesign.interop.collision import SelfCollisionModel, world_segments
 from ftdesign.realize import realize
-from ftdesign.sweep.executor import make_executor
 from ftdesign.sweep.manifold import configurations_from_samples, manifold_samples
 from ftdesign.sweep.planar import planar_jacobian, workspace_points
 

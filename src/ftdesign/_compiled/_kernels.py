@@ -3,7 +3,9 @@
 Every function here is compiled without ``fastmath`` (IEEE semantics) and cached on disk.
 They live in one module on purpose: numba checks a cached function against its own source
 file only, so a kernel cached in one file would keep a stale copy of a helper changed in
-another.
+another. The one exception is the insertion sort shared by every kernel file
+(:func:`ftdesign._compiled._sort.sort_by_key`), whose docstring says what to do after
+changing it.
 
 Small dense kernels
 -------------------
@@ -39,6 +41,8 @@ import math
 
 import numpy as np
 from numba import njit, prange
+
+from ._sort import sort_by_key
 
 __all__ = ["RAYLEIGH_LEVEL", "PARALLEL_BLOCK", "single_failure_kernel", "failure_set_kernel",
            "single_failure_parallel", "failure_set_parallel", "eigh", "compress",
@@ -611,19 +615,6 @@ def _argmin(lam, cnt):  # pragma: no cover - compiled
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _sort(a):  # pragma: no cover - compiled
-    """Insertion sort in place, ascending (a few values, nearly sorted: far cheaper than
-    ``ndarray.sort`` here)."""
-    for i in range(1, a.shape[0]):
-        t = a[i]
-        j = i - 1
-        while j >= 0 and a[j] > t:
-            a[j + 1] = a[j]
-            j -= 1
-        a[j + 1] = t
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
 def _unit(y, k):  # pragma: no cover - compiled
     for r in range(y.shape[0]):
         y[r] = 0.0
@@ -719,7 +710,7 @@ def _single_failure_range(J, lo, hi, refine, want_all, want_sv, vals, flag, sv,
                         vector(dc, zc, idx, q, org[j], off[j], y)
                     lam[j] = _polish(Js, keep, Vi, y, W, v, lam[j], level)
             if want_all:
-                _sort(lam)  # cnt == m here
+                sort_by_key(lam, lam, lam.shape[0])  # cnt == m here
                 for j in range(m):
                     vals[b, i, j] = math.sqrt(max(lam[m - 1 - j], 0.0)) / sc
             else:
@@ -897,7 +888,7 @@ def _failure_set_range(J, lo, hi, keeps, refine, want_all, want_sv, vals, flag, 
                     _unit(y, k)
                     lam[k] = _polish(Js, keep, V, y, W, v, d[k], level)
             if want_all:
-                _sort(lam)  # Rayleigh quotients of near-equal values may swap
+                sort_by_key(lam, lam, lam.shape[0])  # near-equal Rayleigh quotients may swap
                 for k in range(m):
                     vals[b, j, k] = math.sqrt(max(lam[m - 1 - k], 0.0)) / sc
             else:

@@ -4,7 +4,7 @@
 millions of configurations :func:`analyze_in_chunks` evaluates consecutive chunks instead
 (each an ordinary :class:`~ftdesign.analysis.WorkspaceAnalysis`), in this process or on an
 executor: local processes or a dask.distributed cluster
-(:func:`ftdesign.sweep.executor.make_executor`, as the sweep uses). The values do not
+(:func:`ftdesign.executor.make_executor`, as the sweep uses). The values do not
 depend on the chunking or on where a chunk runs: every configuration is computed on its
 own, and the backend is resolved once for the whole run (a chunk never falls back to
 another route because it is small).
@@ -163,7 +163,7 @@ def analyze_in_chunks(
     -----
     At most two chunks per worker are in flight, so memory stays bounded whatever ``N``.
     """
-    from ..sweep.executor import make_executor
+    from ..executor import make_executor
 
     task = task if isinstance(task, TaskSpace) else task_space(task)
     if isinstance(configurations, SampledConfigurations):

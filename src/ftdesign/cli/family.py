@@ -53,10 +53,10 @@ def family(design_file: str, link_radius: float, total_length: float, joint_limi
     workspace, self-collision of capsule links, joint limits), then ranked."""
     import numpy as np
 
+    from ..executor import make_executor
     from ..family.characterize import FamilySettings
     from ..family.study import family_from_document, study_family
     from ..outputs import write_json_or_keep
-    from ..sweep.executor import make_executor
 
     if workers is not None and scheduler is not None:
         raise UsageFailure("give either --workers or --scheduler, not both")
@@ -95,7 +95,7 @@ def family(design_file: str, link_radius: float, total_length: float, joint_limi
 
 
 def _cores() -> int:
-    from ..sweep.executor import default_workers
+    from ..executor import default_workers
 
     return default_workers()
 

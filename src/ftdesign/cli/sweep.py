@@ -60,9 +60,9 @@ def sweep(robot: str, joints: int, step: float, points: int, manifold_samples: i
     manifold, and report each design's objective, components and configurations."""
     import numpy as np
 
+    from ..executor import make_executor
     from ..outputs import keep_result, write_json_or_keep
     from ..sweep.engine import SweepSpec, run_sweep
-    from ..sweep.executor import make_executor
 
     if workers is not None and scheduler is not None:
         raise UsageFailure("give either --workers or --scheduler, not both")

@@ -23,7 +23,7 @@ keep the best for each objective: a coarse search, reported as such in ``method`
 
 :func:`characterize_family` runs the members in this process or through any
 :class:`concurrent.futures.Executor` (local processes or a dask.distributed cluster, as
-:func:`ftdesign.sweep.executor.make_executor` builds them); each member's answer depends
+:func:`ftdesign.executor.make_executor` builds them); each member's answer depends
 only on the member and the settings.
 """
 

@@ -4,13 +4,13 @@ Layers, bottom up: :mod:`~ftdesign.sweep.planar` (planar kinematics, grids, work
 sampling, closed-form 2x2 singular values), :mod:`~ftdesign.sweep.manifold` (self-motion
 manifold samples), :mod:`~ftdesign.sweep.kernel` (component maxima per workspace point),
 :mod:`~ftdesign.sweep.engine` (designs, chunks, both variants), with
-:mod:`~ftdesign.sweep.executor` and :mod:`~ftdesign.sweep.checkpoint` for running it.
+:mod:`~ftdesign.executor` and :mod:`~ftdesign.sweep.checkpoint` for running it.
 """
 
+from ..executor import make_executor
 from .cases import FailureCases, eq30_cases
 from .checkpoint import Checkpoint
 from .engine import SweepSpec, evaluate_chunk, evaluate_design, run_sweep
-from .executor import make_executor
 from .kernel import point_maxima, sample_values
 from .manifold import ManifoldSamples, configurations_from_samples, manifold_samples
 from .planar import (

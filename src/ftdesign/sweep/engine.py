@@ -13,7 +13,7 @@ gives a table ``G[c, k]``; the two variants of Section IV are reductions of it:
 
 Both are computed in one pass. Designs are split into chunks of consecutive grid designs;
 chunks run through any :class:`concurrent.futures.Executor` (see
-:mod:`ftdesign.sweep.executor`) and can be checkpointed (:mod:`ftdesign.sweep.checkpoint`).
+:mod:`ftdesign.executor`) and can be checkpointed (:mod:`ftdesign.sweep.checkpoint`).
 A chunk's answer depends only on the spec and the chunk, never on the worker or the order.
 """
 
@@ -22,20 +22,21 @@ from __future__ import annotations
 import math
 import time
 from concurrent.futures import Executor, Future, as_completed
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._compiled import check_backend, resolve_backend
 from ..checks import check_count
 from ..limits import MAX_MANIFOLD_GRID, MAX_WORKSPACE_POINTS, check_limit
 from ..progress import ProgressCallback, no_progress
 from ..tolerances import TIE_RTOL, TIE_RTOL_MAX, VALUE_ATOL
 from .cases import FailureCases, eq30_cases
 from .checkpoint import Checkpoint, check_chunk
-from .kernel import BACKENDS, point_maxima, points_sample_values, resolve_backend
+from .kernel import point_maxima, points_sample_values
 from .manifold import configurations_from_samples, manifold_samples, wrap_angle
 from .planar import SAMPLINGS, design_count, design_grid, workspace_points
 from .result import FIELDS, VARIANTS, SweepResult
@@ -72,7 +73,7 @@ class SweepSpec:
     chunk_size : int
         Designs per chunk (a unit of work and of checkpointing).
     backend : {"auto", "numba", "numpy"}
-        Kernel backend; the answer does not depend on it (see ``resolved_backend``).
+        Kernel backend; the answer does not depend on it (see :meth:`resolved_backend`).
     """
 
     n: int = 3
@@ -97,8 +98,7 @@ class SweepSpec:
         check_limit(self.points, MAX_WORKSPACE_POINTS, "points", "workspace points per design")
         if self.sampling not in SAMPLINGS:
             raise ValueError(f"sampling must be one of {SAMPLINGS}, got {self.sampling!r}")
-        if self.backend not in BACKENDS:
-            raise ValueError(f"backend must be one of {BACKENDS}, got {self.backend!r}")
+        check_backend(self.backend)
         design_count(self.n, self.step)  # validates the step and the grid size
         # samples^(n - 2) parameter vectors per design; as a logarithm, for any n
         log10_grid = (int(self.n) - 2) * math.log10(int(self.manifold_samples))
@@ -116,6 +116,22 @@ class SweepSpec:
             if np.any(lim[:, 1] < lim[:, 0]) or np.any(lim[:, 1] - lim[:, 0] > 2 * np.pi):
                 raise ValueError("joint_limits must have lo <= hi <= lo + 2 pi for each joint, "
                                  f"got {np.degrees(lim).round(3).tolist()} deg")
+
+    def resolved_backend(self) -> str:
+        """The route of this sweep's kernels, ``"numba"`` or ``"numpy"``.
+
+        ``"numpy"`` with joint limits; otherwise :func:`ftdesign._compiled.resolve_backend`
+        of :attr:`backend` (which follows :func:`ftdesign._compiled.use_backend`), with one
+        design's ``points x manifold_samples`` evaluations as the batch.
+
+        Examples
+        --------
+        >>> SweepSpec(backend="numpy").resolved_backend()
+        'numpy'
+        """
+        if self.joint_limits is not None:
+            return "numpy"
+        return resolve_backend(self.backend, batch=self.points * self.manifold_samples)
 
     def cases(self) -> FailureCases:
         """The failure cases of the objective."""
@@ -291,7 +307,7 @@ def evaluate_chunk(spec: SweepSpec, start: int, stop: int) -> dict[str, NDArray[
 
 def _warm_up(spec: SweepSpec) -> None:
     """Compile (or load from cache) the numba loop once, before workers start."""
-    if spec.limits is None and resolve_backend(spec.backend) == "numba":
+    if spec.limits is None and spec.backend == "numba":
         small = SweepSpec(n=spec.n, step=0.5, points=8, manifold_samples=8, backend="numba")
         evaluate_design(np.full(spec.n, 1.0 / spec.n), small)
 
@@ -310,7 +326,7 @@ def run_sweep(
     ----------
     spec : SweepSpec
     executor : concurrent.futures.Executor, optional
-        Where chunks run (e.g. from :func:`ftdesign.sweep.executor.make_executor`, or a
+        Where chunks run (e.g. from :func:`ftdesign.executor.make_executor`, or a
         ``dask.distributed.Client.get_executor()``). ``None`` runs them in this process.
     checkpoint : path-like or Checkpoint, optional
         Folder of completed chunks; chunks already there are checked and loaded, not
@@ -343,6 +359,8 @@ def run_sweep(
         raise ValueError(f"variant must be one of {VARIANTS}, got {variant!r}")
     t0 = time.perf_counter()
     params = spec.parameters()
+    # one route for every chunk, chosen here (workers do not see this context's backend)
+    spec = replace(spec, backend=spec.resolved_backend())
     ranges = chunk_ranges(params["designs"], spec.chunk_size)
     n, C = spec.n, len(spec.cases())
     store = None
@@ -375,8 +393,7 @@ def run_sweep(
             finish(futures[fut], fut.result())
     arrays = {key: np.concatenate([done[i][key] for i in range(total)]) for key in FIELDS}
     _check_covers_grid(arrays["link_lengths"], spec.designs())
-    params = dict(params, backend=resolve_backend(spec.backend)
-                  if spec.limits is None else "numpy")
+    params = dict(params, backend=spec.backend)
     return SweepResult(parameters=params, labels=spec.cases().labels, arrays=arrays,
                        variant=variant, seconds=time.perf_counter() - t0)
 

@@ -22,49 +22,15 @@ reach the point. The work is a grid (point x sample x elbow branch) evaluated in
 
 from __future__ import annotations
 
-import importlib.util
-from functools import lru_cache
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._compiled import resolve_backend
 from ..tolerances import ATOL_JOINT_LIMIT, RTOL_BRANCHLESS, RTOL_REACH_PAD
 from .cases import FailureCases
 from .manifold import ManifoldSamples, configurations_from_samples
 
-__all__ = ["point_maxima", "sample_values", "points_sample_values", "resolve_backend",
-           "BACKENDS", "BLOCK_ELEMENTS"]
-
-#: Backends of :func:`point_maxima`: ``"numba"`` (compiled loop, needs the ``fast`` extra),
-#: ``"numpy"`` (blocked arrays), or ``"auto"`` (numba when it is installed).
-BACKENDS = ("auto", "numba", "numpy")
-
-
-def resolve_backend(backend: str) -> str:
-    """The backend that ``backend`` names: ``"auto"`` becomes numba if importable.
-
-    Examples
-    --------
-    >>> resolve_backend("numpy")
-    'numpy'
-    """
-    if backend not in BACKENDS:
-        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
-    if backend != "auto":
-        if backend == "numba":
-            try:
-                import numba  # noqa: F401
-            except ImportError as exc:
-                raise ImportError(f"the numba backend needs numba: pip install "
-                                  f"'ftdesign[fast]' ({exc})") from None
-        return backend
-    return "numba" if _numba_installed() else "numpy"
-
-
-@lru_cache(maxsize=1)
-def _numba_installed() -> bool:
-    """Whether numba can be imported (looked up once, not imported)."""
-    return importlib.util.find_spec("numba") is not None
+__all__ = ["point_maxima", "sample_values", "points_sample_values", "BLOCK_ELEMENTS"]
 
 #: How sigma_min after a failure is computed from the sample constants: a constant of the
 #: sample (no column equals x), a quadratic form for det G, or (one column left besides
@@ -247,7 +213,9 @@ def point_maxima(
         Joint limits in radians (joint angles relative, wrapped); configurations outside
         them are skipped.
     backend : {"auto", "numba", "numpy"}
-        See :data:`BACKENDS`; the numpy route is used whenever limits are given.
+        Resolved by :func:`ftdesign._compiled.resolve_backend`, with one Jacobian per
+        (point, sample) pair as the batch; the numpy route is used whenever limits are
+        given. Both routes give the same values to the last bit.
 
     Returns
     -------
@@ -277,8 +245,8 @@ def point_maxima(
     if np.any(np.diff(r2) < 0):
         raise ValueError("points must be sorted by increasing radius")
     lim = None if limits is None else np.asarray(limits, dtype=float)
-    if lim is None and resolve_backend(backend) == "numba":
-        from ._compiled import maxima_loop
+    if lim is None and resolve_backend(backend, batch=K * len(ms)) == "numba":
+        from .._compiled.sweep import maxima_loop
 
         mode, mult, fixed, (trQ, detQ, e1, e2, e3) = prep.stacked()
         pad = RTOL_REACH_PAD * (prep.la + prep.rho[0])
@@ -368,8 +336,8 @@ def points_sample_values(
         return np.full((C, P, 2, J), 0.0 if ms.degenerate else -np.inf)
     prep = _prepared(ms)
     r2 = _radius2(pts)
-    if limits is None and resolve_backend(backend) == "numba":
-        from ._compiled import sample_values_loop
+    if limits is None and resolve_backend(backend, batch=P * J) == "numba":
+        from .._compiled.sweep import sample_values_loop
 
         mode, mult, fixed, (trQ, detQ, e1, e2, e3) = prep.stacked()
         single = np.array([-1 if s is None else s for s in cases.single_joint()],

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ...executor import make_executor
 from ...paper_data import (
     FIG4_OPTIMAL_L3,
     FIG6_CONFIG_EQUAL_AND_JOINT2_DEG,
@@ -13,7 +14,6 @@ from ...paper_data import (
 )
 from ...plotting.sweep import component_maps_figure, configurations_figure, objective_figure
 from ...sweep.engine import SweepSpec, evaluate_design, run_sweep
-from ...sweep.executor import make_executor
 from ...sweep.result import design_from_evaluation
 from ...sweep.summaries import (
     align_base_rotation,

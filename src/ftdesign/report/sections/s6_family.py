@@ -6,6 +6,7 @@ from typing import Any
 
 import numpy as np
 
+from ...executor import make_executor
 from ...family import FamilySettings, enumerate_family, level_set_family, study_family
 from ...family.geometry import total_length
 from ...family.study import FamilyStudy
@@ -20,7 +21,6 @@ from ...plotting.family import (
     plot_pareto,
 )
 from ...sweep.engine import SweepSpec, run_sweep
-from ...sweep.executor import make_executor
 from ...tolerances import ATOL_EXACT_CONSTRUCTION, ATOL_GRID, ATOL_SWEEP_FAMILY
 from ..core import ReportContext, ResultRow, SectionResult
 

@@ -1,7 +1,10 @@
-"""Executors that run sweep chunks: local processes, or a dask.distributed cluster.
+"""Where chunks of work run: this process, local worker processes, or a dask cluster.
 
-The sweep accepts any :class:`concurrent.futures.Executor`. :func:`make_executor` builds
-the two the CLI offers; nothing here schedules work itself.
+Every parallel computation of ftdesign (the sweep, the analysis of many configurations,
+the spatial failure-tolerant workspace, the family study, the report) accepts any
+:class:`concurrent.futures.Executor`; :func:`make_executor` builds the ones the CLI offers
+(``--workers``, ``--scheduler``). Nothing here schedules work itself. This is the one
+module of ftdesign that imports dask (``distributed``), lazily, when a scheduler is given.
 
 Local worker processes never outlive the process that started them, whatever ends it
 (SIGKILL included): each worker asks the kernel for SIGKILL when its parent dies
@@ -84,7 +87,7 @@ def default_workers() -> int:
 @contextlib.contextmanager
 def make_executor(workers: int | None = None,
                   scheduler: str | None = None) -> Iterator[Executor | None]:
-    """An executor for :func:`ftdesign.sweep.engine.run_sweep`, closed on exit.
+    """An executor for the chunked computations of ftdesign, closed on exit.
 
     Parameters
     ----------

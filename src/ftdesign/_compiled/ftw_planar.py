@@ -1,4 +1,4 @@
-"""Compiled (numba) loops of the planar membership tests of :mod:`ftdesign.ftw._chain`.
+"""Compiled (numba) loops of the planar membership tests of :mod:`ftdesign.ftw` (``_chain``).
 
 The arithmetic is that of the numpy route, written out per point (same expressions, same
 order, no ``fastmath``), so both routes classify every point alike: they can differ only
@@ -7,7 +7,7 @@ libraries of numpy and LLVM may differ in the last bit of ``acos`` or ``atan2``)
 tests compare the two routes cell by cell. Imported only when the ``numba`` backend is
 requested (the ``fast`` extra).
 
-A chain is packed (:func:`ftdesign.ftw._kernels.pack_chain`) as 14 numbers
+A chain is packed (``pack_chain`` of the ftw dispatcher, ``ftw._kernels``) as 14 numbers
 ``[k, bx, by, cos h, sin h, l1, l2, l3, lo1, hi1, lo2, hi2, lo3, hi3]`` plus, for three
 links, the boundary circles of the set its links 2-3 reach.
 """
@@ -19,8 +19,9 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .._compiled._threads import kernel_threads
 from ..tolerances import ATOL_FTW_ANGLE, ATOL_FTW_LENGTH
+from ._sort import sort_by_key
+from ._threads import kernel_threads
 
 TWO_PI = 2.0 * np.pi
 
@@ -114,14 +115,7 @@ def _arc(x, y, bx, by, l2, l3, lo2, hi2, lo3, hi3, circ, nc, lo, hi, erode):
         t[nb] = _mod2pi(dr + delta - start)
         t[nb + 1] = _mod2pi(dr - delta - start)
         nb += 2
-    # insertion sort of the nb breakpoints
-    for i in range(1, nb):
-        v = t[i]
-        j = i - 1
-        while j >= 0 and t[j] > v:
-            t[j + 1] = t[j]
-            j -= 1
-        t[j + 1] = v
+    sort_by_key(t, t, nb)  # the nb breakpoints
     nseg = nb if nb > 0 else 1
     for k in range(nseg):
         if nb == 0:
@@ -294,16 +288,7 @@ def _merge(a, w, n):  # pragma: no cover - compiled
     place; a full turn becomes the single arc [0, 2 pi]. Returns the new count."""
     if n <= 1:
         return n
-    for i in range(1, n):  # insertion sort by start
-        va = a[i]
-        vw = w[i]
-        j = i - 1
-        while j >= 0 and a[j] > va:
-            a[j + 1] = a[j]
-            w[j + 1] = w[j]
-            j -= 1
-        a[j + 1] = va
-        w[j + 1] = vw
+    sort_by_key(a, w, n)  # by start
     k = 0
     for i in range(1, n):
         if a[i] <= a[k] + w[k]:
