@@ -294,3 +294,37 @@ DECIMALS_FAMILY_KEY = 6
 #: brings the end effector within this fraction of the chain's size of it
 #: (:func:`ftdesign.ftw.spatial.spatial_tasks`).
 TASK_RTOL = 1e-6
+
+#: Task completion (``ftdesign.completion``): slack of the elbow cosine of a two-link
+#: inverse kinematics, so that a waypoint exactly on a reach circle stays reachable.
+ATOL_COMPLETION_COS = 1e-12
+
+#: Task completion: slack on the joint step bound and the joint limits (radians or metres),
+#: so that a step exactly at the bound is allowed.
+ATOL_COMPLETION_STEP = 1e-9
+
+#: Task completion: a given trajectory must reach its waypoints to this distance (metres,
+#: relative to the arm's reach).
+RTOL_COMPLETION_TRACK = 1e-6
+
+# --- Velocity polytopes and the guaranteed speed (ftdesign.velocity) ---------------------
+
+#: A guaranteed speed below this times the polytope's extent ``sum_j ||J_j||
+#: max(|qdot_min,j|, qdot_max,j)`` is the rounding residue of a flat polytope (the remaining
+#: columns lost rank): it is reported as exactly 0.
+RTOL_SPEED_ZERO = 1e-12
+
+#: An (m-1)-subset of generators whose generalized cross product is shorter than this times
+#: the product of their lengths spans no hyperplane: it gives no facet normal. (Any unit
+#: direction bounds the inscribed radius from above, so a normal kept near this threshold
+#: cannot make the guaranteed speed too small.)
+RTOL_FACET_NORMAL = 1e-12
+
+#: Two unit facet normals closer than this are one facet; a point within this times the
+#: polytope's extent of a facet lies on it (vertex enumeration of a single polytope).
+ATOL_POLYTOPE = 1e-10
+
+#: Stopping tolerance of the bounded least squares of the velocity jump
+#: (:func:`scipy.optimize.lsq_linear`), and how far a given joint velocity may lie outside
+#: its limits, relative to the limit, before it is refused.
+TOL_VELOCITY_JUMP = 1e-12

@@ -1,0 +1,115 @@
+"""The record of a task-completion study: P(complete), S_i(k), and the trajectory."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .planar import REASONS
+
+__all__ = ["TaskCompletion"]
+
+
+@dataclass(frozen=True, eq=False)
+class TaskCompletion:
+    """Whether a task can still be finished after one joint locks, and how likely.
+
+    ``P(complete) = sum_i w_i sum_k tau_k S_i(k)`` (``docs/task.md``).
+
+    Attributes
+    ----------
+    mode : str
+        ``"evaluate"`` (a given trajectory) or ``"plan"`` (the trajectory maximizing P on
+        the self-motion samples).
+    probability : float
+        P(complete). For planar 3R arms it is exact on the waypoints; for sampled
+        post-lock motion (planar 4R) it is the value on the samples.
+    trajectory : ndarray, shape (K, n)
+        One configuration per waypoint, radians.
+    recoverable : ndarray of bool, shape (K, n)
+        ``S_i(k)``; the last row (no segment left) is all true.
+    first_failed : ndarray of intp, shape (K, n)
+        The first waypoint the locked arm cannot reach, ``-1`` where it can finish.
+    reasons : ndarray of int8, shape (K, n)
+        Index into :data:`~ftdesign.completion.planar.REASONS`.
+    weights : ndarray, shape (n,)
+        ``w_i``, eq. (4).
+    segment_weights : ndarray, shape (K - 1,)
+        ``tau_k``.
+    max_step : float
+        Radians.
+    samples : int
+        Self-motion samples per waypoint (the plan's grid; 0 when evaluating).
+    locked_samples : int or None
+        Samples of a locked arm's self-motion (4R), None when exact (3R).
+    settings : dict
+        Further inputs for the JSON record (limits, seed, ...).
+    """
+
+    mode: str
+    probability: float
+    trajectory: NDArray[np.float64]
+    recoverable: NDArray[np.bool_]
+    first_failed: NDArray[np.intp]
+    reasons: NDArray[np.int8]
+    weights: NDArray[np.float64]
+    segment_weights: NDArray[np.float64]
+    max_step: float
+    samples: int = 0
+    locked_samples: int | None = None
+    settings: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def per_joint(self) -> NDArray[np.float64]:
+        """Completion fraction of each joint, ``sum_k tau_k S_i(k)``, shape (n,)."""
+        if self.segment_weights.size == 0:
+            return np.ones(self.weights.size)
+        return self.segment_weights @ self.recoverable[:-1].astype(float)
+
+    @property
+    def per_waypoint(self) -> NDArray[np.float64]:
+        """``sum_i w_i S_i(k)`` per waypoint, shape (K,): the colour of the path figure."""
+        return self.recoverable.astype(float) @ self.weights
+
+    def failures(self) -> list[dict[str, Any]]:
+        """Each (joint, waypoint) whose lock ends the task, 1-based as in the JSON."""
+        out = []
+        for k, i in np.argwhere(~self.recoverable):
+            out.append({"joint": int(i) + 1, "waypoint": int(k) + 1,
+                        "first_unreachable": int(self.first_failed[k, i]) + 1,
+                        "reason": REASONS[int(self.reasons[k, i])]})
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready fields of the ``ftdesign/task/1`` document (waypoints 1-based)."""
+        return {
+            "mode": self.mode,
+            "probability_of_completion": float(self.probability),
+            "per_joint": [{"joint": i + 1, "weight": float(w), "completion": float(f)}
+                          for i, (w, f) in enumerate(zip(self.weights, self.per_joint,
+                                                         strict=True))],
+            "recoverable": self.recoverable.astype(int).tolist(),
+            "trajectory": self.trajectory.tolist(),
+            "max_step": float(np.degrees(self.max_step)),
+            "samples": int(self.samples),
+            "locked_samples": self.locked_samples,
+            "failures": self.failures(),
+            **self.settings,
+        }
+
+    def __repr__(self) -> str:
+        K, n = self.recoverable.shape
+        return (f"TaskCompletion(mode={self.mode!r}, probability={self.probability:.4f}, "
+                f"waypoints={K}, joints={n})")
+
+    def _repr_html_(self) -> str:
+        rows = "".join(
+            f"<tr><td>{i + 1}</td><td>{w:.3f}</td><td>{f:.3f}</td></tr>"
+            for i, (w, f) in enumerate(zip(self.weights, self.per_joint, strict=True)))
+        return (f"<p><b>TaskCompletion</b> ({self.mode}): P(complete) = "
+                f"{self.probability:.4f} over {self.recoverable.shape[0]} waypoints</p>"
+                "<table><tr><th>joint</th><th>weight</th><th>completion</th></tr>"
+                f"{rows}</table>")
