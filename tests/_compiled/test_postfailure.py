@@ -22,7 +22,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-numba = pytest.importorskip("numba")
+numba = pytest.importorskip("numba", reason="needs pip install ftdesign[fast]")
 
 from ftdesign._compiled import _threads  # noqa: E402
 from ftdesign._compiled import postfailure as pf  # noqa: E402
@@ -101,8 +101,8 @@ def test_both_routes_on_robot_sized_stacks(m, k):
 
 
 def test_panda_analysis_on_threads_equals_the_serial_route_bit_for_bit():
-    pytest.importorskip("pinocchio")
-    from ftdesign.analysis import analyze_workspace, sample_configurations
+    pytest.importorskip("pinocchio", reason="needs pip install ftdesign[urdf]")
+    from ftdesign.analysis import analyze_configurations, sample_configurations
     from ftdesign.interop import load_urdf
     from ftdesign.interop.examples import example_urdf
 
@@ -113,11 +113,13 @@ def test_panda_analysis_on_threads_equals_the_serial_route_bit_for_bit():
         runs = []
         for on in (False, True):
             with threads(on):
-                runs.append(analyze_workspace(chain, q, task, p, failures=k, backend="numba"))
+                runs.append(analyze_configurations(chain, q, task=task, probabilities=p,
+                                                   failures=k, backend="numba"))
         serial, threaded = runs
         for name in ("post_failure_sigma_min", "singular_values", "fault_tolerance",
-                     "worst_case", "bound", "poses"):
-            assert_bitwise([getattr(serial, name)], [getattr(threaded, name)])
+                     "worst_case", "bound"):
+            assert_bitwise([getattr(serial.analysis, name)], [getattr(threaded.analysis, name)])
+        assert_bitwise([serial.poses], [threaded.poses])
 
 
 def test_one_numba_thread_runs_the_serial_kernels():
