@@ -53,3 +53,18 @@ EXAMPLE_ROBOTS_REASON = "needs pip install ftdesign[test] (example-robot-data)"
 needs_example_robots = pytest.mark.skipif(
     not (has_example_robots() and has("pinocchio")),
     reason=EXAMPLE_ROBOTS_REASON if not has_example_robots() else reason("pinocchio"))
+
+
+def example_urdf(name: str) -> str:
+    """Path of an example-robot-data arm's URDF, for a test that loads it with pinocchio.
+
+    Called inside a test (never at import): skips it, naming what to install, when the
+    example-robot-data files or pinocchio (``ftdesign[urdf]``) are missing.
+    """
+    if not has_example_robots():
+        pytest.skip(EXAMPLE_ROBOTS_REASON)
+    if not has("pinocchio"):
+        pytest.skip(reason("pinocchio"))
+    from ftdesign.interop.examples import example_urdf as lookup
+
+    return str(lookup(name))

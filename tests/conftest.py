@@ -6,7 +6,7 @@ import matplotlib
 import pytest
 from hypothesis import HealthCheck, settings
 
-from tests._extras import EXAMPLE_ROBOTS_REASON, has_example_robots, reason
+from tests._extras import example_urdf
 
 matplotlib.use("Agg")
 os.environ.setdefault("MPLBACKEND", "Agg")
@@ -28,9 +28,4 @@ def panda_urdf() -> str:
     Skips the test, naming what to install, when example-robot-data or pinocchio is
     missing; the lookup happens when a test asks for it, not at import.
     """
-    if not has_example_robots():
-        pytest.skip(EXAMPLE_ROBOTS_REASON)
-    pytest.importorskip("pinocchio", reason=reason("pinocchio"))
-    from ftdesign.interop.examples import example_urdf
-
-    return str(example_urdf("panda"))
+    return example_urdf("panda")
