@@ -150,3 +150,18 @@ def test_weights_are_eq4(lengths, p):
     w = arm_from_links(lengths, probabilities=p).weights
     np.testing.assert_allclose(w, np.asarray(p) / np.sum(p), rtol=1e-14)
     assert abs(w.sum() - 1.0) < 1e-12
+
+
+def test_arm_with_rebuilds_and_checks():
+    from ftdesign.arm import arm_with
+
+    arm = arm_from_links([1, 1, 1], physical_limits=[[-1, 1]] * 3)
+    new = arm_with(arm, link_lengths=[2, 1, 1], artificial_limits=[[-0.5, 0.5]] * 3)
+    np.testing.assert_array_equal(new.link_lengths, [2, 1, 1])
+    np.testing.assert_array_equal(new.physical_limits, arm.physical_limits)
+    with pytest.raises(JointLimitsError, match="must lie inside"):
+        arm_with(arm, artificial_limits=[[-2, 0.5]] * 3)
+    spatial = arm_from_chain(_chain(3))
+    with pytest.raises(ValueError, match="link_lengths are for planar arms"):
+        arm_with(spatial, link_lengths=[1, 1, 1])
+    assert arm_with(spatial, probabilities=[1, 0, 0]).weights.tolist() == [1.0, 0.0, 0.0]

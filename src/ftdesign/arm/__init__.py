@@ -19,7 +19,7 @@ Examples
 (3, 'planar', [-60.0, 60.0])
 """
 
-from ._build import arm_from_chain, arm_from_links, check_limits_inside
+from ._build import arm_from_chain, arm_from_links, arm_with, check_limits_inside
 from ._record import ARM_KINDS, JOINT_UNITS, SOURCE_OPTIONS, Arm, ArmSource
 
 __all__ = [
@@ -30,5 +30,6 @@ __all__ = [
     "ArmSource",
     "arm_from_chain",
     "arm_from_links",
+    "arm_with",
     "check_limits_inside",
 ]

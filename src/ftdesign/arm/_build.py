@@ -13,7 +13,7 @@ from ..kinematics.task import TaskSpace, task_space
 from ..tolerances import ATOL_JOINT_LIMIT
 from ._record import Arm, ArmSource
 
-__all__ = ["arm_from_chain", "arm_from_links", "check_limits_inside"]
+__all__ = ["arm_from_chain", "arm_from_links", "arm_with", "check_limits_inside"]
 
 
 def arm_from_links(
@@ -146,6 +146,48 @@ def arm_from_chain(
                physical_limits=C, artificial_limits=A,
                probabilities=_probabilities(probabilities, n), joint_types=types,
                source=source or ArmSource())
+
+
+def arm_with(
+    arm: Arm,
+    *,
+    link_lengths: ArrayLike | None = None,
+    artificial_limits: ArrayLike | None = None,
+    probabilities: ArrayLike | None = None,
+) -> Arm:
+    """A copy of ``arm`` with new link lengths (planar), A or probabilities, checked again.
+
+    Parameters
+    ----------
+    arm : Arm
+    link_lengths : array_like, shape (n,), optional
+        New link lengths of a planar arm.
+    artificial_limits : array_like, shape (n, 2), optional
+        New A, inside the arm's C.
+    probabilities : array_like, shape (n,), optional
+        New joint failure probabilities.
+
+    Returns
+    -------
+    Arm
+        Everything not given is the arm's own.
+
+    Examples
+    --------
+    >>> arm = arm_from_links([1, 1, 1])
+    >>> arm_with(arm, probabilities=[0.1, 0.1, 0.2]).weights.tolist()
+    [0.25, 0.25, 0.5]
+    """
+    A = arm.artificial_limits if artificial_limits is None else artificial_limits
+    p = arm.probabilities if probabilities is None else probabilities
+    if arm.is_planar:
+        return arm_from_links(arm.link_lengths if link_lengths is None else link_lengths,
+                              physical_limits=arm.physical_limits, artificial_limits=A,
+                              probabilities=p, source=arm.source)
+    if link_lengths is not None:
+        raise ValueError("link_lengths are for planar arms; a spatial arm is its chain")
+    return arm_from_chain(arm.chain, task=arm.task, physical_limits=arm.physical_limits,
+                          artificial_limits=A, probabilities=p, source=arm.source)
 
 
 def check_limits_inside(
