@@ -6,14 +6,20 @@ Reading needs the optional extras ``mjcf`` (package ``mujoco``) and ``urdf`` (pa
 :func:`load_mjcf` reads the model twice, with two independent implementations:
 
 - **MuJoCo** compiles it (defaults, ``<include>``, units, ``autolimits`` are MuJoCo's own
-  rules). Its compiled model gives the structure that is refused (equality constraints,
-  that is closed loops and coupled joints; tendons; free and ball joints on the chain), the
-  names of the chain joints and their limits (``jnt_range`` where ``jnt_limited``).
-- **pinocchio's MJCF loader** builds the kinematic model, and the chain from the world to
-  the end effector is kept; every other joint is locked with
-  ``pinocchio.buildReducedModel``, as for URDF. The Jacobian is pinocchio's frame Jacobian
-  in the ``LOCAL_WORLD_ALIGNED`` frame: rows ``[v; omega]`` of the end-effector point in
-  world axes, the convention of :mod:`ftdesign.measures`.
+  rules). Its compiled model gives the chain from the world to the end effector, wherever
+  its top-level body sits in ``<worldbody>`` (tables and free-floating objects before it
+  are not on it), the structure that is refused (free and ball joints on the chain;
+  equality constraints and tendons that couple a joint of the chain, that is closed loops
+  and coupled joints), the names of the chain joints and their limits (``jnt_range`` where
+  ``jnt_limited``). Equality constraints and tendons that couple only joints off the chain
+  (a gripper's fingers) are ignored and listed in :attr:`MjcfChain.ignored_constraints`.
+- **pinocchio's MJCF loader** builds the kinematic model from a flat copy of the file that
+  holds only the top-level body of the arm, with ``<include>`` files expanded and the
+  coupling sections left out (:mod:`ftdesign.interop._mjcf_xml`; entity declarations are
+  refused there). The chain from the world to the end effector is kept; every other joint
+  is locked with ``pinocchio.buildReducedModel``, as for URDF. The Jacobian is pinocchio's
+  frame Jacobian in the ``LOCAL_WORLD_ALIGNED`` frame: rows ``[v; omega]`` of the
+  end-effector point in world axes, the convention of :mod:`ftdesign.measures`.
 
 pinocchio's loader leaves out the pose of a body that has no joint and hangs directly from
 the world (pinocchio 3 and 4): the whole chain then sits in a frame ``T_fix`` away from
@@ -26,40 +32,31 @@ refused: ftdesign never analyses a model that the two read differently.
 Configurations are MuJoCo's ``qpos`` entries of the chain joints, in chain order: radians
 for hinge joints (whatever the model's ``<compiler angle>``), metres for slide joints.
 
-Writing (:func:`mjcf_string`, :func:`write_mjcf`) takes a
-:class:`~ftdesign.kinematics.DHRobot` or a design. Each DH link
-``A_i = Rz(q_i + offset_i) Tz(d_i) Tx(a_i) Rx(alpha_i)`` becomes a body ``link<i>`` with a
-hinge joint ``joint<i>`` about its local ``z`` axis; the body sits at
-``Rz(offset_1)`` after the base (link 1) or at ``Tx(a) Tz(d) Rx(alpha)`` of the previous
-link and ``Rz(offset_i)``. The site ``tool`` carries the tool transform. A design's
-configuration is the keyframe ``design``. So the model's ``qpos`` is the DH ``q`` and the
-Jacobian of site ``tool`` from ``mj_jacSite`` equals
-:func:`~ftdesign.kinematics.geometric_jacobian`. Numbers are written with 17 significant
-digits.
+Writing (:func:`mjcf_string`, :func:`write_mjcf`, :func:`quaternion_from_rotation`)
+lives in :mod:`ftdesign.interop._mjcf_write` and is re-exported here.
 """
 
 from __future__ import annotations
 
 import os
-import re
 import tempfile
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
-from xml.sax.saxutils import quoteattr
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..kinematics import robot_of
 from ..kinematics.chain import check_configurations
-from ..outputs import write_text_atomic
 from ..tolerances import ATOL_MJCF_AGREEMENT
+from ._mjcf_write import mjcf_string, quaternion_from_rotation, write_mjcf
+from ._mjcf_xml import arm_only_copy, parse_mjcf
 from ._pinocchio_chain import PinocchioFrameChain, frame_values
 from .matrix import check_input_file
-from .urdf import JOINT_KIND_OF_PINOCCHIO, _captured_stderr, _num, _pinocchio, _urdf_reason
+from .urdf import JOINT_KIND_OF_PINOCCHIO, _captured_stderr, _pinocchio, _urdf_reason
 
 __all__ = [
+    "IgnoredConstraint",
     "MjcfChain",
     "load_mjcf",
     "mjcf_string",
@@ -87,6 +84,39 @@ def _mujoco() -> Any:
 def _first_line(text: str) -> str:
     lines = [s.strip() for s in str(text).splitlines() if s.strip()]
     return lines[0] if lines else str(text)
+
+
+@dataclass(frozen=True)
+class IgnoredConstraint:
+    """An equality constraint or tendon of an MJCF model that couples no joint of the chain.
+
+    Attributes
+    ----------
+    kind : {"equality", "tendon"}
+    type : str
+        MuJoCo's type: ``"connect"``, ``"weld"``, ``"joint"``, ``"tendon"``, ``"flex"``, ...
+        for an equality; ``"fixed"`` or ``"spatial"`` for a tendon.
+    name : str
+        MuJoCo name (empty when unnamed).
+    joints : tuple of str
+        The joints off the chain that it couples (empty when it couples none, such as a
+        weld between two bodies with no joint between them).
+
+    Examples
+    --------
+    >>> IgnoredConstraint("equality", "joint", "fingers", ("finger1", "finger2")).to_dict()
+    {'kind': 'equality', 'type': 'joint', 'name': 'fingers', 'joints': ['finger1', 'finger2']}
+    """
+
+    kind: str
+    type: str
+    name: str
+    joints: tuple[str, ...]
+
+    def to_dict(self) -> dict[str, Any]:
+        """``{"kind", "type", "name", "joints"}``, the JSON form."""
+        return {"kind": self.kind, "type": self.type, "name": self.name,
+                "joints": list(self.joints)}
 
 
 @dataclass(frozen=True, eq=False)
@@ -118,6 +148,10 @@ class MjcfChain(PinocchioFrameChain):
         ``T_fix``: the pose of pinocchio's world frame in MuJoCo's (see the module notes).
     model : pinocchio.Model
         Reduced model holding only the chain joints.
+    ignored_constraints : tuple of IgnoredConstraint
+        The model's equality constraints and tendons off the chain (a gripper's coupled
+        fingers), in MuJoCo's order, equalities first; they do not move the chain and are
+        left out of the analysis.
     """
 
     name: str
@@ -132,6 +166,12 @@ class MjcfChain(PinocchioFrameChain):
     world_from_pinocchio: NDArray[np.float64]
     model: Any = field(repr=False)
     _frame_id: int = field(repr=False)
+    ignored_constraints: tuple[IgnoredConstraint, ...] = ()
+
+    def ignored_constraints_dict(self) -> list[dict[str, Any]]:
+        """:attr:`ignored_constraints` in their JSON form (the ``ignored_constraints`` key of
+        the ``robot`` object of ``analyze`` and ``workspace``)."""
+        return [c.to_dict() for c in self.ignored_constraints]
 
     def _evaluate(self, q: ArrayLike, jacobian: bool) -> NDArray[np.float64]:
         """pinocchio's values moved into MuJoCo's world by ``T_fix``."""
@@ -202,6 +242,126 @@ def _chain_joints(mj: Any, body: int, ee: str, label: str) -> list[int]:
     if not joints:
         raise ValueError(f"{label}: {ee!r} is fixed to the world; no joint moves it")
     return joints
+
+
+def _joint_name(mj: Any, j: int) -> str:
+    """MuJoCo's name of joint ``j``; an unnamed joint is ``<body>_joint<k>``."""
+    mujoco = _mujoco()
+    nm = mujoco.mj_id2name(mj, mujoco.mjtObj.mjOBJ_JOINT, j)
+    if nm:
+        return str(nm)
+    b = int(mj.jnt_bodyid[j])
+    bname = mujoco.mj_id2name(mj, mujoco.mjtObj.mjOBJ_BODY, b) or f"body{b}"
+    return f"{bname}_joint{j - int(mj.body_jntadr[b])}"
+
+
+def _loop_joints(mj: Any, bodies: list[int]) -> set[int]:
+    """Joints that a constraint between ``bodies`` holds: those on the paths from each body
+    up to their lowest common ancestor (the loop it closes)."""
+    paths = []
+    for b in bodies:
+        path = [b]
+        while path[-1] > 0:
+            path.append(int(mj.body_parentid[path[-1]]))
+        paths.append(path)
+    common = set.intersection(*(set(p) for p in paths))
+    joints: set[int] = set()
+    for path in paths:
+        for b in path:
+            if b in common:
+                break
+            start = int(mj.body_jntadr[b])
+            joints.update(range(start, start + int(mj.body_jntnum[b])))
+    return joints
+
+
+def _tendon_joints(mj: Any, t: int) -> tuple[str, set[int] | None]:
+    """``(type, joints it couples)`` of tendon ``t``; ``None`` for an object ftdesign does
+    not know (such a tendon counts as coupling the chain)."""
+    mujoco = _mujoco()
+    wrap = mujoco.mjtWrap
+    joints: set[int] = set()
+    bodies: list[int] = []
+    start = int(mj.tendon_adr[t])
+    for w in range(start, start + int(mj.tendon_num[t])):
+        kind, obj = int(mj.wrap_type[w]), int(mj.wrap_objid[w])
+        if kind == wrap.mjWRAP_JOINT:
+            joints.add(obj)
+        elif kind == wrap.mjWRAP_SITE:
+            bodies.append(int(mj.site_bodyid[obj]))
+        elif kind in (wrap.mjWRAP_SPHERE, wrap.mjWRAP_CYLINDER):
+            bodies.append(int(mj.geom_bodyid[obj]))
+        elif kind != wrap.mjWRAP_PULLEY:
+            return "spatial", None
+    if not bodies:
+        return "fixed", joints
+    return "spatial", joints | _loop_joints(mj, bodies)
+
+
+def _equality_joints(mj: Any, e: int) -> tuple[str, set[int] | None]:
+    """``(type, joints it couples)`` of equality constraint ``e``; ``None`` for a type
+    ftdesign does not know (such a constraint counts as coupling the chain)."""
+    mujoco = _mujoco()
+    eq = mujoco.mjtEq
+    kind = int(mj.eq_type[e])
+    name = mujoco.mjtEq(kind).name.removeprefix("mjEQ_").lower()
+    o1, o2 = int(mj.eq_obj1id[e]), int(mj.eq_obj2id[e])
+    if kind in (eq.mjEQ_CONNECT, eq.mjEQ_WELD):
+        if int(mj.eq_objtype[e]) == mujoco.mjtObj.mjOBJ_SITE:
+            bodies = [int(mj.site_bodyid[o]) for o in (o1, o2) if o >= 0]
+        else:
+            bodies = [o for o in (o1, o2) if o >= 0]
+        return name, _loop_joints(mj, bodies + [0] * (len(bodies) < 2))
+    if kind == eq.mjEQ_JOINT:
+        return name, {o for o in (o1, o2) if o >= 0}
+    if kind == eq.mjEQ_TENDON:
+        joints: set[int] = set()
+        for o in (o1, o2):
+            if o >= 0:
+                coupled = _tendon_joints(mj, o)[1]
+                if coupled is None:
+                    return name, None
+                joints |= coupled
+        return name, joints
+    return name, None
+
+
+def _constraints(mj: Any, chain: list[int], ee: str, label: str
+                 ) -> tuple[IgnoredConstraint, ...]:
+    """The model's equality constraints and tendons off the chain; refuses those on it."""
+    mujoco = _mujoco()
+    on_chain = set(chain)
+    found: dict[str, list[tuple[str, str, set[int] | None]]] = {"equality": [],
+                                                                 "tendon": []}
+    for e in range(mj.neq):
+        nm = mujoco.mj_id2name(mj, mujoco.mjtObj.mjOBJ_EQUALITY, e) or ""
+        found["equality"].append((nm, *_equality_joints(mj, e)))
+    for t in range(mj.ntendon):
+        nm = mujoco.mj_id2name(mj, mujoco.mjtObj.mjOBJ_TENDON, t) or ""
+        found["tendon"].append((nm, *_tendon_joints(mj, t)))
+
+    def shown(number: int, nm: str, kind: str, joints: set[int] | None) -> str:
+        what = f"{kind} {nm!r}" if nm else f"{kind} #{number}"
+        if joints is None:
+            return f"{what} (of a kind ftdesign does not follow)"
+        return what + " on " + ", ".join(repr(_joint_name(mj, j)) for j in sorted(joints)
+                                         if j in on_chain)
+
+    for section, why in (("equality", "equality constraint(s) (closed loops or coupled "
+                                      "joints)"), ("tendon", "tendon(s)")):
+        refused = [(i, nm, kind, joints) for i, (nm, kind, joints)
+                   in enumerate(found[section], start=1)
+                   if joints is None or joints & on_chain]
+        if refused:
+            listed = "; ".join(shown(*r) for r in refused[:_NAMES_LISTED])
+            more = f"; and {len(refused) - _NAMES_LISTED} more" if len(
+                refused) > _NAMES_LISTED else ""
+            raise ValueError(f"{label}: the model has {len(refused)} {why} that couple "
+                             f"joints of the chain to {ee!r}: {listed}{more}; ftdesign "
+                             f"analyses open serial chains of hinge and slide joints only")
+    return tuple(IgnoredConstraint(section, kind, nm, tuple(_joint_name(mj, j)
+                                                            for j in sorted(joints or ())))
+                 for section in ("equality", "tendon") for nm, kind, joints in found[section])
 
 
 def _mujoco_pose_and_jacobian(mj: Any, kind: str, ident: int, qpos: NDArray[np.float64],
@@ -338,23 +498,11 @@ def _load_mjcf_file(path: Path, ee_frame: str, label: str) -> MjcfChain:
         mj = mujoco.MjModel.from_xml_path(str(path))
     except ValueError as exc:
         raise ValueError(f"{label}: cannot load MJCF: {_first_line(str(exc))}") from None
-    if mj.neq > 0:
-        raise ValueError(f"{label}: the model has {mj.neq} equality constraint(s) (closed "
-                         f"loops or coupled joints); ftdesign analyses open serial chains "
-                         f"only")
-    if mj.ntendon > 0:
-        raise ValueError(f"{label}: the model has {mj.ntendon} tendon(s); ftdesign analyses "
-                         f"open serial chains of hinge and slide joints only")
+    root = parse_mjcf(path, label)
     kind, ident, body = _end_effector(mj, ee_frame, label)
     joints = _chain_joints(mj, body, ee_frame, label)
-    names = []
-    for j in joints:
-        nm = mujoco.mj_id2name(mj, mujoco.mjtObj.mjOBJ_JOINT, j)
-        if not nm:
-            b = int(mj.jnt_bodyid[j])
-            bname = mujoco.mj_id2name(mj, mujoco.mjtObj.mjOBJ_BODY, b) or f"body{b}"
-            nm = f"{bname}_joint{j - int(mj.body_jntadr[b])}"
-        names.append(nm)
+    ignored = _constraints(mj, joints, ee_frame, label)
+    names = [_joint_name(mj, j) for j in joints]
     kinds = tuple("revolute" if int(mj.jnt_type[j]) == 3 else "prismatic" for j in joints)
     limited = np.array([bool(mj.jnt_limited[j]) for j in joints])
     rng = np.array([mj.jnt_range[j] for j in joints], dtype=float).reshape(-1, 2)
@@ -369,7 +517,10 @@ def _load_mjcf_file(path: Path, ee_frame: str, label: str) -> MjcfChain:
         raise ValueError(f"{label}: joint {names[j]!r} has lower limit {lower[j]} above its "
                          f"upper limit {upper[j]}")
 
-    model, fid = _pinocchio_chain(str(path), ee_frame, kind, len(joints), label)
+    with tempfile.TemporaryDirectory(prefix="ftdesign-mjcf-") as tmp:
+        flat = Path(tmp) / path.name
+        flat.write_text(arm_only_copy(root, path, ee_frame, kind, label), encoding="utf-8")
+        model, fid = _pinocchio_chain(str(flat), ee_frame, kind, len(joints), label)
     pin = _pinocchio()
     data = model.createData()
 
@@ -405,151 +556,8 @@ def _load_mjcf_file(path: Path, ee_frame: str, label: str) -> MjcfChain:
     for arr in (lower, upper, reference, fix):
         arr.setflags(write=False)
     return MjcfChain(
-        name=_model_name(path), ee_frame=ee_frame, ee_kind=kind, joint_names=tuple(names),
-        joint_types=kinds, lower=lower, upper=upper, reference=reference, source=str(path),
-        world_from_pinocchio=fix, model=model, _frame_id=fid,
+        name=root.get("model", ""), ee_frame=ee_frame, ee_kind=kind,
+        joint_names=tuple(names), joint_types=kinds, lower=lower, upper=upper,
+        reference=reference, source=str(path), world_from_pinocchio=fix, model=model,
+        _frame_id=fid, ignored_constraints=ignored,
     )
-
-
-def _model_name(path: Path) -> str:
-    """``<mujoco model="...">`` of a file (MuJoCo keeps it only in its saved XML)."""
-    import xml.etree.ElementTree as ET
-
-    try:
-        root = ET.parse(path).getroot()
-    except ET.ParseError:
-        return ""
-    return root.get("model", "")
-
-
-# --- writing ---------------------------------------------------------------------------
-
-def quaternion_from_rotation(R: ArrayLike) -> NDArray[np.float64]:
-    """Unit quaternion ``(w, x, y, z)`` of a rotation matrix, with ``w >= 0`` (MuJoCo's order).
-
-    Parameters
-    ----------
-    R : array_like, shape (3, 3)
-
-    Returns
-    -------
-    ndarray, shape (4,)
-
-    Examples
-    --------
-    >>> quaternion_from_rotation([[0, -1, 0], [1, 0, 0], [0, 0, 1]]).round(6).tolist()
-    [0.707107, 0.0, 0.0, 0.707107]
-    """
-    R = np.asarray(R, dtype=float)
-    if R.shape != (3, 3):
-        raise ValueError(f"R must have shape (3, 3), got {R.shape}")
-    # the largest of the four squared components keeps the division well conditioned
-    t = np.trace(R)
-    cand = np.array([t, R[0, 0], R[1, 1], R[2, 2]])
-    k = int(np.argmax(cand))
-    if k == 0:
-        w = np.sqrt(max(1.0 + t, 0.0)) / 2
-        q = np.array([w, (R[2, 1] - R[1, 2]) / (4 * w), (R[0, 2] - R[2, 0]) / (4 * w),
-                      (R[1, 0] - R[0, 1]) / (4 * w)])
-    else:
-        i = k - 1
-        j, m = (i + 1) % 3, (i + 2) % 3
-        s = np.sqrt(max(1.0 + R[i, i] - R[j, j] - R[m, m], 0.0)) * 2
-        q = np.empty(4)
-        q[0] = (R[m, j] - R[j, m]) / s
-        q[1 + i] = s / 4
-        q[1 + j] = (R[j, i] + R[i, j]) / s
-        q[1 + m] = (R[m, i] + R[i, m]) / s
-    q /= np.linalg.norm(q)
-    return q if q[0] >= 0 else -q
-
-
-def _vec(v: ArrayLike) -> str:
-    return " ".join(_num(x) for x in np.asarray(v, dtype=float).ravel())
-
-
-def _rz(t: float) -> NDArray[np.float64]:
-    c, s = np.cos(t), np.sin(t)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def _rx(t: float) -> NDArray[np.float64]:
-    c, s = np.cos(t), np.sin(t)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-
-
-def mjcf_string(robot_or_design: object, name: str | None = None) -> str:
-    """MJCF text of a robot (or of a :class:`~ftdesign.realize.RobotDesign`'s robot).
-
-    Parameters
-    ----------
-    robot_or_design : DHRobot or RobotDesign
-    name : str, optional
-        ``<mujoco model>``; default the robot's name, else ``"ftdesign_robot"``.
-
-    Returns
-    -------
-    str
-        Bodies ``link1`` ... ``link<n>`` with hinge joints ``joint1`` ... ``joint<n>`` (no
-        limits), capsule geoms along the links, the site ``tool`` at the end effector, and
-        for a design the keyframe ``design`` holding its configuration.
-
-    Examples
-    --------
-    >>> from ftdesign.kinematics import DHLink, DHRobot
-    >>> text = mjcf_string(DHRobot((DHLink(1.0, 0.0, 0.0),), name="1R"))
-    >>> text.count("<joint "), '<site name="tool"' in text
-    (1, True)
-    """
-    robot = robot_of(robot_or_design)
-    name = name or robot.name or "ftdesign_robot"
-    name = re.sub(r"[^A-Za-z0-9_.-]", "_", name)
-    links = robot.links
-    reach = sum(abs(lk.a) + abs(lk.d) for lk in links) + float(np.linalg.norm(robot.tool[:3, 3]))
-    radius = 0.02 * max(reach, 0.05)
-    out = ['<?xml version="1.0"?>', f"<mujoco model={quoteattr(name)}>",
-           "  <!-- generated by ftdesign: standard DH, SI units, radians -->",
-           '  <compiler angle="radian" autolimits="true"/>',
-           "  <worldbody>"]
-    pos = robot.base[:3, 3]
-    rot = robot.base[:3, :3] @ _rz(links[0].offset)
-    indent = "    "
-    for i, lk in enumerate(links, start=1):
-        out.append(f'{indent}<body name="link{i}" pos="{_vec(pos)}" '
-                   f'quat="{_vec(quaternion_from_rotation(rot))}">')
-        out.append(f'{indent}  <joint name="joint{i}" type="hinge" axis="0 0 1"/>')
-        out.append(f'{indent}  <geom name="joint{i}_housing" type="cylinder" '
-                   f'size="{_num(1.5 * radius)} {_num(1.5 * radius)}" rgba="0.3 0.4 0.8 1"/>')
-        tip = np.array([lk.a, 0.0, lk.d])
-        if np.linalg.norm(tip) > 0:
-            out.append(f'{indent}  <geom name="link{i}_segment" type="capsule" fromto="0 0 0 '
-                       f'{_vec(tip)}" size="{_num(radius)}" rgba="0.7 0.7 0.7 1"/>')
-        if i < len(links):
-            pos = tip
-            rot = _rx(lk.alpha) @ _rz(links[i].offset)
-        else:
-            tool = np.eye(4)
-            tool[:3, :3] = _rx(lk.alpha)
-            tool[:3, 3] = tip
-            tool = tool @ robot.tool
-            out.append(f'{indent}  <site name="tool" pos="{_vec(tool[:3, 3])}" '
-                       f'quat="{_vec(quaternion_from_rotation(tool[:3, :3]))}" '
-                       f'size="{_num(radius)}" rgba="0.9 0.2 0.2 1"/>')
-        indent += "  "
-    for _ in links:
-        indent = indent[:-2]
-        out.append(f"{indent}</body>")
-    out.append("  </worldbody>")
-    q = getattr(robot_or_design, "q", None)
-    if q is not None:
-        out.append("  <keyframe>")
-        out.append(f'    <key name="design" qpos="{_vec(q)}"/>')
-        out.append("  </keyframe>")
-    out.append("</mujoco>")
-    return "\n".join(out) + "\n"
-
-
-def write_mjcf(robot_or_design: object, path: str | os.PathLike[str],
-               name: str | None = None) -> Path:
-    """Write :func:`mjcf_string` to ``path`` atomically and return the path."""
-    return write_text_atomic(path, mjcf_string(robot_or_design, name))
