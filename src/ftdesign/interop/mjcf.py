@@ -464,9 +464,11 @@ def load_mjcf(source: str | os.PathLike[str], ee_frame: str, *, text: bool = Fal
     FileNotFoundError
         If the file does not exist.
     ValueError
-        If MuJoCo or pinocchio cannot load the model (the reason is quoted), the model has
-        equality constraints or tendons, ``ee_frame`` is neither a site nor a body, a joint
-        on the chain is a free or ball joint, or the two implementations disagree.
+        If MuJoCo or pinocchio cannot load the model (the reason is quoted), a file declares
+        XML entities, an equality constraint or a tendon couples a joint of the chain (they
+        are named; those off the chain are ignored and listed in
+        :attr:`MjcfChain.ignored_constraints`), ``ee_frame`` is neither a site nor a body, a
+        joint on the chain is a free or ball joint, or the two implementations disagree.
     ImportError
         If mujoco or pinocchio is not installed.
 
