@@ -46,7 +46,7 @@ def test_load_missing_and_pickled(tmp_path):
     with pytest.raises(FileNotFoundError, match="no such file"):
         load_jacobian(tmp_path / "missing.json")
     np.save(tmp_path / "obj.npy", np.array([{"a": 1}], dtype=object), allow_pickle=True)
-    with pytest.raises(ValueError, match="cannot load .npy without pickle"):
+    with pytest.raises(ValueError, match="holds Python objects"):
         load_jacobian(tmp_path / "obj.npy")
     with pytest.raises(ValueError, match="not a regular file"):
         load_jacobian(tmp_path)
