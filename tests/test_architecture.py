@@ -34,7 +34,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
      "executor"),
     ("kinematics",),
     ("arm",),
-    ("measures", "nullspace", "isotropic"),
+    ("measures", "nullspace", "isotropic", "velocity"),
     ("realize", "spatial7r", "multifailure", "sweep", "analysis", "ftw"),
     ("interop",),
     ("family",),

@@ -27,6 +27,7 @@ __all__ = [
     "check_task_dim",
     "check_joint_angles",
     "check_joint_limits",
+    "check_velocity_limits",
     "JointLimitsError",
     "check_transform",
     "check_revolute_jacobian",
@@ -415,6 +416,60 @@ def check_joint_limits(limits: ArrayLike, n: int, name: str = "joint_limits"
         raise JointLimitsError(f"{name} of joint {bad[0]} must have lo <= hi, got "
                                f"{arr[bad[0]]}", name, int(bad[0]))
     return arr
+
+
+def check_velocity_limits(upper: ArrayLike, lower: ArrayLike | None = None, n: int | None = None,
+                          name: str = "velocity_limits"
+                          ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Validate joint velocity limits ``lower <= qdot <= upper`` with ``lower <= 0 <= upper``.
+
+    Units are the caller's: rad/s for revolute joints, m/s for prismatic ones.
+
+    Parameters
+    ----------
+    upper : float or array_like, shape (n,)
+        Largest joint velocities, each finite and ``>= 0``; a scalar applies to every joint.
+    lower : float or array_like, shape (n,), optional
+        Smallest joint velocities, each finite and ``<= 0``; default ``-upper`` (symmetric).
+    n : int, optional
+        Number of joints (required when both limits are scalars).
+    name : str
+        Argument name used in error messages.
+
+    Returns
+    -------
+    lower, upper : ndarray, shape (n,)
+
+    Examples
+    --------
+    >>> check_velocity_limits([1.0, 2.0])
+    (array([-1., -2.]), array([1., 2.]))
+    >>> check_velocity_limits(1.0, -0.5, n=2)[0].tolist()
+    [-0.5, -0.5]
+    >>> check_velocity_limits([1.0, -2.0])
+    Traceback (most recent call last):
+    ...
+    ValueError: velocity_limits must be >= 0 (the upper limits), got [1.0, -2.0]
+    """
+    hi = _as_float_array(upper, name)
+    lo = -hi if lower is None else _as_float_array(lower, f"{name} (lower)")
+    sizes = {a.size for a in (hi, lo) if a.ndim > 0}
+    if hi.ndim > 1 or lo.ndim > 1 or len(sizes) > 1:
+        raise ValueError(f"{name} must be a number or one value per joint, got upper "
+                         f"{short_repr(hi)} and lower {short_repr(lo)}")
+    size = sizes.pop() if sizes else n
+    if size is None:
+        raise ValueError(f"{name}: give the number of joints n when both limits are scalars")
+    if n is not None and size != n:
+        raise ValueError(f"{name} must have one value per joint ({n}), got {size}: "
+                         f"{short_repr(hi)}")
+    hi = np.broadcast_to(hi, (size,)).astype(float)
+    lo = np.broadcast_to(lo, (size,)).astype(float)
+    if np.any(hi < 0):
+        raise ValueError(f"{name} must be >= 0 (the upper limits), got {hi.tolist()}")
+    if np.any(lo > 0):
+        raise ValueError(f"{name} lower limits must be <= 0, got {lo.tolist()}")
+    return lo, hi
 
 
 def check_transform(T: ArrayLike | None, name: str = "transform") -> NDArray[np.float64]:
