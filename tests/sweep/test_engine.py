@@ -80,7 +80,7 @@ def test_sweep_result_records():
     assert d.variant == "same" and d.link_lengths.tolist() == [0.25, 0.25, 0.5]
     np.testing.assert_allclose(d.to_dict()["configurations"], np.degrees(d.configurations))
     assert res.best_index() == int(np.nanargmax(res.objective()))
-    with pytest.raises(ValueError, match="no design has an admissible configuration"):
+    with pytest.raises(ValueError, match="no design reaches any of its workspace points"):
         type(res)(res.parameters, res.labels,
                   dict(res.arrays, same_objective=np.full(len(res), np.nan))).best_index()
 

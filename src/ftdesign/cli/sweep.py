@@ -123,7 +123,6 @@ def _plots(result, plot_dir: str) -> None:
 
 
 def _summary(result, doc: dict) -> None:
-    import numpy as np
     from rich.table import Table
 
     out = console()
@@ -136,12 +135,15 @@ def _summary(result, doc: dict) -> None:
     table.add_column("objective", justify="right")
     for label in doc["cases"]:
         table.add_column(label, justify="right")
-    obj = result.objective()
-    for i in np.argsort(-np.nan_to_num(obj, nan=-np.inf), kind="stable")[:8]:
+    for i in result.ranking()[:8]:
         d = result.design(int(i))
         table.add_row(", ".join(f"{x:.2f}" for x in d.link_lengths), f"{d.objective:.5f}",
                       *[f"{c:.5f}" for c in d.components])
     out.print(table)
+    unreached = result.unreached().size
+    if unreached:
+        out.print(f"{unreached} of {len(result)} designs reach no workspace point within the "
+                  "joint limits (not ranked)")
     best = doc["best"]
     for label, q, loc in zip(doc["cases"], best["configurations"], best["locations"],
                              strict=True):

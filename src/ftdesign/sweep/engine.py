@@ -33,7 +33,7 @@ from .._compiled import check_backend, resolve_backend
 from ..checks import check_count
 from ..limits import MAX_MANIFOLD_GRID, MAX_WORKSPACE_POINTS, check_limit
 from ..progress import ProgressCallback, no_progress
-from ..tolerances import TIE_RTOL, TIE_RTOL_MAX, VALUE_ATOL
+from ..tolerances import ATOL_JOINT_LIMIT, TIE_RTOL, TIE_RTOL_MAX, VALUE_ATOL
 from .cases import FailureCases, eq30_cases
 from .checkpoint import Checkpoint, check_chunk
 from .kernel import point_maxima, points_sample_values
@@ -116,6 +116,13 @@ class SweepSpec:
             if np.any(lim[:, 1] < lim[:, 0]) or np.any(lim[:, 1] - lim[:, 0] > 2 * np.pi):
                 raise ValueError("joint_limits must have lo <= hi <= lo + 2 pi for each joint, "
                                  f"got {np.degrees(lim).round(3).tolist()} deg")
+            moving = int(np.count_nonzero(lim[:, 1] - lim[:, 0] > ATOL_JOINT_LIMIT))
+            if moving < 2:
+                raise ValueError(
+                    f"joint limits let {moving} joint{'' if moving == 1 else 's'} move "
+                    "(lo < hi): a planar arm then reaches a point or a curve, which no "
+                    "sampled workspace point lies on; give at least two joints a range, got "
+                    f"{np.degrees(lim).round(3).tolist()} deg")
 
     def resolved_backend(self) -> str:
         """The route of this sweep's kernels, ``"numba"`` or ``"numpy"``.
@@ -183,10 +190,24 @@ def _cached_grid(n: int, step: float) -> NDArray[np.float64]:
     return grid
 
 
-def _base_only(point: NDArray[np.float64], n: int) -> NDArray[np.float64]:
-    """The configuration of a degenerate design (only the base joint moves the point)."""
+def _one_link_configuration(point: NDArray[np.float64], n: int, first: int,
+                            limits: NDArray[np.float64] | None) -> NDArray[np.float64]:
+    """A configuration of a design with one link (link ``first``, 0-based) that points it
+    at ``point``: without limits the base joint alone turns it; with limits the joints
+    ``0 .. first`` share the turn, each from its lower limit, and the joints after it (which
+    turn links of length zero) take the angle of their range nearest zero."""
     q = np.zeros(n)
-    q[0] = np.arctan2(point[1], point[0])
+    direction = float(np.arctan2(point[1], point[0]))
+    if limits is None:
+        q[0] = direction
+        return q
+    lo, hi = limits[:, 0], limits[:, 1]
+    q = np.clip(0.0, lo, hi)
+    left = float(np.mod(direction - np.sum(lo[: first + 1]), 2 * np.pi))
+    for j in range(first + 1):
+        turn = min(left, float(hi[j] - lo[j]))
+        q[j] = lo[j] + turn
+        left -= turn
     return q
 
 
@@ -235,7 +256,8 @@ def evaluate_design(
         and turned into configurations in one batch.
         """
         if ms.degenerate:
-            return [np.stack([_base_only(pts[k], n) for k in ks]) for ks in groups]
+            return [np.stack([_one_link_configuration(pts[k], n, ms.first, limits)
+                              for k in ks]) for ks in groups]
         uniq = sorted({k for ks in groups for k in ks})
         vals = points_sample_values(ms, pts[uniq], cases, limits=limits,
                                     backend=spec.backend)  # (C, P, 2, J)
@@ -346,8 +368,9 @@ def run_sweep(
     ------
     ValueError
         If the checkpoint cannot be trusted
-        (:class:`~ftdesign.sweep.checkpoint.CheckpointError`), or the assembled result does
-        not cover every design of the grid exactly once.
+        (:class:`~ftdesign.sweep.checkpoint.CheckpointError`), the assembled result does
+        not cover every design of the grid exactly once, or no design reaches any of its
+        workspace points (joint limits too narrow): nothing could be ranked.
 
     Examples
     --------
@@ -393,6 +416,11 @@ def run_sweep(
             finish(futures[fut], fut.result())
     arrays = {key: np.concatenate([done[i][key] for i in range(total)]) for key in FIELDS}
     _check_covers_grid(arrays["link_lengths"], spec.designs())
+    if not np.any(np.isfinite(arrays["same_objective"])):
+        raise ValueError(
+            f"no design of the grid reaches any of its {spec.points} workspace points "
+            "within the joint limits, so none can be ranked; widen the limits, got "
+            f"{np.degrees(np.asarray(spec.joint_limits, float)).round(4).tolist()} deg")
     params = dict(params, backend=spec.backend)
     return SweepResult(parameters=params, labels=spec.cases().labels, arrays=arrays,
                        variant=variant, seconds=time.perf_counter() - t0)

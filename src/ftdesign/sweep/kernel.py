@@ -30,7 +30,8 @@ from ..tolerances import ATOL_JOINT_LIMIT, RTOL_BRANCHLESS, RTOL_REACH_PAD
 from .cases import FailureCases
 from .manifold import ManifoldSamples, configurations_from_samples
 
-__all__ = ["point_maxima", "sample_values", "points_sample_values", "BLOCK_ELEMENTS"]
+__all__ = ["point_maxima", "sample_values", "points_sample_values", "one_link_reach",
+           "BLOCK_ELEMENTS"]
 
 #: How sigma_min after a failure is computed from the sample constants: a constant of the
 #: sample (no column equals x), a quadratic form for det G, or (one column left besides
@@ -183,6 +184,42 @@ def _limits_mask(ms: ManifoldSamples, pts: NDArray, sl: slice, limits: NDArray):
     return ok
 
 
+def one_link_reach(ms: ManifoldSamples, points: ArrayLike, limits: ArrayLike) -> NDArray[np.bool_]:
+    """Which points a design with one link (``ms.degenerate``) reaches under joint limits.
+
+    Joints ``1 .. a + 1`` turn that link (link ``a + 1``, 1-based) and the others turn
+    links of length zero, so the link's direction is the sum of the first ``a + 1`` joint
+    angles: a point of its circle is reached when its polar angle lies in the sum of their
+    ranges.
+
+    Parameters
+    ----------
+    ms : ManifoldSamples
+        Of a design with one link (``ms.degenerate``).
+    points : array_like, shape (K, 2)
+        Points on the link's circle.
+    limits : array_like, shape (n, 2)
+        Joint limits in radians.
+
+    Returns
+    -------
+    ndarray of bool, shape (K,)
+
+    Examples
+    --------
+    >>> from ftdesign.sweep.manifold import manifold_samples
+    >>> ms = manifold_samples([1.0, 0.0, 0.0], samples=36)
+    >>> one_link_reach(ms, [[1.0, 0.0], [0.0, 1.0]], [[0.0, 1.0], [0.0, 0.0], [0.0, 0.0]])
+    array([ True, False])
+    """
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    turning = np.asarray(limits, dtype=float)[: ms.first + 1]
+    width = min(float(np.sum(turning[:, 1] - turning[:, 0])), 2 * np.pi)
+    direction = np.arctan2(pts[:, 1], pts[:, 0])
+    return (np.mod(direction - float(np.sum(turning[:, 0])), 2 * np.pi)
+            <= width + ATOL_JOINT_LIMIT)
+
+
 def _prepared(ms: ManifoldSamples) -> _Prepared:
     """The per-sample constants of ``ms``, computed once and cached on it."""
     prep = getattr(ms, "_prepared_cache", None)
@@ -234,8 +271,9 @@ def point_maxima(
     K = len(pts)
     C = len(cases)
     out = np.full((C, K), -np.inf)
-    if ms.degenerate:
-        out[:] = 0.0
+    lim = None if limits is None else np.asarray(limits, dtype=float)
+    if ms.degenerate:  # one link: every post-failure sigma_min is zero where it reaches
+        out[:] = 0.0 if lim is None else np.where(one_link_reach(ms, pts, lim), 0.0, -np.inf)
         return out
     if len(ms) == 0:
         return out
@@ -244,7 +282,6 @@ def point_maxima(
     r = np.sqrt(r2)
     if np.any(np.diff(r2) < 0):
         raise ValueError("points must be sorted by increasing radius")
-    lim = None if limits is None else np.asarray(limits, dtype=float)
     if lim is None and resolve_backend(backend, batch=K * len(ms)) == "numba":
         from .._compiled.sweep import maxima_loop
 

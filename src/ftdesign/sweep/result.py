@@ -168,12 +168,32 @@ class SweepResult:
             variant=v,
         )
 
+    def ranking(self, variant: str | None = None) -> NDArray[np.intp]:
+        """Indices of the designs best first (ties in grid order), only those that reach a
+        workspace point: a design with a NaN objective (none of its sampled configurations
+        is admissible, e.g. under joint limits) is never ranked; see :meth:`unreached`.
+
+        Examples
+        --------
+        >>> res = SweepResult({}, ("a",), {"same_objective": np.array([0.2, np.nan, 0.5])})
+        >>> res.ranking().tolist(), res.unreached().tolist()
+        ([2, 0], [1])
+        """
+        obj = self.objective(variant)
+        finite = np.flatnonzero(np.isfinite(obj))
+        return finite[np.argsort(-obj[finite], kind="stable")]
+
+    def unreached(self, variant: str | None = None) -> NDArray[np.intp]:
+        """Indices of the designs that reach none of their workspace points (NaN objective)."""
+        return np.flatnonzero(~np.isfinite(self.objective(variant)))
+
     def best_index(self, variant: str | None = None) -> int:
         """Index of the design with the largest objective (first of ties)."""
-        obj = self.objective(variant)
-        if not np.any(np.isfinite(obj)):
-            raise ValueError("no design has an admissible configuration")
-        return int(np.nanargmax(obj))
+        ranked = self.ranking(variant)
+        if ranked.size == 0:
+            raise ValueError("no design reaches any of its workspace points; none can be "
+                             "ranked")
+        return int(ranked[0])
 
     def best(self, variant: str | None = None) -> DesignResult:
         """The design with the largest objective."""
