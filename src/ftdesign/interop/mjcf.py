@@ -152,6 +152,9 @@ class MjcfChain(PinocchioFrameChain):
         The model's equality constraints and tendons off the chain (a gripper's coupled
         fingers), in MuJoCo's order, equalities first; they do not move the chain and are
         left out of the analysis.
+    velocity_limits : None
+        MJCF gives joints no velocity limits (MuJoCo limits actuators, not joint speeds):
+        always ``None``; velocity measures of an MJCF arm need the limits given.
     """
 
     name: str
@@ -167,6 +170,7 @@ class MjcfChain(PinocchioFrameChain):
     model: Any = field(repr=False)
     _frame_id: int = field(repr=False)
     ignored_constraints: tuple[IgnoredConstraint, ...] = ()
+    velocity_limits: None = None
 
     def ignored_constraints_dict(self) -> list[dict[str, Any]]:
         """:attr:`ignored_constraints` in their JSON form (the ``ignored_constraints`` key of

@@ -233,6 +233,9 @@ class UrdfChain(PinocchioFrameChain):
         File the chain came from (empty for a URDF given as text).
     model : pinocchio.Model
         Reduced model holding only the chain joints.
+    velocity_limits : ndarray, shape (n,)
+        ``<limit velocity=...>`` of each joint (rad/s, m/s); ``inf`` where the URDF gives
+        none (a continuous joint without ``<limit>``).
     """
 
     name: str
@@ -247,6 +250,7 @@ class UrdfChain(PinocchioFrameChain):
     _idx_q: NDArray[np.intp] = field(repr=False)
     _unbounded: NDArray[np.bool_] = field(repr=False)
     _serial: tuple[NDArray[np.float64], ...] | None = field(default=None, repr=False)
+    velocity_limits: NDArray[np.float64] | None = field(default=None, repr=False)
 
     def pinocchio_configuration(self, q: ArrayLike) -> NDArray[np.float64]:
         """Pinocchio configuration vector(s) ``(..., nq)`` for joint values ``(..., n)``."""
@@ -397,6 +401,9 @@ def load_urdf(
     kinds = tuple(JOINT_KIND_OF_PINOCCHIO[jm.shortname()] for jm in joints)
     unbounded = np.array([jm.nq == 2 for jm in joints])
     idx_q = np.array([jm.idx_q for jm in joints], dtype=np.intp)
+    velocity = np.array([model.velocityLimit[jm.idx_v] for jm in joints], dtype=float)
+    velocity[~(velocity > 0) | (velocity > URDF_NO_LIMIT)] = np.inf
+    velocity.setflags(write=False)
     lower = np.array([-np.inf if ub else model.lowerPositionLimit[k]
                       for ub, k in zip(unbounded, idx_q, strict=True)])
     upper = np.array([np.inf if ub else model.upperPositionLimit[k]
@@ -415,7 +422,7 @@ def load_urdf(
         name=full.name, ee_frame=ee_frame, joint_names=names, joint_types=kinds,
         lower=lower, upper=upper, source=where, model=model,
         _frame_id=frame_id, _idx_q=idx_q, _unbounded=unbounded,
-        _serial=_serial_description(model, frame_id, pin),
+        _serial=_serial_description(model, frame_id, pin), velocity_limits=velocity,
     )
 
 
