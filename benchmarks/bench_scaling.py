@@ -6,7 +6,7 @@ configurations, and 10^7 when ``--analyze-max`` and the CLI's sample limit allow
 extrapolated with the fitted exponent, and marked so). Each timed command runs twice and the
 faster run counts. The start-up (a run of 10 configurations) is measured too, and
 the exponent is fitted to the time beyond it. Each run's answer is checked first: its
-summary must equal :func:`ftdesign.analysis.analyze_workspace` of the same configurations
+summary must equal :func:`ftdesign.analysis.analyze_configurations` of the same configurations
 (done for the runs up to 10^5, where holding the whole analysis in this process is cheap).
 The Dask path (``--scheduler`` on a local cluster of two single-threaded workers) and
 ``--workers 2`` are timed on the largest measured size, and their summaries must equal the
@@ -92,13 +92,13 @@ def analyze_summary(samples: int, extra: tuple[str, ...] = ()) -> dict:
 
 
 def check_against_library(samples: int, summary: dict) -> None:
-    from ftdesign.analysis import analyze_workspace, sample_configurations
+    from ftdesign.analysis import analyze_configurations, sample_configurations, summarize
     from ftdesign.interop import load_urdf
     from ftdesign.outputs import to_jsonable
 
     chain = load_urdf(PANDA, "panda_hand_tcp")
-    a = analyze_workspace(chain, sample_configurations(chain, samples, 0), "full")
-    ref = json.loads(json.dumps(to_jsonable(a.summary(0.02).to_dict(a))))
+    a = analyze_configurations(chain, sample_configurations(chain, samples, 0), task="full")
+    ref = json.loads(json.dumps(to_jsonable(summarize(a, threshold=0.02).to_dict())))
     assert summary == ref, f"analyze --samples {samples}: summary differs"
 
 
@@ -120,7 +120,7 @@ def bench_analyze(max_n: int) -> None:
         walls.append(w)
         print(f"  N = 10^{e}: {w:8.2f} s ({w - w0:7.2f} s beyond start-up, "
               f"{N / max(w - w0, 1e-9):9.0f} configurations/s), peak {p:6.0f} MB"
-              + ("  [summary checked against analyze_workspace]" if N <= 10**5 else ""))
+              + ("  [summary checked against analyze_configurations]" if N <= 10**5 else ""))
     big = [(n, w - w0) for n, w in zip(sizes, walls, strict=True) if n >= 10**4]
     b = exponent([n for n, _ in big], [t for _, t in big]) if len(big) >= 2 else float("nan")
     print(f"  fitted exponent (time beyond start-up, N >= 10^4): {b:.2f}")

@@ -1,7 +1,7 @@
 """Benchmark: fault tolerance of a 7-DOF URDF arm over sampled configurations.
 
 For N configurations of example-robot-data's Franka Panda (URDF, end-effector frame
-``panda_hand_tcp``), ``ftdesign.analysis.analyze_workspace`` computes the task Jacobians and
+``panda_hand_tcp``), ``ftdesign.analysis.analyze_configurations`` computes the task Jacobians and
 poses, the post-failure sigma_min of every failure set, the fault tolerance F of eq. (3),
 the worst case and the optimal bound. It is timed on two backends in the same run:
 
@@ -37,7 +37,7 @@ import numpy as np
 import pinocchio as pin
 
 from ftdesign._compiled import use_backend
-from ftdesign.analysis import analyze_workspace, sample_configurations
+from ftdesign.analysis import analyze_configurations, sample_configurations
 from ftdesign.interop import load_urdf
 from ftdesign.interop.examples import example_urdf
 
@@ -92,18 +92,18 @@ def main() -> None:
     t = time.perf_counter()
     # loads the kernels (the threaded ones too) and touches the memory of all N once, so
     # that the two timed numba runs below start alike
-    analyze_workspace(chain, q, args.task, p, failures=k)
+    analyze_configurations(chain, q, task=args.task, probabilities=p, failures=k)
     t_load = time.perf_counter() - t
 
     t, c0 = time.perf_counter(), time.process_time()
-    fast = analyze_workspace(chain, q, args.task, p, failures=k)
+    fast = analyze_configurations(chain, q, task=args.task, probabilities=p, failures=k)
     t_fast, c_fast = time.perf_counter() - t, time.process_time() - c0
 
     threads = numba.get_num_threads()
     numba.set_num_threads(1)  # the serial kernels (ftdesign._compiled._threads)
     try:
         t, c0 = time.perf_counter(), time.process_time()
-        one = analyze_workspace(chain, q, args.task, p, failures=k)
+        one = analyze_configurations(chain, q, task=args.task, probabilities=p, failures=k)
         t_one, c_one = time.perf_counter() - t, time.process_time() - c0
     finally:
         numba.set_num_threads(threads)
@@ -114,7 +114,7 @@ def main() -> None:
 
     with use_backend("numpy"):
         t, c0 = time.perf_counter(), time.process_time()
-        slow = analyze_workspace(chain, q, args.task, p, failures=k)
+        slow = analyze_configurations(chain, q, task=args.task, probabilities=p, failures=k)
         t_slow, c_slow = time.perf_counter() - t, time.process_time() - c0
 
     c = min(args.check, args.n)
@@ -122,37 +122,37 @@ def main() -> None:
     ref = reference_loop(path, q[:c], rows, k)
     t_ref = (time.perf_counter() - t) * args.n / c
 
-    s1 = slow.singular_values[:, 0]
+    s1 = slow.analysis.singular_values[:, 0]
     worst = {}
     for name, a, atol in (("numba", fast, 8 * 7 * EPS), ("numpy", slow, NUMPY_ATOL)):
-        worst[name] = assert_agree(a.post_failure_sigma_min[:c], ref, s1[:c],
+        worst[name] = assert_agree(a.analysis.post_failure_sigma_min[:c], ref, s1[:c],
                                    f"{name} sigma_min vs reference", atol)
-        w = a.set_weights
-        np.testing.assert_allclose(a.fault_tolerance[:c], ref @ w, rtol=1e-10,
+        w = a.analysis.set_weights
+        np.testing.assert_allclose(a.analysis.fault_tolerance[:c], ref @ w, rtol=1e-10,
                                    atol=1e-13 * s1[:c].max())
-        np.testing.assert_allclose(a.worst_case[:c], ref.min(axis=1), rtol=1e-10,
+        np.testing.assert_allclose(a.analysis.worst_case[:c], ref.min(axis=1), rtol=1e-10,
                                    atol=1e-13 * s1[:c].max())
-    between = assert_agree(fast.post_failure_sigma_min, slow.post_failure_sigma_min, s1,
+    between = assert_agree(fast.analysis.post_failure_sigma_min, slow.analysis.post_failure_sigma_min, s1,
                            "numba vs numpy sigma_min", NUMPY_ATOL)
-    assert_agree(fast.singular_values, slow.singular_values, s1, "numba vs numpy sigma")
-    assert_agree(fast.fault_tolerance, slow.fault_tolerance, s1, "numba vs numpy F",
+    assert_agree(fast.analysis.singular_values, slow.analysis.singular_values, s1, "numba vs numpy sigma")
+    assert_agree(fast.analysis.fault_tolerance, slow.analysis.fault_tolerance, s1, "numba vs numpy F",
                  NUMPY_ATOL)
     np.testing.assert_allclose(fast.poses, slow.poses, rtol=0, atol=1e-12)
-    bound = np.isfinite(slow.bound)
-    np.testing.assert_array_equal(np.isfinite(fast.bound), bound)
+    bound = np.isfinite(slow.analysis.bound)
+    np.testing.assert_array_equal(np.isfinite(fast.analysis.bound), bound)
     if bound.any():  # single failures only
-        assert_agree(fast.bound[bound], slow.bound[bound], s1[bound], "numba vs numpy bound")
+        assert_agree(fast.analysis.bound[bound], slow.analysis.bound[bound], s1[bound], "numba vs numpy bound")
 
     print(f"Panda URDF (7 joints), task {args.task}, {args.n} configurations, "
-          f"{len(fast.failure_sets)} failure sets of {k} joint(s) each")
+          f"{len(fast.analysis.failure_sets)} failure sets of {k} joint(s) each")
     print(f"  reference: loop of pinocchio Jacobian + numpy SVDs (timed on {c}, scaled): "
           f"{t_ref:8.3f} s  {args.n / t_ref:9.0f} configurations/s")
-    print(f"  analyze_workspace, backend numpy (pinocchio loop, numpy measures)        : "
+    print(f"  analyze_configurations, backend numpy (pinocchio loop, numpy measures)        : "
           f"{t_slow:8.3f} s  {args.n / t_slow:9.0f} configurations/s  ({t_ref / t_slow:5.1f}x reference)")
-    print(f"  analyze_workspace, backend numba (compiled kinematics and measures)      : "
+    print(f"  analyze_configurations, backend numba (compiled kinematics and measures)      : "
           f"{t_fast:8.3f} s  {args.n / t_fast:9.0f} configurations/s  ({t_ref / t_fast:5.1f}x reference, "
           f"{t_slow / t_fast:4.1f}x backend numpy)")
-    print(f"  analyze_workspace, backend numba on one thread (same values, to the bit)   : "
+    print(f"  analyze_configurations, backend numba on one thread (same values, to the bit)   : "
           f"{t_one:8.3f} s  {args.n / t_one:9.0f} configurations/s  ({threads} threads: "
           f"{t_one / t_fast:4.2f}x faster)")
     print(f"    (first call, loading the kernels and touching the memory: {t_load:.3f} s)")

@@ -34,8 +34,9 @@ redundant manipulators", IEEE Trans. Robot. Autom. 12(4), 1996.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field, fields, is_dataclass, replace
 from functools import cached_property
+from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -55,6 +56,9 @@ from .tolerances import RTOL_GRAM_REFINE, RTOL_GRAM_REFINE_NUMPY, RTOL_RANK
 __all__ = [
     "FaultToleranceAnalysis",
     "analyze_jacobian",
+    "per_row",
+    "take_rows",
+    "concatenate_rows",
     "reduced_jacobian",
     "singular_values",
     "null_space",
@@ -71,6 +75,65 @@ __all__ = [
 
 #: Number of float64 values a chunk of the batched computation may hold at once (~64 MB).
 _CHUNK_VALUES = 8_000_000
+
+_Record = TypeVar("_Record")
+
+
+def per_row(**kwargs: Any) -> Any:
+    """A dataclass field that holds one entry per row of a stack (first axis).
+
+    :func:`take_rows` and :func:`concatenate_rows` index and join exactly these fields
+    (and, recursively, the fields of records held as fields), so a record states once,
+    where it declares a field, whether the field follows the rows.
+    """
+    return field(metadata={"per_row": True}, **kwargs)
+
+
+def _row_fields(record: Any) -> list[tuple[str, bool]]:
+    """``(name, is_record)`` of the fields of ``record`` that follow its rows."""
+    out = []
+    for f in fields(record):
+        if f.metadata.get("per_row"):
+            out.append((f.name, False))
+        else:
+            value = getattr(record, f.name)
+            if is_dataclass(value) and not isinstance(value, type) and _row_fields(value):
+                out.append((f.name, True))
+    return out
+
+
+def take_rows(record: _Record, rows: ArrayLike) -> _Record:
+    """The record restricted to ``rows`` (indices or a mask along the first axis).
+
+    Every :func:`per_row` field is indexed, and every field that is itself such a record
+    is restricted in turn; the other fields (probabilities, failure sets, task, names) are
+    kept. Properties computed when first read are computed again for the rows.
+
+    Examples
+    --------
+    >>> a = analyze_jacobian(np.stack([np.eye(2, 3), 2 * np.eye(2, 3)]))
+    >>> take_rows(a, [1]).fault_tolerance.round(6).tolist()
+    [0.666667]
+    """
+    idx = np.asarray(rows)
+    return replace(record, **{  # type: ignore[type-var]
+        name: take_rows(getattr(record, name), idx) if nested else getattr(record, name)[idx]
+        for name, nested in _row_fields(record)})
+
+
+def concatenate_rows(parts: list[_Record]) -> _Record:
+    """One record of the rows of ``parts``, in order (the inverse of :func:`take_rows`).
+
+    The fields that do not follow the rows are taken from ``parts[0]``; they must be the
+    same in every part (the parts of one computation).
+    """
+    if not parts:
+        raise ValueError("concatenate_rows needs at least one part")
+    first = parts[0]
+    return replace(first, **{  # type: ignore[type-var]
+        name: (concatenate_rows([getattr(p, name) for p in parts]) if nested
+               else np.concatenate([getattr(p, name) for p in parts]))
+        for name, nested in _row_fields(first)})
 
 
 def reduced_jacobian(J: ArrayLike, failed: int | ArrayLike) -> NDArray[np.float64]:
@@ -532,15 +595,19 @@ class FaultToleranceAnalysis:
     holds the ``(..., s, m)`` array.
     """
 
-    jacobian: NDArray[np.float64]
+    For a stack, the fields that follow its rows (``jacobian``, ``singular_values``,
+    ``post_failure_sigma_min``, ``fault_tolerance``, ``worst_case``) are declared with
+    :func:`per_row`: :func:`take_rows` and :func:`concatenate_rows` select and join rows.
+
+    jacobian: NDArray[np.float64] = per_row()
     probabilities: NDArray[np.float64]
     failures: int
     failure_sets: NDArray[np.intp]
     set_weights: NDArray[np.float64]
-    singular_values: NDArray[np.float64]
-    post_failure_sigma_min: NDArray[np.float64]
-    fault_tolerance: NDArray[np.float64]
-    worst_case: NDArray[np.float64]
+    singular_values: NDArray[np.float64] = per_row()
+    post_failure_sigma_min: NDArray[np.float64] = per_row()
+    fault_tolerance: NDArray[np.float64] = per_row()
+    worst_case: NDArray[np.float64] = per_row()
     backend: str = "auto"
 
     @cached_property
@@ -587,6 +654,22 @@ class FaultToleranceAnalysis:
         return sigma_1 * optimal_fault_tolerance(self.weights, 1.0, n - m)
 
     @property
+    @property
+    def efficiency(self) -> NDArray[np.float64]:
+        """``F / bound`` in [0, 1], shape (...); NaN where ``J`` is zero or there is no
+        bound (``k > 1``)."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(self.bound > 0, self.fault_tolerance / self.bound, np.nan)
+
+    @property
+    def has_bound(self) -> bool:
+        """Whether :attr:`bound` holds the proved optimum (single failures only)."""
+        return bool(np.any(np.isfinite(self.bound)))
+
+    def set_labels(self) -> tuple[str, ...]:
+        """1-based labels of the failure sets, such as ``"2+4"``."""
+        return tuple("+".join(str(int(j) + 1) for j in S) for S in self.failure_sets)
+
     def null_space_row_norms(self) -> NDArray[np.float64]:
         """Row norms of the null-space basis, shape (..., n) (eq. 12 and 27)."""
         return np.linalg.norm(self.null_space, axis=-1)
@@ -661,7 +744,7 @@ def analyze_jacobian(
     """Full fault-tolerance analysis of ``J``, or of a stack of Jacobians (Section II).
 
     Every measure is computed on the whole stack at once; this is also what
-    :func:`ftdesign.analysis.analyze_workspace` and
+    :func:`ftdesign.analysis.analyze_configurations` and
     :func:`ftdesign.analysis.optimize_at_pose` evaluate at each configuration.
 
     Parameters

@@ -103,7 +103,7 @@ def test_batched_shape_is_kept():
 import io  # noqa: E402
 import json  # noqa: E402
 
-from ftdesign.analysis import analyze_workspace  # noqa: E402
+from ftdesign.analysis import analyze_configurations, summarize  # noqa: E402
 from ftdesign.analysis.large import (  # noqa: E402
     ColumnWriter,
     SummaryAccumulator,
@@ -138,15 +138,17 @@ def _jsonable(doc):
 def test_chunked_summary_and_document_equal_the_whole(task, k, p, chunk):
     chain = _dh_5r()
     q = _configurations(300, chain.n)
-    whole = analyze_workspace(chain, q, task, p, failures=k)
+    whole = analyze_configurations(chain, q, task=task, probabilities=p, failures=k)
     for threshold, top in ((None, 5), (0.05, 3), (0.0, 0)):
         acc = SummaryAccumulator(top)
         parts = []
-        for start, a in analyze_in_chunks(chain, q, task, p, k, chunk=chunk):
+        for start, a in analyze_in_chunks(chain, q, task=task, probabilities=p, failures=k,
+                                          chunk=chunk):
             acc.add(start, a)
             parts.append(a)
         assert acc.samples == len(q)
-        expected = _jsonable(whole.to_dict(threshold, top))
+        expected = _jsonable({**whole.to_dict(), "summary": summarize(
+            whole, threshold=threshold, top=top).to_dict()})
         assert _jsonable(acc.summary_dict(threshold)) == expected["summary"]
         out = io.StringIO()
         summary = acc.summary_dict(threshold)
@@ -158,15 +160,16 @@ def test_chunked_summary_and_document_equal_the_whole(task, k, p, chunk):
 def test_columns_file_equals_the_analysis(tmp_path):
     chain = _dh_5r()
     q = _configurations(130, chain.n)
-    whole = analyze_workspace(chain, q, "planar", failures=2)
+    whole = analyze_configurations(chain, q, task="planar", failures=2)
     writer = ColumnWriter(tmp_path / "a.npz", len(q))
-    for start, a in analyze_in_chunks(chain, q, "planar", None, 2, chunk=40):
+    for start, a in analyze_in_chunks(chain, q, task="planar", failures=2, chunk=40):
         writer.add(start, a)
     assert writer.close() == tmp_path / "a.npz"
     with np.load(tmp_path / "a.npz") as f:
         for name in ColumnWriter.COLUMNS:
-            np.testing.assert_array_equal(f[name], np.asarray(getattr(whole, name)))
-        np.testing.assert_array_equal(f["failure_sets"], whole.failure_sets + 1)
+            record = whole if name in ("configurations", "poses") else whole.analysis
+            np.testing.assert_array_equal(f[name], np.asarray(getattr(record, name)))
+        np.testing.assert_array_equal(f["failure_sets"], whole.analysis.failure_sets + 1)
         assert str(f["schema"]) == "ftdesign/analyze-columns/1"
         assert f["joint_names"].tolist() == list(chain.joint_names)
     assert [p.name for p in tmp_path.iterdir()] == ["a.npz"]  # no temporary left
@@ -176,7 +179,7 @@ def test_columns_out_of_order_is_refused(tmp_path):
     chain = _dh_5r()
     q = _configurations(20, chain.n)
     writer = ColumnWriter(tmp_path / "a.npz", 20)
-    (_, a), (s2, b) = list(analyze_in_chunks(chain, q, "planar", chunk=10))
+    (_, a), (s2, b) = list(analyze_in_chunks(chain, q, task="planar", chunk=10))
     with pytest.raises(ValueError, match="in order: expected row 0, got 10"):
         writer.add(s2, b)
     writer.abort()
@@ -186,19 +189,20 @@ def test_columns_out_of_order_is_refused(tmp_path):
 def test_workers_and_dask_give_identical_results():
     chain = load_urdf(random_urdf(7, 7), "tip", text=True)
     q = np.random.default_rng(1).uniform(-2, 2, (3 * AUTO_MIN_BATCH, 7))
-    one = [a for _, a in analyze_in_chunks(chain, q, "full", chunk=AUTO_MIN_BATCH)]
-    two = [a for _, a in analyze_in_chunks(chain, q, "full", chunk=AUTO_MIN_BATCH,
+    one = [a for _, a in analyze_in_chunks(chain, q, task="full", chunk=AUTO_MIN_BATCH)]
+    two = [a for _, a in analyze_in_chunks(chain, q, task="full", chunk=AUTO_MIN_BATCH,
                                            workers=2)]
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
                                   dashboard_address=None) as cluster:
-        dask = [a for _, a in analyze_in_chunks(chain, q, "full", chunk=AUTO_MIN_BATCH,
+        dask = [a for _, a in analyze_in_chunks(chain, q, task="full", chunk=AUTO_MIN_BATCH,
                                                 scheduler=cluster.scheduler_address)]
     for other in (two, dask):
         for a, b in zip(one, other, strict=True):
             for name in ("post_failure_sigma_min", "fault_tolerance", "singular_values",
-                         "poses", "bound"):
-                np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
+                         "bound"):
+                np.testing.assert_array_equal(getattr(a.analysis, name),
+                                              getattr(b.analysis, name))
 
 
 def test_sampled_chunks_equal_the_sampled_configurations():
@@ -208,7 +212,7 @@ def test_sampled_chunks_equal_the_sampled_configurations():
     chain = _dh_5r()
     q = sample_configurations(chain, 103, 4)
     got = [a.configurations for _, a in analyze_in_chunks(
-        chain, SampledConfigurations(chain, 103, 4), "planar", chunk=10)]
+        chain, SampledConfigurations(chain, 103, 4), task="planar", chunk=10)]
     np.testing.assert_array_equal(np.concatenate(got), q)
 
 
@@ -245,13 +249,13 @@ def test_cli_columns_json_and_workers_agree(capsys, tmp_path):
     doc2 = json.loads(out2)
     doc.pop("columns")
     assert doc2 == doc  # identical, to the last bit
-    from ftdesign.analysis import analyze_workspace, sample_configurations
-    from ftdesign.interop.examples import example_urdf
+    from ftdesign.analysis import analyze_configurations, sample_configurations, summarize
+    from tests._extras import example_urdf
 
     chain = load_urdf(str(example_urdf("panda")), "panda_hand_tcp")
-    whole = analyze_workspace(chain, sample_configurations(chain, N, 0), "full")
-    assert doc["summary"] == json.loads(json.dumps(to_jsonable(whole.summary(0.02).to_dict(
-        whole))))
+    whole = analyze_configurations(chain, sample_configurations(chain, N, 0), task="full")
+    assert doc["summary"] == json.loads(json.dumps(to_jsonable(summarize(
+        whole, threshold=0.02).to_dict())))
 
 
 def test_cli_backends_agree(capsys):

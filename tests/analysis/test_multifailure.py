@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose, assert_array_equal
 
-from ftdesign.analysis import analyze_workspace, sample_configurations
+from ftdesign.analysis import analyze_configurations, sample_configurations, summarize
 from ftdesign.analysis.optimize import optimize_at_pose
 from ftdesign.interop import load_urdf
 from ftdesign.interop.examples import example_urdf
@@ -32,69 +32,69 @@ def panda():
 @pytest.fixture(scope="module")
 def k2(panda):
     q = sample_configurations(panda, 40, seed=3)
-    return analyze_workspace(panda, q, "position", P, failures=2)
+    return analyze_configurations(panda, q, task="position", probabilities=P, failures=2)
 
 
 def test_k2_equals_svd_of_each_reduced_jacobian(panda, k2):
     # Oracle: the task Jacobian straight from the chain, one SVD per reduced Jacobian.
     J = panda.jacobian(k2.configurations)[:, :3]
     sets = list(combinations(range(7), 2))
-    assert k2.failure_sets.tolist() == [list(S) for S in sets]
+    assert k2.analysis.failure_sets.tolist() == [list(S) for S in sets]
     smin = np.array([[np.linalg.svd(np.delete(Ji, S, axis=1), compute_uv=False)[-1]
                       for S in sets] for Ji in J])
-    assert_allclose(k2.post_failure_sigma_min, smin, rtol=1e-12, atol=1e-14)
+    assert_allclose(k2.analysis.post_failure_sigma_min, smin, rtol=1e-12, atol=1e-14)
     w = np.array([P[i] * P[j] for i, j in sets])
-    assert_allclose(k2.set_weights, w / w.sum(), rtol=1e-14)
-    assert_allclose(k2.fault_tolerance, smin @ (w / w.sum()), rtol=1e-12)
+    assert_allclose(k2.analysis.set_weights, w / w.sum(), rtol=1e-14)
+    assert_allclose(k2.analysis.fault_tolerance, smin @ (w / w.sum()), rtol=1e-12)
     # the Gram route's contract: 1e-10 relative (tiny values carry eps * sigma_1^2 / sigma)
-    assert_allclose(k2.worst_case, smin.min(axis=1), rtol=1e-10, atol=1e-14)
+    assert_allclose(k2.analysis.worst_case, smin.min(axis=1), rtol=1e-10, atol=1e-14)
     # ... and the library's own k-failure measures on the same Jacobians
-    assert_allclose(k2.fault_tolerance, fault_tolerance(J, P, 2), rtol=1e-12)
-    assert_allclose(k2.worst_case, worst_case(J, 2), rtol=1e-12)
+    assert_allclose(k2.analysis.fault_tolerance, fault_tolerance(J, P, 2), rtol=1e-12)
+    assert_allclose(k2.analysis.worst_case, worst_case(J, 2), rtol=1e-12)
 
 
 def test_k2_tolerant_and_summary_per_set(k2):
-    t = float(np.median(k2.worst_case))
-    direct = np.all(k2.post_failure_sigma_min >= t, axis=1)
+    t = float(np.median(k2.analysis.worst_case))
+    direct = np.all(k2.analysis.post_failure_sigma_min >= t, axis=1)
     assert_array_equal(k2.tolerant(t), direct)
     assert 0 < direct.mean() < 1  # the threshold splits the samples: the test can fail
-    s = k2.summary(t)
+    s = summarize(k2, threshold=t)
     assert s.failures == 2 and s.sets_considered == tuple(range(21))
     assert s.tolerant_fraction == pytest.approx(direct.mean())
     assert_allclose(s.tolerant_fraction_per_joint,
-                    np.mean(k2.post_failure_sigma_min >= t, axis=0))
-    assert k2.set_labels()[7] == "2+4"
+                    np.mean(k2.analysis.post_failure_sigma_min >= t, axis=0))
+    assert k2.analysis.set_labels()[7] == "2+4"
 
 
 def test_zero_weight_sets_are_not_required_tolerant(panda):
     p = P.copy()
     p[0] = 0.0  # joint 1 never fails: sets with joint 1 have zero weight
-    a = analyze_workspace(panda, sample_configurations(panda, 20, seed=1), "position", p,
-                          failures=2)
-    with_1 = np.array([0 in S for S in a.failure_sets])
-    assert_allclose(a.set_weights[with_1], 0.0)
-    t = float(np.median(a.post_failure_sigma_min[:, ~with_1].min(axis=1)))
-    assert_array_equal(a.tolerant(t), np.all(a.post_failure_sigma_min[:, ~with_1] >= t, axis=1))
-    assert a.summary(t).sets_considered == tuple(np.flatnonzero(~with_1))
+    a = analyze_configurations(panda, sample_configurations(panda, 20, seed=1),
+                               task="position", probabilities=p, failures=2)
+    with_1 = np.array([0 in S for S in a.analysis.failure_sets])
+    assert_allclose(a.analysis.set_weights[with_1], 0.0)
+    t = float(np.median(a.analysis.post_failure_sigma_min[:, ~with_1].min(axis=1)))
+    assert_array_equal(a.tolerant(t), np.all(a.analysis.post_failure_sigma_min[:, ~with_1] >= t, axis=1))
+    assert summarize(a, threshold=t).sets_considered == tuple(np.flatnonzero(~with_1))
 
 
 def test_k1_defaults_unchanged(panda):
     q = sample_configurations(panda, 10, seed=0)
-    a, b = analyze_workspace(panda, q, "position", P), analyze_workspace(panda, q, "position",
-                                                                        P, failures=1)
-    assert a.failures == 1 and a.failure_sets.tolist() == [[i] for i in range(7)]
-    assert_array_equal(a.set_weights, a.weights)
+    a = analyze_configurations(panda, q, task="position", probabilities=P)
+    b = analyze_configurations(panda, q, task="position", probabilities=P, failures=1)
+    assert a.analysis.failures == 1 and a.analysis.failure_sets.tolist() == [[i] for i in range(7)]
+    assert_array_equal(a.analysis.set_weights, a.analysis.weights)
     for name in ("post_failure_sigma_min", "fault_tolerance", "worst_case", "bound"):
-        assert_array_equal(getattr(a, name), getattr(b, name))
-    assert np.all(np.isfinite(a.bound)) and a.has_bound
+        assert_array_equal(getattr(a.analysis, name), getattr(b.analysis, name))
+    assert np.all(np.isfinite(a.analysis.bound)) and a.analysis.has_bound
 
 
 def test_k2_bound_and_efficiency_are_nan_without_warnings(k2):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        assert np.all(np.isnan(k2.bound)) and not k2.has_bound
-        assert np.all(np.isnan(k2.efficiency))
-        s = k2.summary(0.05)
+        assert np.all(np.isnan(k2.analysis.bound)) and not k2.analysis.has_bound
+        assert np.all(np.isnan(k2.analysis.efficiency))
+        s = summarize(k2, threshold=0.05)
         assert np.isnan(s.efficiency.median)
         figs = analysis_figures(k2, threshold=0.05, along=True)
     assert set(figs) == {"measure_histogram", "workspace_map", "post_failure_sigma_min",
@@ -115,16 +115,16 @@ def test_analyze_jacobian_k2_rejects_too_many_failures():
         analyze_jacobian(J, failures=3)
 
 
-def test_analyze_workspace_rejects_bad_failures(panda):
+def test_analyze_configurations_rejects_bad_failures(panda):
     q = np.zeros((1, 7))
     with pytest.raises(ValueError, match="n - m = 4, got 5"):
-        analyze_workspace(panda, q, "position", failures=5)
+        analyze_configurations(panda, q, task="position", failures=5)
     with pytest.raises(ValueError, match="at least 2 joints with a non-zero failure"):
-        analyze_workspace(panda, q, "position", [0, 0, 0, 0, 0, 0, 1.0], failures=2)
+        analyze_configurations(panda, q, task="position", probabilities=[0, 0, 0, 0, 0, 0, 1.0], failures=2)
 
 
 def test_optimize_at_pose_k2(panda):
-    o = optimize_at_pose(panda, [0.5, 0.0, 0.4], "position", P, starts=2, failures=2)
+    o = optimize_at_pose(panda, [0.5, 0.0, 0.4], task="position", probabilities=P, starts=2, failures=2)
     assert o.failures == 2 and o.post_failure_sigma_min.shape == (21,)
     assert np.isnan(o.bound)
     assert o.fault_tolerance >= o.start_fault_tolerance - 1e-12

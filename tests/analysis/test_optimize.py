@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from ftdesign.analysis import analyze_workspace, sample_configurations
+from ftdesign.analysis import analyze_configurations, sample_configurations
 from ftdesign.analysis.optimize import ATOL_POSE, optimize_at_pose, pose_error, pose_target
 from ftdesign.interop import load_urdf
 from ftdesign.interop.dh import dh_chain
@@ -49,8 +49,9 @@ def test_planar_3r_matches_dense_self_motion_scan(p):
     x, y = chain.forward_kinematics(q_ref)[:2, 3]
     scan = self_motion_scan(L_FIG6, x, y)
     assert_allclose(chain.forward_kinematics(scan)[:, :2, 3], [[x, y]] * len(scan), atol=1e-12)
-    F_scan = analyze_workspace(chain, scan, "planar", p).fault_tolerance.max()
-    r = optimize_at_pose(chain, [x, y, 0.0], "planar", p, q0=q_ref, starts=6, seed=1)
+    F_scan = analyze_configurations(chain, scan, task="planar",
+                                    probabilities=p).analysis.fault_tolerance.max()
+    r = optimize_at_pose(chain, [x, y, 0.0], task="planar", probabilities=p, q0=q_ref, starts=6, seed=1)
     assert r.fault_tolerance == pytest.approx(F_scan, abs=1e-6)
     assert r.position_error < ATOL_POSE and r.constraint == "position"
     assert r.gain >= 0 and r.fault_tolerance <= r.bound
@@ -72,8 +73,9 @@ def test_fig6_optimal_configurations(case, p, paper_deg, unique):
     chain = planar(L_FIG6)
     q_paper = np.radians(paper_deg)
     x, y = chain.forward_kinematics(q_paper)[:2, 3]
-    r = optimize_at_pose(chain, [x, y, 0.0], "planar", p, q0=q_paper + 0.3, starts=4)
-    F_paper = analyze_workspace(chain, q_paper[None], "planar", p).fault_tolerance[0]
+    r = optimize_at_pose(chain, [x, y, 0.0], task="planar", probabilities=p, q0=q_paper + 0.3, starts=4)
+    F_paper = analyze_configurations(chain, q_paper[None], task="planar",
+                                     probabilities=p).analysis.fault_tolerance[0]
     assert r.fault_tolerance >= F_paper - 1e-9
     assert r.fault_tolerance == pytest.approx(F_paper, abs=2e-2)  # rounding to 1 degree
     if unique:  # up to the mirror image in the line from the base to the end effector
@@ -89,10 +91,10 @@ def test_joint_limits_respected():
     chain = planar(L_FIG6, lo, hi)
     q0 = np.array([0.5, 0.4, 1.0])
     x, y = chain.forward_kinematics(q0)[:2, 3]
-    r = optimize_at_pose(chain, [x, y, 0.0], "planar", q0=q0, starts=4)
+    r = optimize_at_pose(chain, [x, y, 0.0], task="planar", q0=q0, starts=4)
     assert np.all(r.configuration >= lo - 1e-12) and np.all(r.configuration <= hi + 1e-12)
     assert r.position_error < ATOL_POSE
-    free = optimize_at_pose(planar(L_FIG6), [x, y, 0.0], "planar", q0=q0, starts=4)
+    free = optimize_at_pose(planar(L_FIG6), [x, y, 0.0], task="planar", q0=q0, starts=4)
     assert r.fault_tolerance <= free.fault_tolerance + 1e-9
 
 
@@ -100,15 +102,15 @@ def test_panda_full_pose():
     chain = load_urdf(example_urdf("panda"), "panda_hand_tcp")
     q0 = np.array([0.3, -0.3, 0.4, -2.2, 0.2, 2.0, 0.8])
     T = chain.forward_kinematics(q0)
-    r = optimize_at_pose(chain, T, "full", q0=q0, starts=6, seed=0)
+    r = optimize_at_pose(chain, T, task="full", q0=q0, starts=6, seed=0)
     assert r.constraint == "pose"
     assert r.position_error < 10 * ATOL_POSE and r.orientation_error < 10 * ATOL_POSE
     assert_allclose(chain.forward_kinematics(r.configuration), T, atol=1e-8)
     assert np.all(r.configuration >= chain.lower) and np.all(r.configuration <= chain.upper)
     assert r.gain > 1e-3  # q0 is not stationary on its self-motion manifold
-    a = analyze_workspace(chain, r.configuration[None], "full")
-    assert r.fault_tolerance == pytest.approx(float(a.fault_tolerance[0]), abs=1e-12)
-    assert_allclose(r.post_failure_sigma_min, a.post_failure_sigma_min[0], atol=1e-12)
+    a = analyze_configurations(chain, r.configuration[None], task="full")
+    assert r.fault_tolerance == pytest.approx(float(a.analysis.fault_tolerance[0]), abs=1e-12)
+    assert_allclose(r.post_failure_sigma_min, a.analysis.post_failure_sigma_min[0], atol=1e-12)
 
 
 def test_panda_position_with_rpy_target_and_probabilities():
@@ -120,7 +122,7 @@ def test_panda_position_with_rpy_target_and_probabilities():
     rpy = Rotation.from_matrix(T[:3, :3]).as_euler("xyz")
     target = [*T[:3, 3], *rpy]
     p = [0.1, 0.1, 0.1, 0.5, 0.1, 0.05, 0.05]
-    r = optimize_at_pose(chain, target, "position", p, q0=q0, starts=2)
+    r = optimize_at_pose(chain, target, task="position", probabilities=p, q0=q0, starts=2)
     assert_allclose(r.target, T, atol=1e-12)
     assert r.orientation_error < 1e-8 and r.gain >= 0
 
@@ -142,13 +144,13 @@ def test_optimize_errors():
     chain = planar(L_FIG6)
     with pytest.raises(ValueError, match=r"target pose \[2.0, 0.0, 0.0\] \(position\) is not "
                                          r"reachable within the joint limits"):
-        optimize_at_pose(chain, [2.0, 0.0, 0.0], "planar", starts=2)
+        optimize_at_pose(chain, [2.0, 0.0, 0.0], task="planar", starts=2)
     with pytest.raises(ValueError, match="fewer task rows than joints"):
-        optimize_at_pose(chain, [0.5, 0.0, 0.0], "position")
+        optimize_at_pose(chain, [0.5, 0.0, 0.0], task="position")
     with pytest.raises(ValueError, match="starts must be a non-negative integer"):
-        optimize_at_pose(chain, [0.5, 0.0, 0.0], "planar", starts=-1)
+        optimize_at_pose(chain, [0.5, 0.0, 0.0], task="planar", starts=-1)
     with pytest.raises(ValueError, match=r"q0 must have one value per joint of 3r \(3\)"):
-        optimize_at_pose(chain, [0.5, 0.0, 0.0], "planar", q0=[0.0, 1.0])
+        optimize_at_pose(chain, [0.5, 0.0, 0.0], task="planar", q0=[0.0, 1.0])
 
 
 def test_panda_optimum_is_stationary_on_its_self_motion_manifold():
@@ -158,7 +160,7 @@ def test_panda_optimum_is_stationary_on_its_self_motion_manifold():
     chain = load_urdf(example_urdf("panda"), "panda_hand_tcp")
     q0 = np.array([0.3, -0.3, 0.4, -2.2, 0.2, 2.0, 0.8])
     T = chain.forward_kinematics(q0)
-    r = optimize_at_pose(chain, T, "full", q0=q0, starts=0)
+    r = optimize_at_pose(chain, T, task="full", q0=q0, starts=0)
     q = r.configuration
     margin = np.minimum(q - chain.lower, chain.upper - q)
     assert np.all(margin > 0.05), "optimum on a joint limit: stationarity does not apply"
@@ -171,7 +173,7 @@ def test_panda_optimum_is_stationary_on_its_self_motion_manifold():
         return qq
 
     n = np.linalg.svd(chain.jacobian(q))[2][-1]
-    F = [analyze_workspace(chain, onto_pose(q + s * n)[None], "full").fault_tolerance[0]
+    F = [analyze_configurations(chain, onto_pose(q + s * n)[None], task="full").analysis.fault_tolerance[0]
          for s in (-0.02, -0.005, 0.005, 0.02)]
     assert max(F) <= r.fault_tolerance + 1e-9
     assert r.fault_tolerance - max(F) < 1e-3  # a smooth maximum, not a kink at a singularity
@@ -184,8 +186,8 @@ def test_never_worse_than_a_configuration_at_the_pose(seed):
     chain = load_urdf(example_urdf("panda"), "panda_hand_tcp")
     q = sample_configurations(chain, 1, seed=100 + seed)[0]
     T = chain.forward_kinematics(q)
-    r = optimize_at_pose(chain, T, "full", q0=q, starts=2, seed=seed)
-    F_q = analyze_workspace(chain, q[None], "full").fault_tolerance[0]
+    r = optimize_at_pose(chain, T, task="full", q0=q, starts=2, seed=seed)
+    F_q = analyze_configurations(chain, q[None], task="full").analysis.fault_tolerance[0]
     assert_allclose(r.start, q, atol=1e-12)
     assert r.start_fault_tolerance == pytest.approx(F_q, abs=1e-12)
     assert r.fault_tolerance >= F_q - 1e-12

@@ -17,10 +17,11 @@ from scipy.optimize import minimize
 
 from ftdesign.analysis import (
     MeasureStats,
-    analyze_workspace,
+    analyze_configurations,
     binned_maximum,
     sample_configurations,
     sampling_limits,
+    summarize,
 )
 from ftdesign.interop.dh import dh_chain
 from ftdesign.isotropic import isotropic_jacobian
@@ -76,16 +77,16 @@ def test_fig1a_planar_robot_reaches_the_bound():
     task = task_space("planar")
 
     def neg_eff(q):
-        a = analyze_workspace(chain, np.atleast_2d(q), task)
-        return -float(a.efficiency[0])
+        a = analyze_configurations(chain, np.atleast_2d(q), task=task)
+        return -float(a.analysis.efficiency[0])
 
     best = min((minimize(neg_eff, q0, method="Nelder-Mead",
                          options={"xatol": 1e-10, "fatol": 1e-12, "maxiter": 4000})
                 for q0 in sample_configurations(chain, 6, seed=1)), key=lambda r: r.fun)
     assert -best.fun == pytest.approx(1.0, abs=1e-6)
-    a = analyze_workspace(chain, best.x[None], task)
-    assert_allclose(a.singular_values[0], [1.0, 1.0], atol=1e-4)  # isotropic, sigma = 1
-    assert_allclose(a.fault_tolerance[0], 1 / np.sqrt(3), atol=1e-6)  # sigma ||w||
+    a = analyze_configurations(chain, best.x[None], task=task)
+    assert_allclose(a.analysis.singular_values[0], [1.0, 1.0], atol=1e-4)  # isotropic, sigma = 1
+    assert_allclose(a.analysis.fault_tolerance[0], 1 / np.sqrt(3), atol=1e-6)  # sigma ||w||
 
 
 def test_base_rotation_invariance():
@@ -100,9 +101,9 @@ def test_base_rotation_invariance():
     b = dh_chain(DHRobot(links, base=base))
     q = rng.uniform(-3, 3, (30, 7))
     for task in ("position", "full"):
-        ra, rb = analyze_workspace(a, q, task), analyze_workspace(b, q, task)
-        assert_allclose(rb.fault_tolerance, ra.fault_tolerance, atol=1e-12)
-        assert_allclose(rb.post_failure_sigma_min, ra.post_failure_sigma_min, atol=1e-12)
+        ra, rb = analyze_configurations(a, q, task=task), analyze_configurations(b, q, task=task)
+        assert_allclose(rb.analysis.fault_tolerance, ra.analysis.fault_tolerance, atol=1e-12)
+        assert_allclose(rb.analysis.post_failure_sigma_min, ra.analysis.post_failure_sigma_min, atol=1e-12)
 
 
 def test_analysis_fields_and_order():
@@ -110,38 +111,38 @@ def test_analysis_fields_and_order():
     q = sample_configurations(chain, 50, seed=2)
     p = [0.2, 0.5, 0.3]
     seen = []
-    a = analyze_workspace(chain, q, "planar", p, progress=lambda d, t: seen.append((d, t)))
+    a = analyze_configurations(chain, q, task="planar", probabilities=p, progress=lambda d, t: seen.append((d, t)))
     assert seen[0] == (0, 50) and seen[-1] == (50, 50)
     J = chain.jacobian(q)[:, :2]
-    assert_allclose(a.fault_tolerance, fault_tolerance(J, p), atol=ATOL)
+    assert_allclose(a.analysis.fault_tolerance, fault_tolerance(J, p), atol=ATOL)
     assert_allclose(a.configurations, q, atol=0)
     assert_allclose(a.positions, chain.forward_kinematics(q)[:, :3, 3], atol=0)
-    assert_allclose(a.weights, np.array(p) / 1.0, atol=1e-15)
-    assert np.all(a.efficiency <= 1 + 1e-12) and np.all(a.efficiency >= 0)
+    assert_allclose(a.analysis.weights, np.array(p) / 1.0, atol=1e-15)
+    assert np.all(a.analysis.efficiency <= 1 + 1e-12) and np.all(a.analysis.efficiency >= 0)
     order = a.best(50)
-    assert np.all(np.diff(a.fault_tolerance[order]) <= 0)
+    assert np.all(np.diff(a.analysis.fault_tolerance[order]) <= 0)
 
 
 def test_summary_against_loops():
     chain = planar([0.3, 0.3, 0.4])
     q = sample_configurations(chain, 400, seed=5)
-    a = analyze_workspace(chain, q, "planar", [0.0, 0.6, 0.4])
+    a = analyze_configurations(chain, q, task="planar", probabilities=[0.0, 0.6, 0.4])
     t = 0.05
-    s = a.summary(threshold=t, top=3)
-    ok = [all(a.post_failure_sigma_min[k, i] >= t for i in (1, 2)) for k in range(400)]
+    s = summarize(a, threshold=t, top=3)
+    ok = [all(a.analysis.post_failure_sigma_min[k, i] >= t for i in (1, 2)) for k in range(400)]
     assert s.tolerant_fraction == pytest.approx(np.mean(ok))
     assert s.tolerant_fraction_stderr == pytest.approx(np.sqrt(np.mean(ok) * (1 - np.mean(ok))
                                                                / 400))
     assert s.joints_considered == (1, 2)  # joint 1 cannot fail (p = 0)
-    per = [np.mean([a.post_failure_sigma_min[k, i] >= t for k in range(400)]) for i in range(3)]
+    per = [np.mean([a.analysis.post_failure_sigma_min[k, i] >= t for k in range(400)]) for i in range(3)]
     assert_allclose(s.tolerant_fraction_per_joint, per)
-    assert s.best == tuple(int(i) for i in np.argsort(-a.fault_tolerance)[:3])
-    assert s.fault_tolerance.median == pytest.approx(np.median(a.fault_tolerance))
-    assert s.worst_case.p95 == pytest.approx(np.percentile(a.worst_case, 95))
-    assert a.summary().tolerant_fraction is None
-    assert a.summary(threshold=0.0).tolerant_fraction == 1.0
+    assert s.best == tuple(int(i) for i in np.argsort(-a.analysis.fault_tolerance)[:3])
+    assert s.fault_tolerance.median == pytest.approx(np.median(a.analysis.fault_tolerance))
+    assert s.worst_case.p95 == pytest.approx(np.percentile(a.analysis.worst_case, 95))
+    assert summarize(a).tolerant_fraction is None
+    assert summarize(a, threshold=0.0).tolerant_fraction == 1.0
     with pytest.raises(ValueError, match="threshold must be a non-negative number"):
-        a.summary(threshold=-1.0)
+        summarize(a, threshold=-1.0)
 
 
 def test_measure_stats_empty_and_nan():
@@ -179,14 +180,14 @@ def test_workspace_errors():
     chain = planar([1, 1, 1])
     with pytest.raises(ValueError, match=r"task 'position' has 3 rows .* but planar has 3 "
                                          r"joints; fault tolerance needs a redundant task"):
-        analyze_workspace(chain, np.zeros((2, 3)), "position")
+        analyze_configurations(chain, np.zeros((2, 3)), task="position")
     with pytest.raises(ValueError, match=r"configurations must have one value per joint of "
                                          r"planar \(3\), got 2"):
-        analyze_workspace(chain, np.zeros((2, 2)), "planar")
+        analyze_configurations(chain, np.zeros((2, 2)), task="planar")
     with pytest.raises(ValueError, match=r"shape \(N, 3\) with N >= 1"):
-        analyze_workspace(chain, np.zeros(3), "planar")
+        analyze_configurations(chain, np.zeros(3), task="planar")
     with pytest.raises(ValueError, match=r"one value per joint \(3\), got 2"):
-        analyze_workspace(chain, np.zeros((2, 3)), "planar", [0.5, 0.5])
+        analyze_configurations(chain, np.zeros((2, 3)), task="planar", probabilities=[0.5, 0.5])
 
 
 @given(st.integers(0, 2**32 - 1), st.integers(1, 6))

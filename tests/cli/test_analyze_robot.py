@@ -9,13 +9,13 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from ftdesign.analysis import analyze_workspace
+from ftdesign.analysis import analyze_configurations
 from ftdesign.cli.main import main
 from ftdesign.interop import load_urdf
 from ftdesign.interop.examples import example_urdf
 from ftdesign.kinematics import DHLink, DHRobot
 
-PANDA = str(example_urdf("panda"))
+PANDA = "{panda}"  # example-robot-data's file, looked up when a test runs
 EE = "panda_hand_tcp"
 
 
@@ -58,16 +58,16 @@ def test_urdf_json_document(capsys):
     # the samples agree with the library, in input order
     chain = load_urdf(PANDA, EE)
     q = np.array([s["q"] for s in doc["samples"]])
-    a = analyze_workspace(chain, q, "full")
-    assert_allclose([s["fault_tolerance"] for s in doc["samples"]], a.fault_tolerance,
+    a = analyze_configurations(chain, q, task="full")
+    assert_allclose([s["fault_tolerance"] for s in doc["samples"]], a.analysis.fault_tolerance,
                     atol=1e-12)
     assert_allclose([s["post_failure_sigma_min"] for s in doc["samples"]],
-                    a.post_failure_sigma_min, atol=1e-12)
+                    a.analysis.post_failure_sigma_min, atol=1e-12)
     best = doc["summary"]["best"]
-    assert len(best) == 4 and best[0]["sample_index"] == int(np.argmax(a.fault_tolerance))
+    assert len(best) == 4 and best[0]["sample_index"] == int(np.argmax(a.analysis.fault_tolerance))
     assert_allclose(doc["optimal_fault_tolerance_per_sigma"], np.sqrt(1 / 7), atol=1e-12)
     assert doc["summary"]["tolerant_fraction"] == pytest.approx(
-        np.mean(a.worst_case >= 0.01))
+        np.mean(a.analysis.worst_case >= 0.01))
 
 
 def test_configurations_file_keeps_input_order(tmp_path, capsys):
@@ -79,8 +79,8 @@ def test_configurations_file_keeps_input_order(tmp_path, capsys):
         doc = run_json(capsys, "analyze", "--urdf", PANDA, "--ee", EE, "--task", "position",
                        "--configurations", tmp_path / f)
         assert_allclose([s["q"] for s in doc["samples"]], q, atol=1e-15)
-        a = analyze_workspace(chain, q, "position")
-        assert_allclose([s["worst_case"] for s in doc["samples"]], a.worst_case, atol=1e-12)
+        a = analyze_configurations(chain, q, task="position")
+        assert_allclose([s["worst_case"] for s in doc["samples"]], a.analysis.worst_case, atol=1e-12)
         assert doc["configurations"]["kind"] == "file"
     doc = run_json(capsys, "analyze", "--urdf", PANDA, "--ee", EE, "--task", "position",
                    "--configurations", tmp_path / "q.csv", "--plot", tmp_path / "figs")

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from ftdesign.analysis import analyze_workspace, sample_configurations
+from ftdesign.analysis import analyze_configurations, sample_configurations
 from ftdesign.interop.dh import dh_chain, load_dh
 from ftdesign.interop.rtb import rtb_chain
 from ftdesign.kinematics import (
@@ -112,8 +112,8 @@ def test_roboticstoolbox_chain_matches_dh_path():
     ours, theirs = dh_chain(ROBOT, -LIMITS, LIMITS), rtb_chain(r)
     assert_allclose(theirs.upper, LIMITS) and theirs.joint_types == ("revolute",) * 7
     q = sample_configurations(ours, 20, seed=2)
-    a, b = analyze_workspace(ours, q, "full"), analyze_workspace(theirs, q, "full")
-    assert_allclose(b.post_failure_sigma_min, a.post_failure_sigma_min, atol=1e-12)
+    a, b = analyze_configurations(ours, q, task="full"), analyze_configurations(theirs, q, task="full")
+    assert_allclose(b.analysis.post_failure_sigma_min, a.analysis.post_failure_sigma_min, atol=1e-12)
     assert_allclose(b.poses, a.poses, atol=1e-12)
 
 

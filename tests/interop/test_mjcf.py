@@ -149,15 +149,15 @@ def test_jacobian_is_the_derivative_of_the_pose(arm_file):
 
 
 def test_mjcf_text_and_analysis(arm_file):
-    from ftdesign.analysis import analyze_workspace
+    from ftdesign.analysis import analyze_configurations
 
     chain = load_mjcf(ARM, "tcp", text=True)
     assert chain.source == ""
     q = random_configurations(chain, 8, seed=1)
     np.testing.assert_allclose(chain.jacobian(q), load_mjcf(arm_file, "tcp").jacobian(q),
                                atol=1e-14)
-    a = analyze_workspace(chain, q, "position")
-    assert np.all(a.fault_tolerance <= a.bound + 1e-12)
+    a = analyze_configurations(chain, q, task="position")
+    assert np.all(a.analysis.fault_tolerance <= a.analysis.bound + 1e-12)
 
 
 # --- refusals: one line each ---------------------------------------------------------------

@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 from scipy.spatial.transform import Rotation
 
-from ftdesign.analysis import analyze_workspace, sample_configurations
+from ftdesign.analysis import analyze_configurations, sample_configurations
 from ftdesign.interop import load_urdf
 from ftdesign.interop.examples import EXAMPLE_ROBOTS, example_urdf
 from ftdesign.kinematics import DHLink, DHRobot, forward_kinematics, geometric_jacobian
@@ -207,16 +207,16 @@ def test_panda_measure_matches_direct_pinocchio():
     p = np.array([0.05, 0.1, 0.02, 0.2, 0.08, 0.03, 0.12])
     w = p / p.sum()
     for task, rows in (("full", slice(0, 6)), ("position", slice(0, 3))):
-        a = analyze_workspace(chain, q7, task, p)
+        a = analyze_configurations(chain, q7, task=task, probabilities=p)
         for b, q in enumerate(q7):
             qfull = np.concatenate([q, [0.02, 0.01]])  # finger positions do not matter
             J = pin.computeFrameJacobian(model, data, qfull, fid,
                                          pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[rows, :7]
             smin = np.array([np.linalg.svd(np.delete(J, i, axis=1), compute_uv=False)[-1]
                              for i in range(7)])
-            assert_allclose(a.post_failure_sigma_min[b], smin, atol=ATOL_ORACLE)
-            assert_allclose(a.fault_tolerance[b], w @ smin, atol=ATOL_ORACLE)
-            assert_allclose(a.worst_case[b], smin.min(), atol=ATOL_ORACLE)
+            assert_allclose(a.analysis.post_failure_sigma_min[b], smin, atol=ATOL_ORACLE)
+            assert_allclose(a.analysis.fault_tolerance[b], w @ smin, atol=ATOL_ORACLE)
+            assert_allclose(a.analysis.worst_case[b], smin.min(), atol=ATOL_ORACLE)
             pin.framesForwardKinematics(model, data, qfull)
             assert_allclose(a.poses[b], data.oMf[fid].homogeneous, atol=ATOL_ORACLE)
 

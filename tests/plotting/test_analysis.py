@@ -7,7 +7,7 @@ import pytest
 from matplotlib.figure import Figure
 from numpy.testing import assert_allclose
 
-from ftdesign.analysis import analyze_workspace, optimize_at_pose, sample_configurations
+from ftdesign.analysis import analyze_configurations, optimize_at_pose, sample_configurations
 from ftdesign.interop import load_urdf
 from ftdesign.interop.dh import dh_chain
 from ftdesign.interop.examples import example_urdf
@@ -27,19 +27,19 @@ from ftdesign.report.figure_lint import lint_figure
 def planar_analysis():
     chain = dh_chain(DHRobot(tuple(DHLink(a, 0.0, 0.0) for a in (0.3, 0.3, 0.4))))
     q = sample_configurations(chain, 3000, seed=0)
-    return chain, analyze_workspace(chain, q, "planar", [0.2, 0.5, 0.3])
+    return chain, analyze_configurations(chain, q, task="planar", probabilities=[0.2, 0.5, 0.3])
 
 
 @pytest.fixture(scope="module")
 def panda_analysis():
     chain = load_urdf(example_urdf("panda"), "panda_hand_tcp")
     q = sample_configurations(chain, 800, seed=0)
-    return chain, analyze_workspace(chain, q, task_space("full", 0.5))
+    return chain, analyze_configurations(chain, q, task=task_space("full", 0.5))
 
 
 def test_cli_figures_are_readable(planar_analysis, panda_analysis):
     chain, a = planar_analysis
-    opt = optimize_at_pose(chain, [0.5, 0.3, 0.0], "planar", a.probabilities, starts=2)
+    opt = optimize_at_pose(chain, [0.5, 0.3, 0.0], task="planar", probabilities=a.analysis.probabilities, starts=2)
     for figs in (analysis_figures(a, opt, threshold=0.05), analysis_figures(panda_analysis[1])):
         assert list(figs) == ["measure_histogram", "workspace_map", "post_failure_sigma_min"]
         for name, fig in figs.items():
@@ -52,13 +52,13 @@ def test_trajectory_figures_are_readable(panda_analysis):
     t = np.linspace(0.0, 1.0, 120)[:, None]
     q = (1 - t) * np.array([0, -0.3, 0, -2.2, 0, 2.0, 0.8]) + t * np.array(
         [1.2, 0.6, -0.5, -1.2, 0.8, 1.4, -0.5])
-    a = analyze_workspace(chain, q, task_space("full", 0.5))
+    a = analyze_configurations(chain, q, task=task_space("full", 0.5))
     figs = analysis_figures(a, threshold=0.05, along=True)
     assert list(figs)[-1] == "along_configurations"
     for name, fig in figs.items():
         assert lint_figure(fig) == [], name
     line = figs["along_configurations"].axes[0].lines[1]
-    assert_allclose(line.get_ydata(), a.fault_tolerance)
+    assert_allclose(line.get_ydata(), a.analysis.fault_tolerance)
 
 
 def test_planar_map_is_xy_and_shows_the_binned_maximum(planar_analysis):
@@ -67,7 +67,7 @@ def test_planar_map_is_xy_and_shows_the_binned_maximum(planar_analysis):
     assert ax.get_xlabel() == "x (m)" and ax.get_ylabel() == "y (m)"
     mesh = ax.collections[0]
     shown = np.ma.masked_invalid(mesh.get_array()).max()
-    assert shown == pytest.approx(a.fault_tolerance.max())
+    assert shown == pytest.approx(a.analysis.fault_tolerance.max())
     assert "m/rad" in ax.figure.axes[-1].get_ylabel()  # colour bar with unit
 
 
@@ -84,9 +84,9 @@ def test_histograms_count_every_sample(planar_analysis):
     _, a = planar_analysis
     ax = plot_measure_histogram(a, threshold=0.05)
     heights = [sum(p.get_height() for p in c) for c in ax.containers]
-    assert heights == [len(a.worst_case), len(a.fault_tolerance)]
+    assert heights == [len(a.analysis.worst_case), len(a.analysis.fault_tolerance)]
     ax2 = plot_efficiency_histogram(a)
-    assert sum(p.get_height() for p in ax2.containers[0]) == np.isfinite(a.efficiency).sum()
+    assert sum(p.get_height() for p in ax2.containers[0]) == np.isfinite(a.analysis.efficiency).sum()
 
 
 def test_bars_draw_values_and_optimum_on_given_axes():

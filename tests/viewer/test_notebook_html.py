@@ -7,7 +7,7 @@ import re
 import numpy as np
 
 import ftdesign as ft
-from ftdesign.analysis import analyze_workspace, sample_configurations
+from ftdesign.analysis import analyze_configurations, sample_configurations, summarize
 from ftdesign.interop import dh_chain
 from ftdesign.viewer.notebook import histogram_svg, robot_svg
 
@@ -47,10 +47,10 @@ def test_stacked_analysis_and_workspace_show_histograms():
     assert "300 Jacobians" in html and "fault tolerance F" in html
     d = ft.realize_planar(ft.isotropic_jacobian(2, [1, 1, 1]))
     chain = dh_chain(d.robot, [-2] * 3, [2] * 3)
-    w = analyze_workspace(chain, sample_configurations(chain, 200, 0), "planar")
+    w = analyze_configurations(chain, sample_configurations(chain, 200, 0), task="planar")
     html = w._repr_html_()
     assert "200 configurations" in html and "<svg" in html
-    s = w.summary()
+    s = summarize(w)
     assert f"{s.fault_tolerance.median:.4g}" in cells(html)
 
 

@@ -7,7 +7,8 @@ fault tolerance is largest. Robots come in through :mod:`ftdesign.interop` (URDF
 tables, roboticstoolbox-python) as :class:`~ftdesign.kinematics.chain.KinematicChain`
 objects; the task rows are :mod:`ftdesign.kinematics.task`.
 
-- :mod:`~ftdesign.analysis.workspace` -- batched analysis over configurations;
+- :mod:`~ftdesign.analysis.workspace` -- batched analysis over configurations
+  (:func:`analyze_configurations`; the failure-tolerant *workspace* is :mod:`ftdesign.ftw`);
 - :mod:`~ftdesign.analysis.optimize` -- the best configuration at an end-effector pose.
 """
 
@@ -22,10 +23,11 @@ from .workspace import (
     MeasureStats,
     WorkspaceAnalysis,
     WorkspaceSummary,
-    analyze_workspace,
+    analyze_configurations,
     binned_maximum,
     sample_configurations,
     sampling_limits,
+    summarize,
 )
 
 __all__ = [
@@ -33,7 +35,7 @@ __all__ = [
     "PoseOptimization",
     "WorkspaceAnalysis",
     "WorkspaceSummary",
-    "analyze_workspace",
+    "analyze_configurations",
     "binned_maximum",
     "closest_configuration",
     "optimize_at_pose",
@@ -41,4 +43,5 @@ __all__ = [
     "pose_target",
     "sample_configurations",
     "sampling_limits",
+    "summarize",
 ]

@@ -1,6 +1,6 @@
 """Workspace analyses of many configurations: in chunks, in parallel, in bounded memory.
 
-:func:`analyze_workspace` holds every per-configuration array of its result at once. For
+:func:`analyze_configurations` holds every per-configuration array of its result at once. For
 millions of configurations :func:`analyze_in_chunks` evaluates consecutive chunks instead
 (each an ordinary :class:`~ftdesign.analysis.WorkspaceAnalysis`), in this process or on an
 executor: local processes or a dask.distributed cluster
@@ -10,9 +10,10 @@ own, and the backend is resolved once for the whole run (a chunk never falls bac
 another route because it is small).
 
 What is kept across chunks is small: :class:`SummaryAccumulator` holds, per
-configuration, ``F``, the worst case, the bound and the post-failure ``sigma_min`` of every
-failure set (``8 (s + 3)`` bytes; the summary's percentiles and tolerant fractions need
-them), plus the rows of the best candidates. The per-configuration results go out as they
+configuration, ``F``, the worst case, the singular values (the bound is ``sigma_1`` times a
+constant) and the post-failure ``sigma_min`` of every failure set (``8 (s + m + 2)`` bytes;
+the summary's percentiles and tolerant fractions need them), plus the rows of the best
+candidates. The per-configuration results go out as they
 come: :class:`ColumnWriter` streams them to a columnar ``.npz`` file, and
 :func:`write_json_document` writes a JSON document whose ``samples`` list is streamed.
 
@@ -23,7 +24,7 @@ Examples
 >>> chain = dh_chain(DHRobot((DHLink(1.0, 0.0, 0.0),) * 3))
 >>> q = np.random.default_rng(0).uniform(-3, 3, (10, 3))
 >>> acc = SummaryAccumulator(top=2)
->>> for start, a in analyze_in_chunks(chain, q, "planar", chunk=4):
+>>> for start, a in analyze_in_chunks(chain, q, task="planar", chunk=4):
 ...     acc.add(start, a)
 >>> acc.summary_dict()["samples"], len(acc.summary_dict()["best"])
 (10, 2)
@@ -51,9 +52,10 @@ from ..checks import check_count
 from ..kinematics.chain import KinematicChain, check_configurations
 from ..kinematics.task import TaskSpace, task_space
 from ..limits import MAX_CONFIGURATIONS
+from ..measures import concatenate_rows, take_rows
 from ..outputs import atomic_path, to_jsonable
 from ..progress import ProgressCallback, no_progress
-from .workspace import WorkspaceAnalysis, analyze_workspace
+from .workspace import WorkspaceAnalysis, analyze_configurations, summarize
 
 __all__ = [
     "DEFAULT_CHUNK",
@@ -121,16 +123,17 @@ def _chunk(chain: KinematicChain, q: NDArray[np.float64], task: TaskSpace,
            probabilities: NDArray[np.float64] | None, failures: int,
            backend: str) -> WorkspaceAnalysis:
     """One chunk on the resolved ``backend`` (runs in a worker process, too)."""
-    return analyze_workspace(chain, q, task, probabilities, failures=failures, backend=backend)
+    return analyze_configurations(chain, q, task=task, probabilities=probabilities,
+                                  failures=failures, backend=backend)
 
 
 def analyze_in_chunks(
-    chain: KinematicChain, configurations: ArrayLike, task: TaskSpace | str = "full",
-    probabilities: ArrayLike | None = None, failures: int = 1, *,
+    chain: KinematicChain, configurations: ArrayLike, *, task: TaskSpace | str = "full",
+    probabilities: ArrayLike | None = None, failures: int = 1,
     chunk: int = DEFAULT_CHUNK, workers: int | None = None, scheduler: str | None = None,
     backend: str = "auto", progress: ProgressCallback | None = None,
 ) -> Iterator[tuple[int, WorkspaceAnalysis]]:
-    """:func:`~ftdesign.analysis.analyze_workspace` of consecutive chunks, in order.
+    """:func:`~ftdesign.analysis.analyze_configurations` of consecutive chunks, in order.
 
     Parameters
     ----------
@@ -139,7 +142,7 @@ def analyze_in_chunks(
     configurations : array_like, shape (N, n), or SampledConfigurations
         The configurations, or a sampler that draws them chunk by chunk.
     task, probabilities, failures
-        As for :func:`~ftdesign.analysis.analyze_workspace`.
+        As for :func:`~ftdesign.analysis.analyze_configurations`.
     chunk : int
         Configurations per chunk.
     workers : int or None
@@ -214,31 +217,27 @@ def analyze_in_chunks(
             report(min(start + chunk, N), N)
 
 
-def _rows(a: WorkspaceAnalysis, idx: NDArray[np.intp]) -> WorkspaceAnalysis:
-    """The analysis restricted to the rows ``idx``."""
-    return dataclasses.replace(
-        a, configurations=a.configurations[idx], poses=a.poses[idx],
-        singular_values=a.singular_values[idx],
-        post_failure_sigma_min=a.post_failure_sigma_min[idx],
-        fault_tolerance=a.fault_tolerance[idx], worst_case=a.worst_case[idx],
-        bound=a.bound[idx])
-
-
 def concatenate(parts: list[WorkspaceAnalysis]) -> WorkspaceAnalysis:
     """One analysis of the chunks ``parts`` (in order): what
-    :func:`~ftdesign.analysis.analyze_workspace` returns for all their configurations."""
-    first = parts[0]
-    return dataclasses.replace(first, **{
-        name: np.concatenate([getattr(p, name) for p in parts])
-        for name in ("configurations", "poses", "singular_values", "post_failure_sigma_min",
-                     "fault_tolerance", "worst_case", "bound")})
+    :func:`~ftdesign.analysis.analyze_configurations` returns for all their configurations
+    (:func:`ftdesign.measures.concatenate_rows`)."""
+    return concatenate_rows(parts)
+
+
+def _thin(a: WorkspaceAnalysis) -> WorkspaceAnalysis:
+    """``a`` without the rows the summary never reads (configurations, poses, Jacobians):
+    empty ``(N, 0)`` and ``(N, 0, 0)`` arrays in their place."""
+    N = len(a)
+    return dataclasses.replace(
+        a, configurations=np.empty((N, 0)), poses=np.empty((N, 0, 0)),
+        analysis=dataclasses.replace(a.analysis, jacobian=np.empty((N, 0, 0))))
 
 
 class SummaryAccumulator:
     """The summary of a chunked analysis, equal to that of the whole analysis.
 
     :meth:`add` each chunk (any order); :meth:`summary_dict` is
-    ``WorkspaceAnalysis.summary(threshold, top).to_dict(analysis)`` of the concatenated
+    ``summarize(analysis, threshold=threshold, top=top).to_dict()`` of the concatenated
     analysis, computed by that same code on the columns the summary reads, and
     :meth:`head_dict` the keys of ``WorkspaceAnalysis.to_dict()`` other than ``summary``
     and ``samples``.
@@ -258,19 +257,15 @@ class SummaryAccumulator:
     def add(self, start: int, a: WorkspaceAnalysis) -> None:
         """Take the chunk ``a`` whose first configuration has index ``start``."""
         if self._first is None:
-            self._first = _rows(a, np.arange(1))
-        N = len(a.fault_tolerance)
-        thin = dataclasses.replace(
-            a, configurations=np.empty((N, 0)), poses=np.broadcast_to(np.eye(4), (N, 4, 4)),
-            singular_values=np.empty((N, 0)))
-        self._parts.append((start, thin))
+            self._first = take_rows(a, np.arange(1))
+        self._parts.append((start, _thin(a)))
         idx = a.best(self.top)  # the global best are among the chunks' best (stable order)
-        self._best.append((start + idx, _rows(a, idx)))
+        self._best.append((start + idx, take_rows(a, idx)))
 
     @property
     def samples(self) -> int:
         """Configurations added so far."""
-        return sum(len(p.fault_tolerance) for _, p in self._parts)
+        return sum(len(p) for _, p in self._parts)
 
     def head_dict(self) -> dict[str, Any]:
         """The keys of :meth:`WorkspaceAnalysis.to_dict` besides ``summary`` and
@@ -286,22 +281,13 @@ class SummaryAccumulator:
         """:meth:`WorkspaceSummary.to_dict` of the whole analysis."""
         if not self._parts:
             raise ValueError("no chunk was added")
-        parts = [p for _, p in sorted(self._parts, key=lambda t: t[0])]
-        N = sum(len(p.fault_tolerance) for p in parts)
-        whole = dataclasses.replace(parts[0], **{
-            name: np.concatenate([getattr(p, name) for p in parts])
-            for name in ("post_failure_sigma_min", "fault_tolerance", "worst_case", "bound")},
-            configurations=np.empty((N, 0)), singular_values=np.empty((N, 0)),
-            poses=np.broadcast_to(np.eye(4), (N, 4, 4)))  # the summary reads neither
-        summary = whole.summary(threshold, self.top)
+        whole = concatenate_rows([p for _, p in sorted(self._parts, key=lambda t: t[0])])
+        summary = summarize(whole, threshold=threshold, top=self.top)
         index = np.concatenate([i for i, _ in self._best])
-        pool = concatenate([b for _, b in self._best])
+        pool = concatenate_rows([b for _, b in self._best])
         where = {int(g): r for r, g in enumerate(index)}
-        rows = _rows(pool, np.array([where[i] for i in summary.best], dtype=np.intp))
-        doc = dataclasses.replace(summary, best=tuple(range(len(summary.best)))).to_dict(rows)
-        for entry, i in zip(doc["best"], summary.best, strict=True):
-            entry["sample_index"] = int(i)
-        return doc
+        best = take_rows(pool, np.array([where[i] for i in summary.best], dtype=np.intp))
+        return dataclasses.replace(summary, best_samples=best).to_dict()
 
 
 class ColumnWriter:
@@ -350,25 +336,26 @@ class ColumnWriter:
         if start != self._written:
             raise ValueError(f"chunks must be written in order: expected row {self._written}, "
                              f"got {start}")
+        m = a.analysis
         cols = {"configurations": a.configurations, "poses": a.poses,
-                "singular_values": a.singular_values,
-                "post_failure_sigma_min": a.post_failure_sigma_min,
-                "fault_tolerance": a.fault_tolerance, "worst_case": a.worst_case,
-                "worst_case_possible": a.worst_case_possible, "bound": a.bound,
-                "efficiency": a.efficiency}
+                "singular_values": m.singular_values,
+                "post_failure_sigma_min": m.post_failure_sigma_min,
+                "fault_tolerance": m.fault_tolerance, "worst_case": m.worst_case,
+                "worst_case_possible": m.worst_case_possible, "bound": m.bound,
+                "efficiency": m.efficiency}
         if self._meta is None:
             self._meta = {
                 "schema": np.array(COLUMNS_SCHEMA), "joint_names": np.array(a.joint_names),
                 "task_rows": np.array(a.task.row_names), "length_scale": a.task.length_scale,
-                "probabilities": a.probabilities, "weights": a.weights,
-                "failures": np.int64(a.failures), "failure_sets": a.failure_sets + 1,
-                "set_weights": a.set_weights}
+                "probabilities": m.probabilities, "weights": m.weights,
+                "failures": np.int64(m.failures), "failure_sets": m.failure_sets + 1,
+                "set_weights": m.set_weights}
         for name in self.COLUMNS:
             arr = np.ascontiguousarray(cols[name], dtype=np.float64)
             if name not in self._files:
                 self._files[name] = self._open(name, arr.shape[1:])
             self._files[name].write(arr.tobytes())
-        self._written += len(a.fault_tolerance)
+        self._written += len(a)
 
     def close(self) -> Path:
         """Pack the ``.npz`` (atomically) and remove the temporary files."""
@@ -408,12 +395,13 @@ def _jsonable_column(values: NDArray[np.float64]) -> list:
 def _sample_lines(a: WorkspaceAnalysis) -> Iterator[str]:
     """One compact JSON text per sample: :meth:`WorkspaceAnalysis.sample_dict` of each,
     built from whole columns (one ``tolist`` per column instead of per value)."""
-    N = len(a.fault_tolerance)
+    N = len(a)
     if N == 0:
         return
-    columns = {"q": a.configurations, "fault_tolerance": a.fault_tolerance,
-               "worst_case": a.worst_case, "worst_case_possible": a.worst_case_possible,
-               "post_failure_sigma_min": a.post_failure_sigma_min, "bound": a.bound,
+    m = a.analysis
+    columns = {"q": a.configurations, "fault_tolerance": m.fault_tolerance,
+               "worst_case": m.worst_case, "worst_case_possible": m.worst_case_possible,
+               "post_failure_sigma_min": m.post_failure_sigma_min, "bound": m.bound,
                "position": a.positions}
     keys = list(a.sample_dict(0))  # the record's own keys, in its order
     lists = [_jsonable_column(np.asarray(columns[k])) for k in keys]

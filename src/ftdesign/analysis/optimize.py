@@ -27,10 +27,9 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.optimize import minimize
-from scipy.spatial.transform import Rotation
 
 from ..checks import check_count, check_failures, check_transform, check_vector
+from ..exceptions import warn_not_converged
 from ..kinematics.chain import KinematicChain, check_configurations
 from ..kinematics.task import TaskSpace, task_jacobian, task_space
 from ..limits import MAX_STARTS
@@ -216,6 +215,8 @@ def pose_target(target: ArrayLike) -> tuple[NDArray[np.float64], str]:
         T[:3, 3] = v
         return T, "position"
     if v.size == 6:
+        from scipy.spatial.transform import Rotation  # scipy: not at import (CLI start-up)
+
         T[:3, 3] = v[:3]
         T[:3, :3] = Rotation.from_euler("xyz", v[3:]).as_matrix()
         return T, "pose"
@@ -242,6 +243,8 @@ def pose_error(T: ArrayLike, target: ArrayLike, constraint: str = "pose") -> NDA
     e = T[..., :3, 3] - np.asarray(target)[:3, 3]
     if constraint == "position":
         return e
+    from scipy.spatial.transform import Rotation  # scipy: not at import (CLI start-up)
+
     R = T[..., :3, :3] @ np.asarray(target)[:3, :3].T
     rv = Rotation.from_matrix(R.reshape(-1, 3, 3)).as_rotvec().reshape(*R.shape[:-2], 3)
     return np.concatenate([e, rv], axis=-1)
@@ -314,7 +317,11 @@ class _Problem:
     def at_target(self, q: NDArray[np.float64], factor: float = 1.0) -> bool:
         return bool(np.max(np.abs(self.full_residual(q))) < factor * ATOL_POSE)
 
-    def optimize(self, q0: NDArray[np.float64]) -> NDArray[np.float64]:
+    def optimize(self, q0: NDArray[np.float64]) -> tuple[NDArray[np.float64], bool]:
+        """The optimized configuration from the landed start ``q0`` (``q0`` itself when the
+        optimum found is worse or off the target), and whether SLSQP converged."""
+        from scipy.optimize import minimize  # scipy: not at import (CLI start-up)
+
         bounds = [(None if not np.isfinite(a) else a, None if not np.isfinite(b) else b)
                   for a, b in zip(self.lo, self.hi, strict=True)]
         res = minimize(
@@ -324,14 +331,15 @@ class _Problem:
         )
         q = self.project(np.asarray(res.x, dtype=float))
         if not self.at_target(q, 10.0):
-            return q0
+            return q0, bool(res.success)
         F = self.fault_tolerance(np.array([q, q0]))
-        return q if F[0] >= F[1] else q0
+        return (q if F[0] >= F[1] else q0), bool(res.success)
 
 
 def optimize_at_pose(
     chain: KinematicChain,
     target: ArrayLike,
+    *,
     task: TaskSpace | str = "full",
     probabilities: ArrayLike | None = None,
     q0: ArrayLike | None = None,
@@ -368,6 +376,12 @@ def optimize_at_pose(
     ValueError
         If no start reaches the target within the joint limits (unreachable pose), or the
         task is not redundant.
+
+    Warns
+    -----
+    ConvergenceWarning
+        If SLSQP converged from none of the starts that reached the target; the best
+        configuration found is returned.
     """
     task = task_space(task) if not isinstance(task, TaskSpace) else task
     if task.m >= chain.n:
@@ -404,7 +418,12 @@ def optimize_at_pose(
             f"within the joint limits from {len(candidates)} starts (smallest position "
             f"error {best_err:.3g} m)"
         )
-    optimized = [prob.optimize(q) for q in landed]
+    runs = [prob.optimize(q) for q in landed]
+    optimized = [q for q, _ in runs]
+    if not any(ok for _, ok in runs):
+        warn_not_converged("optimize_at_pose", f"SLSQP converged from none of the "
+                           f"{len(landed)} starts at the target (at most {MAX_ITER_SLSQP} "
+                           f"iterations each); the best configuration found is returned")
     F_all = prob.fault_tolerance(np.array(optimized))
     q_best = optimized[int(np.argmax(F_all))]
     start = landed[0]

@@ -1,4 +1,4 @@
-"""Fault tolerance of a robot across its workspace (beyond the paper).
+"""Fault tolerance of a robot at many configurations (beyond the paper).
 
 At each configuration the task Jacobian (:mod:`ftdesign.kinematics.task`) is analysed as in
 Section II of Xie & Maciejewski (2018): the smallest singular value after each single
@@ -27,39 +27,44 @@ and ``efficiency`` are NaN: no bound is claimed.
 
 Jacobians are evaluated one configuration at a time by the chain (a loop of C++ calls for
 URDF chains); the measures are :func:`ftdesign.measures.analyze_jacobian` of the whole
-stack at once (its ``bound`` is the optimum above).
+stack at once (its ``bound`` is the optimum above), held by the result as its field
+``analysis``.
+
+"Workspace" in ftdesign means the failure-tolerant workspace of :mod:`ftdesign.ftw`; this
+module analyses the configurations it is given or samples (``ftdesign analyze``).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import cached_property
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._compiled import resolve_backend, use_backend
+from ..arm import Arm
 from ..checks import check_count, check_failures
-from ..display import html_for
+from ..display import displayed
 from ..kinematics.chain import KinematicChain, check_configurations
 from ..kinematics.task import TaskSpace, task_jacobian, task_space
 from ..limits import MAX_CONFIGURATIONS, check_limit, check_memory
-from ..measures import FaultToleranceAnalysis, analyze_jacobian, min_over_possible_sets
+from ..measures import FaultToleranceAnalysis, analyze_jacobian, per_row, take_rows
 from ..nullspace import optimal_fault_tolerance
-from ..probabilities import failure_set_weights, failure_sets, probabilities_or_equal
+from ..probabilities import failure_set_weights, probabilities_or_equal
 from ..progress import ProgressCallback, no_progress
 
 __all__ = [
     "MeasureStats",
     "WorkspaceAnalysis",
     "WorkspaceSummary",
-    "analyze_workspace",
+    "analyze_configurations",
     "binned_maximum",
     "check_workspace_size",
     "sampling_limits",
     "sample_configurations",
+    "summarize",
 ]
 
 #: Configurations whose Jacobians are evaluated between two progress reports: enough for the
@@ -90,7 +95,7 @@ def sampling_limits(chain: KinematicChain) -> tuple[NDArray[np.float64], NDArray
     return lo, hi
 
 
-def check_workspace_size(count: int, n: int, m: int, failures: int = 1,
+def check_workspace_size(count: int, n: int, m: int, *, failures: int = 1,
                          name: str = "configurations") -> None:
     """Refuse, before anything is computed, an analysis too large to hold in memory.
 
@@ -108,7 +113,7 @@ def check_workspace_size(count: int, n: int, m: int, failures: int = 1,
     Examples
     --------
     >>> check_workspace_size(2000, 7, 6)
-    >>> check_workspace_size(10**6, 12, 2, 3, "--samples")
+    >>> check_workspace_size(10**6, 12, 2, failures=3, name="--samples")
     Traceback (most recent call last):
     ...
     ValueError: --samples: the analysis of 1,000,000 configurations would take about 9.81 GB; ...
@@ -171,18 +176,20 @@ class MeasureStats:
                                               "max", "mean")}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class WorkspaceSummary:
-    """Summary of a :class:`WorkspaceAnalysis`.
+    """Summary of a :class:`WorkspaceAnalysis` (:func:`summarize`).
 
     Attributes
     ----------
     samples : int
-    fault_tolerance, worst_case, efficiency : MeasureStats
-        Distributions of ``F``, of the worst case over all failure sets and of
-        ``F / bound``.
+    fault_tolerance, worst_case, worst_case_possible, efficiency : MeasureStats
+        Distributions of ``F``, of the worst case over all failure sets, of the worst case
+        over the failure sets that can occur and of ``F / bound``.
     best : tuple of int
         0-based indices of the samples with the largest ``F``, best first.
+    best_samples : WorkspaceAnalysis
+        The analysis of those samples alone, row ``r`` for ``best[r]``.
     threshold : float or None
         Threshold on the post-failure ``sigma_min`` (task-row units).
     joints_considered : tuple of int
@@ -193,37 +200,36 @@ class WorkspaceSummary:
         estimate.
     tolerant_fraction_per_joint : tuple of float or None
         The same fraction for each failure set on its own, in the order of
-        ``WorkspaceAnalysis.failure_sets`` (for ``k = 1``: each joint, all ``n`` joints).
+        ``failure_sets`` (for ``k = 1``: each joint, all ``n`` joints).
     tolerant_fraction_stderr : float or None
         Monte-Carlo standard error ``sqrt(f (1 - f) / N)`` of ``tolerant_fraction``.
     failures : int
         Number ``k`` of simultaneous failures.
+    failure_sets : ndarray of int, shape (s, k)
+        0-based joints of each failure set.
     sets_considered : tuple of int
         0-based indices of the failure sets with non-zero weight (for ``k = 1`` the same as
         ``joints_considered``).
-    worst_case_possible : MeasureStats or None
-        Distribution of the worst case over the failure sets that can occur.
     """
 
     samples: int
     fault_tolerance: MeasureStats
     worst_case: MeasureStats
+    worst_case_possible: MeasureStats
     efficiency: MeasureStats
     best: tuple[int, ...]
+    best_samples: WorkspaceAnalysis
     threshold: float | None
     joints_considered: tuple[int, ...]
     tolerant_fraction: float | None
     tolerant_fraction_per_joint: tuple[float, ...] | None
-    tolerant_fraction_stderr: float | None = None
-    failures: int = 1
-    sets_considered: tuple[int, ...] | None = None
-    worst_case_possible: MeasureStats | None = None
+    tolerant_fraction_stderr: float | None
+    failures: int
+    failure_sets: NDArray[np.intp]
+    sets_considered: tuple[int, ...]
 
-    def to_dict(self, analysis: WorkspaceAnalysis) -> dict[str, Any]:
+    def to_dict(self) -> dict[str, Any]:
         """JSON-ready summary; joints numbered from 1.
-
-        The summary holds indices into ``analysis``, the analysis it was made from: the
-        rows of the best samples and the joints of each failure set are read from it.
 
         Keys: ``samples``, ``fault_tolerance``, ``worst_case``, ``worst_case_possible`` and
         ``efficiency`` (:meth:`MeasureStats.to_dict` each), ``threshold``,
@@ -239,14 +245,14 @@ class WorkspaceSummary:
                 per_joint = [{"joint": j + 1, "fraction": f}
                              for j, f in enumerate(self.tolerant_fraction_per_joint)]
             per_set = [{"joints": [int(j) + 1 for j in S], "fraction": f}
-                       for S, f in zip(analysis.failure_sets, self.tolerant_fraction_per_joint,
+                       for S, f in zip(self.failure_sets, self.tolerant_fraction_per_joint,
                                        strict=True)]
-        possible = self.worst_case_possible or MeasureStats.of(analysis.worst_case_possible)
+        rows = self.best_samples
         return {
             "samples": self.samples,
             "fault_tolerance": self.fault_tolerance.to_dict(),
             "worst_case": self.worst_case.to_dict(),
-            "worst_case_possible": possible.to_dict(),
+            "worst_case_possible": self.worst_case_possible.to_dict(),
             "efficiency": self.efficiency.to_dict(),
             "threshold": self.threshold,
             "joints_considered": [j + 1 for j in self.joints_considered],
@@ -254,249 +260,214 @@ class WorkspaceSummary:
             "tolerant_fraction_stderr": self.tolerant_fraction_stderr,
             "tolerant_fraction_per_joint": per_joint,
             "tolerant_fraction_per_set": per_set,
-            "best": [{"sample_index": i, **analysis.sample_dict(i),
-                      "efficiency": float(analysis.efficiency[i])} for i in self.best],
+            "best": [{"sample_index": int(i), **rows.sample_dict(r),
+                      "efficiency": float(rows.analysis.efficiency[r])}
+                     for r, i in enumerate(self.best)],
         }
 
 
+@displayed("workspace_analysis")
 @dataclass(frozen=True, eq=False)
 class WorkspaceAnalysis:
     """Fault tolerance of a chain at a set of configurations, for ``k`` simultaneous failures.
 
     Attributes
     ----------
+    analysis : FaultToleranceAnalysis
+        :func:`ftdesign.measures.analyze_jacobian` of the ``(N, m, n)`` task Jacobians:
+        probabilities, weights, failure sets and their weights, and per configuration the
+        singular values, the post-failure ``sigma_min`` of each failure set, ``F``, the
+        worst case, the bound ``sigma_1 F*(w, r)`` (NaN for ``k > 1``: no optimum is
+        proved) and the efficiency ``F / bound``.
     configurations : ndarray, shape (N, n)
         In input order.
     poses : ndarray, shape (N, 4, 4)
         End-effector world poses.
     task : TaskSpace
-    probabilities, weights : ndarray, shape (n,)
-        Joint failure probabilities and the weights ``w = p / sum p`` of eq. (4).
-    singular_values : ndarray, shape (N, m)
-        Pre-failure singular values of the task Jacobian, descending.
-    post_failure_sigma_min : ndarray, shape (N, s)
-        Smallest singular value after the joints of failure set ``j`` lock (column ``j``);
-        ``s = n`` for ``k = 1`` (column ``i``: joint ``i`` locks).
-    fault_tolerance, worst_case, bound : ndarray, shape (N,)
-        ``F`` of eq. (3), the minimum over all failure sets, and ``sigma_1 F*(w, r)`` (NaN for
-        ``k > 1``: no optimum is proved).
     joint_names : tuple of str
-    failures : int
-        Number ``k`` of simultaneous failures.
-    failure_sets : ndarray of int, shape (s, k), optional
-        0-based joints of each failure set (:func:`ftdesign.probabilities.failure_sets`); default
-        the single joints.
-    set_weights : ndarray, shape (s,), optional
-        Weight of each failure set (:func:`ftdesign.probabilities.failure_set_weights`); default
-        ``weights``.
+
+    ``configurations``, ``poses`` and the per-configuration fields of ``analysis`` follow
+    the rows: :func:`ftdesign.measures.take_rows` and
+    :func:`ftdesign.measures.concatenate_rows` select and join configurations.
     """
 
-    configurations: NDArray[np.float64]
-    poses: NDArray[np.float64]
+    analysis: FaultToleranceAnalysis
+    configurations: NDArray[np.float64] = per_row()
+    poses: NDArray[np.float64] = per_row()
     task: TaskSpace
-    probabilities: NDArray[np.float64]
-    weights: NDArray[np.float64]
-    singular_values: NDArray[np.float64]
-    post_failure_sigma_min: NDArray[np.float64]
-    fault_tolerance: NDArray[np.float64]
-    worst_case: NDArray[np.float64]
-    bound: NDArray[np.float64]
     joint_names: tuple[str, ...]
-    failures: int = 1
-    failure_sets: NDArray[np.intp] | None = None
-    set_weights: NDArray[np.float64] | None = None
 
-    @classmethod
-    def from_measures(
-        cls, measures: FaultToleranceAnalysis, configurations: ArrayLike, poses: ArrayLike,
-        task: TaskSpace, joint_names: tuple[str, ...],
-    ) -> WorkspaceAnalysis:
-        """The analysis record of the stacked task Jacobians at ``configurations``.
-
-        Parameters
-        ----------
-        measures : FaultToleranceAnalysis
-            :func:`ftdesign.measures.analyze_jacobian` of the ``(N, m, n)`` task Jacobians.
-        configurations : array_like, shape (N, n)
-        poses : array_like, shape (N, 4, 4)
-        task : TaskSpace
-        joint_names : tuple of str
-        """
-        return cls(
-            configurations=np.asarray(configurations, dtype=float),
-            poses=np.asarray(poses, dtype=float), task=task,
-            probabilities=measures.probabilities, weights=measures.weights,
-            singular_values=measures.singular_values,
-            post_failure_sigma_min=measures.post_failure_sigma_min,
-            fault_tolerance=measures.fault_tolerance, worst_case=measures.worst_case,
-            bound=measures.bound, joint_names=tuple(joint_names), failures=measures.failures,
-            failure_sets=measures.failure_sets, set_weights=measures.set_weights,
-        )
-
-    def __post_init__(self) -> None:
-        if self.failure_sets is None:
-            object.__setattr__(self, "failure_sets", failure_sets(len(self.weights), 1))
-        if self.set_weights is None:
-            object.__setattr__(self, "set_weights", self.weights)
-
-    @cached_property  # sample_dict reads one row of it per sample
-    def worst_case_possible(self) -> NDArray[np.float64]:
-        """Minimum post-failure ``sigma_min`` over the failure sets that can occur (weight
-        > 0), shape (N,) (:func:`ftdesign.measures.worst_case_possible`)."""
-        return min_over_possible_sets(self.post_failure_sigma_min, self.set_weights)
+    def __len__(self) -> int:
+        """Number ``N`` of configurations."""
+        return len(self.configurations)
 
     @property
     def optimal_fault_tolerance_per_sigma(self) -> float | None:
         """``F*(w, n - m)``: ``bound / sigma_1`` (eq. 15 / 29); None for ``k > 1``."""
-        if self.failures > 1:
+        if self.analysis.failures > 1:
             return None
-        return float(optimal_fault_tolerance(self.weights, 1.0,
-                                             len(self.weights) - self.task.m))
-
-    def sample_dict(self, i: int) -> dict[str, Any]:
-        """Sample ``i`` (0-based): ``q``, ``fault_tolerance``, ``worst_case``,
-        ``worst_case_possible``, ``post_failure_sigma_min`` (in the order of
-        ``failure_sets``), ``bound`` and ``position``."""
-        return {"q": self.configurations[i].tolist(),
-                "fault_tolerance": float(self.fault_tolerance[i]),
-                "worst_case": float(self.worst_case[i]),
-                "worst_case_possible": float(self.worst_case_possible[i]),
-                "post_failure_sigma_min": self.post_failure_sigma_min[i].tolist(),
-                "bound": float(self.bound[i]),
-                "position": self.positions[i].tolist()}
-
-    def _repr_html_(self) -> str | None:
-        """Jupyter display: summary table and histogram (:mod:`ftdesign.viewer.notebook`)."""
-        return html_for(self, "workspace_analysis")
-
-    def to_dict(self, threshold: float | None = None, top: int = 5) -> dict[str, Any]:
-        """JSON-ready dictionary; joints numbered from 1.
-
-        Keys: ``task`` (:meth:`~ftdesign.kinematics.TaskSpace.to_dict` with ``m`` and
-        ``redundancy``), ``probabilities``, ``weights``, ``failures`` (``k``),
-        ``failure_sets`` (``[{"joints", "weight"}]``), ``optimal_fault_tolerance_per_sigma``
-        (null for ``k > 1``), ``summary`` (:meth:`WorkspaceSummary.to_dict` of
-        :meth:`summary`) and ``samples`` (:meth:`sample_dict` of every sample, in input
-        order).
-
-        Parameters
-        ----------
-        threshold, top
-            As for :meth:`summary`.
-        """
-        n = len(self.weights)
-        return {
-            "task": {**self.task.to_dict(), "m": self.task.m, "redundancy": n - self.task.m},
-            "probabilities": self.probabilities.tolist(),
-            "weights": self.weights.tolist(),
-            "failures": self.failures,
-            "failure_sets": [{"joints": [int(j) + 1 for j in S], "weight": float(w)}
-                             for S, w in zip(self.failure_sets, self.set_weights, strict=True)],
-            "optimal_fault_tolerance_per_sigma": self.optimal_fault_tolerance_per_sigma,
-            "summary": self.summary(threshold, top).to_dict(self),
-            "samples": [self.sample_dict(i) for i in range(len(self.configurations))],
-        }
-
-    def set_labels(self) -> tuple[str, ...]:
-        """1-based labels of the failure sets, such as ``"2+4"``."""
-        return tuple("+".join(str(int(j) + 1) for j in S) for S in self.failure_sets)
+        w = self.analysis.weights
+        return float(optimal_fault_tolerance(w, 1.0, len(w) - self.task.m))
 
     @property
     def positions(self) -> NDArray[np.float64]:
         """End-effector positions, shape (N, 3)."""
         return self.poses[:, :3, 3]
 
-    @property
-    def efficiency(self) -> NDArray[np.float64]:
-        """``F / bound`` in [0, 1], ``nan`` where the Jacobian is zero or there is no bound
-        (``k > 1``); shape (N,)."""
-        with np.errstate(divide="ignore", invalid="ignore"):
-            return np.where(self.bound > 0, self.fault_tolerance / self.bound, np.nan)
+    def sample_dict(self, i: int) -> dict[str, Any]:
+        """Sample ``i`` (0-based): ``q``, ``fault_tolerance``, ``worst_case``,
+        ``worst_case_possible``, ``post_failure_sigma_min`` (in the order of
+        ``failure_sets``), ``bound`` and ``position``."""
+        a = self.analysis
+        return {"q": self.configurations[i].tolist(),
+                "fault_tolerance": float(a.fault_tolerance[i]),
+                "worst_case": float(a.worst_case[i]),
+                "worst_case_possible": float(a.worst_case_possible[i]),
+                "post_failure_sigma_min": a.post_failure_sigma_min[i].tolist(),
+                "bound": float(a.bound[i]),
+                "position": self.positions[i].tolist()}
 
-    @property
-    def has_bound(self) -> bool:
-        """Whether ``bound`` holds the proved optimum (single failures only)."""
-        return bool(np.any(np.isfinite(self.bound)))
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dictionary; joints numbered from 1.
+
+        Keys: ``task`` (:meth:`~ftdesign.kinematics.TaskSpace.to_dict` with ``m`` and
+        ``redundancy``), ``probabilities``, ``weights``, ``failures`` (``k``),
+        ``failure_sets`` (``[{"joints", "weight"}]``), ``optimal_fault_tolerance_per_sigma``
+        (null for ``k > 1``), ``summary`` (:meth:`WorkspaceSummary.to_dict` of
+        :func:`summarize` with its defaults: no threshold, five best samples; replace it by
+        the summary you need) and ``samples`` (:meth:`sample_dict` of every sample, in
+        input order).
+        """
+        a = self.analysis
+        n = len(a.weights)
+        return {
+            "task": {**self.task.to_dict(), "m": self.task.m, "redundancy": n - self.task.m},
+            "probabilities": a.probabilities.tolist(),
+            "weights": a.weights.tolist(),
+            "failures": a.failures,
+            "failure_sets": [{"joints": [int(j) + 1 for j in S], "weight": float(w)}
+                             for S, w in zip(a.failure_sets, a.set_weights, strict=True)],
+            "optimal_fault_tolerance_per_sigma": self.optimal_fault_tolerance_per_sigma,
+            "summary": summarize(self).to_dict(),
+            "samples": [self.sample_dict(i) for i in range(len(self))],
+        }
 
     def best(self, count: int = 1) -> NDArray[np.intp]:
         """0-based indices of the ``count`` samples with the largest ``F``, best first."""
-        order = np.argsort(-self.fault_tolerance, kind="stable")
+        order = np.argsort(-self.analysis.fault_tolerance, kind="stable")
         return order[: max(int(count), 0)]
 
     def tolerant(self, threshold: float) -> NDArray[np.bool_]:
         """Samples whose post-failure ``sigma_min`` is at least ``threshold`` for every
         failure set that can occur (non-zero weight; for ``k = 1`` the joints with
         ``p_i > 0``); shape (N,)."""
-        can_fail = self.set_weights > 0
-        return np.all(self.post_failure_sigma_min[:, can_fail] >= threshold, axis=-1)
-
-    def summary(self, threshold: float | None = None, top: int = 5) -> WorkspaceSummary:
-        """Distributions, best samples and failure-tolerant fractions.
-
-        Parameters
-        ----------
-        threshold : float, optional
-            Threshold on the post-failure ``sigma_min``; without it the fractions are None.
-        top : int
-            Number of best samples listed.
-        """
-        can_fail = tuple(int(i) for i in np.flatnonzero(self.probabilities > 0))
-        N = len(self.fault_tolerance)
-        frac = per_joint = stderr = None
-        if threshold is not None:
-            t = float(threshold)
-            if not np.isfinite(t) or t < 0:
-                raise ValueError(f"threshold must be a non-negative number, got {threshold!r}")
-            frac = float(np.mean(self.tolerant(t))) if N else float("nan")
-            per_joint = tuple(float(x) for x in np.mean(self.post_failure_sigma_min >= t, axis=0))
-            threshold = t
-            stderr = float(np.sqrt(frac * (1 - frac) / N)) if N else float("nan")
-        return WorkspaceSummary(
-            samples=N,
-            fault_tolerance=MeasureStats.of(self.fault_tolerance),
-            worst_case=MeasureStats.of(self.worst_case),
-            efficiency=MeasureStats.of(self.efficiency),
-            best=tuple(int(i) for i in self.best(top)),
-            threshold=threshold,
-            joints_considered=can_fail,
-            tolerant_fraction=frac,
-            tolerant_fraction_per_joint=per_joint,
-            tolerant_fraction_stderr=stderr,
-            failures=self.failures,
-            sets_considered=tuple(int(i) for i in np.flatnonzero(self.set_weights > 0)),
-            worst_case_possible=MeasureStats.of(self.worst_case_possible),
-        )
+        can_fail = self.analysis.set_weights > 0
+        return np.all(self.analysis.post_failure_sigma_min[:, can_fail] >= threshold, axis=-1)
 
 
-def analyze_workspace(
-    chain: KinematicChain,
-    configurations: ArrayLike,
-    task: TaskSpace | str = "full",
-    probabilities: ArrayLike | None = None,
-    progress: ProgressCallback | None = None,
-    failures: int = 1,
-    backend: str = "auto",
-) -> WorkspaceAnalysis:
-    """Fault tolerance of ``chain`` at each configuration.
+def summarize(analysis: WorkspaceAnalysis, *, threshold: float | None = None,
+              top: int = 5) -> WorkspaceSummary:
+    """Distributions, best samples and failure-tolerant fractions of an analysis.
 
     Parameters
     ----------
-    chain : KinematicChain
-        For example from :func:`ftdesign.interop.load_urdf`.
+    analysis : WorkspaceAnalysis
+    threshold : float, optional
+        Threshold on the post-failure ``sigma_min``; without it the fractions are None.
+    top : int
+        Number of best samples listed.
+
+    Returns
+    -------
+    WorkspaceSummary
+
+    Raises
+    ------
+    ValueError
+        If ``threshold`` is negative or not finite.
+    """
+    a = analysis.analysis
+    can_fail = tuple(int(i) for i in np.flatnonzero(a.probabilities > 0))
+    N = len(a.fault_tolerance)
+    frac = per_joint = stderr = None
+    if threshold is not None:
+        t = float(threshold)
+        if not np.isfinite(t) or t < 0:
+            raise ValueError(f"threshold must be a non-negative number, got {threshold!r}")
+        frac = float(np.mean(analysis.tolerant(t))) if N else float("nan")
+        per_joint = tuple(float(x) for x in np.mean(a.post_failure_sigma_min >= t, axis=0))
+        threshold = t
+        stderr = float(np.sqrt(frac * (1 - frac) / N)) if N else float("nan")
+    best = analysis.best(top)
+    return WorkspaceSummary(
+        samples=N,
+        fault_tolerance=MeasureStats.of(a.fault_tolerance),
+        worst_case=MeasureStats.of(a.worst_case),
+        worst_case_possible=MeasureStats.of(a.worst_case_possible),
+        efficiency=MeasureStats.of(a.efficiency),
+        best=tuple(int(i) for i in best),
+        best_samples=take_rows(analysis, best),
+        threshold=threshold,
+        joints_considered=can_fail,
+        tolerant_fraction=frac,
+        tolerant_fraction_per_joint=per_joint,
+        tolerant_fraction_stderr=stderr,
+        failures=a.failures,
+        failure_sets=a.failure_sets,
+        sets_considered=tuple(int(i) for i in np.flatnonzero(a.set_weights > 0)),
+    )
+
+
+def _chain_of(arm: Arm | KinematicChain, task: TaskSpace | str | None,
+              probabilities: ArrayLike | None,
+              ) -> tuple[KinematicChain, TaskSpace, ArrayLike | None]:
+    """The chain, the task rows and the probabilities of an arm or of a bare chain."""
+    if not isinstance(arm, Arm):
+        task = "full" if task is None else task
+        return arm, task if isinstance(task, TaskSpace) else task_space(task), probabilities
+    if task is not None or probabilities is not None:
+        raise TypeError("an Arm carries its task rows and probabilities; give them to "
+                        "arm_from_chain, not to analyze_configurations")
+    if arm.chain is None:
+        raise ValueError("analyze_configurations needs a kinematic chain; this arm is a "
+                         "planar arm given by its link lengths only: build it with "
+                         "arm_from_chain (e.g. ftdesign.interop.dh.dh_chain of its DH table)")
+    return arm.chain, arm.task, arm.probabilities
+
+
+def analyze_configurations(
+    arm: Arm | KinematicChain,
+    configurations: ArrayLike,
+    *,
+    task: TaskSpace | str | None = None,
+    probabilities: ArrayLike | None = None,
+    failures: int = 1,
+    backend: str = "auto",
+    progress: ProgressCallback | None = None,
+) -> WorkspaceAnalysis:
+    """Fault tolerance of an arm at each of the given configurations.
+
+    Parameters
+    ----------
+    arm : Arm or KinematicChain
+        A checked arm with a chain (:func:`ftdesign.arm.arm_from_chain`), which carries
+        the task rows and the probabilities; or a bare chain, for example from
+        :func:`ftdesign.interop.load_urdf`.
     configurations : array_like, shape (N, n)
         One configuration per row (radians for revolute joints, metres for prismatic).
-    task : TaskSpace or str
-        Task rows (:func:`ftdesign.kinematics.task_space`); needs fewer rows than joints.
+    task : TaskSpace or str, optional
+        Task rows of a bare chain (:func:`ftdesign.kinematics.task_space`; default
+        ``"full"``); needs fewer rows than joints. Not with an Arm.
     probabilities : array_like, shape (n,), optional
-        Joint failure probabilities (default all equal).
-    progress : callable, optional
-        ``progress(done, total)``, called as the Jacobians are evaluated.
+        Joint failure probabilities of a bare chain (default all equal). Not with an Arm.
     failures : int
         Number ``k`` of simultaneous failures, ``1 <= k <= n - m``; for ``k > 1`` the bound
         is NaN (see the module docstring).
     backend : {"auto", "numba", "numpy"}
         Kernels of the kinematics and the measures (:mod:`ftdesign.measures`), resolved
         once for all ``N`` configurations.
+    progress : callable, optional
+        ``progress(done, total)``, called as the Jacobians are evaluated.
 
     Returns
     -------
@@ -516,11 +487,15 @@ def analyze_workspace(
     ... <joint name="t" type="fixed"><parent link="l3"/><child link="tip"/>
     ...   <origin xyz="1 0 0"/></joint></robot>'''
     >>> chain = load_urdf(urdf, "tip", text=True)
-    >>> a = analyze_workspace(chain, [[0.0, 1.0, 1.0]], "planar")
-    >>> bool(a.fault_tolerance[0] <= a.bound[0])
+    >>> a = analyze_configurations(chain, [[0.0, 1.0, 1.0]], task="planar")
+    >>> bool(a.analysis.fault_tolerance[0] <= a.analysis.bound[0])
     True
+    >>> from ftdesign.arm import arm_from_chain
+    >>> arm = arm_from_chain(chain, task="planar", probabilities=[0.1, 0.2, 0.3])
+    >>> analyze_configurations(arm, [[0.0, 1.0, 1.0]]).analysis.weights.round(4).tolist()
+    [0.1667, 0.3333, 0.5]
     """
-    task = task_space(task) if not isinstance(task, TaskSpace) else task
+    chain, task, probabilities = _chain_of(arm, task, probabilities)
     q = check_configurations(configurations, chain, "configurations")
     if q.ndim != 2 or len(q) == 0:
         raise ValueError(f"configurations must have shape (N, {chain.n}) with N >= 1, "
@@ -535,7 +510,7 @@ def analyze_workspace(
     k = check_failures(failures, chain.n, task.m)
     if k > 1:
         failure_set_weights(p, chain.n, k)  # fails now if fewer than k joints can fail
-    check_workspace_size(len(q), chain.n, task.m, k)
+    check_workspace_size(len(q), chain.n, task.m, failures=k)
     report = progress or no_progress
     N = len(q)
     J = np.empty((N, 6, chain.n))
@@ -552,7 +527,8 @@ def analyze_workspace(
                 poses[start:stop] = chain.forward_kinematics(q[start:stop])
             report(stop, N)
         measures = analyze_jacobian(task_jacobian(J, task), p, k)
-    return WorkspaceAnalysis.from_measures(measures, q, poses, task, chain.joint_names)
+    return WorkspaceAnalysis(analysis=measures, configurations=q, poses=poses, task=task,
+                             joint_names=tuple(chain.joint_names))
 
 
 def binned_maximum(

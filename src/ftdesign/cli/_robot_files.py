@@ -33,4 +33,5 @@ def analysis_page(path: str, chain: Any, analysis: Any, threshold: float | None)
     return str(write_html(path, chain, analysis.configurations[best],
                           title=f"{chain.name or 'robot'} (best sampled configuration)",
                           points=analysis.positions[keep],
-                          point_values=analysis.fault_tolerance[keep], points_label=label))
+                          point_values=analysis.analysis.fault_tolerance[keep],
+                          points_label=label))

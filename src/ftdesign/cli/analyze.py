@@ -239,7 +239,7 @@ def _configurations(chain: Any, opts: AnalyzeOptions,
 
 def _analyze_robot(opts: AnalyzeOptions) -> None:
     from .._compiled import resolve_backend
-    from ..analysis import closest_configuration, optimize_at_pose, pose_target
+    from ..analysis import closest_configuration, optimize_at_pose, pose_target, summarize
     from ..analysis.large import ColumnWriter, analyze_in_chunks, concatenate
     from ..analysis.workspace import check_workspace_size
     from ..checks import check_failures
@@ -262,7 +262,7 @@ def _analyze_robot(opts: AnalyzeOptions) -> None:
                         opts.length_scale)
     p, p_source = _probabilities(chain, opts)
     k = opts.failures
-    if tspace.m < chain.n:  # else analyze_workspace explains that the task is not redundant
+    if tspace.m < chain.n:  # else analyze_configurations says the task is not redundant
         k = check_failures(opts.failures, chain.n, tspace.m, "--failures")
         failure_set_weights(p, chain.n, k)  # fails before the long part
     target = floats(opts.optimize_pose, "--optimize-pose")
@@ -271,15 +271,15 @@ def _analyze_robot(opts: AnalyzeOptions) -> None:
     whole = target is not None or opts.plot_dir is not None or opts.html_file is not None
     if tspace.m < chain.n and whole and opts.configurations_file is None:
         check_workspace_size(DEFAULT_SAMPLES if opts.samples is None else opts.samples,
-                             chain.n, tspace.m, k, "--samples")  # before any allocation
+                             chain.n, tspace.m, failures=k, name="--samples")  # before allocating
     if target is not None:  # fail before the long part
         pose_target(target)
         check_limit(opts.starts, MAX_STARTS, "--starts", "optimizer starts")
     q, q_source = _configurations(chain, opts, sampler=not whole)
     with progress_bar("Jacobians", enabled=None if not opts.as_json else False) as cb:
-        chunks = analyze_in_chunks(chain, q, tspace, p, k, workers=opts.workers,
-                                   scheduler=opts.scheduler, backend=opts.backend,
-                                   progress=cb)
+        chunks = analyze_in_chunks(chain, q, task=tspace, probabilities=p, failures=k,
+                                   workers=opts.workers, scheduler=opts.scheduler,
+                                   backend=opts.backend, progress=cb)
         if not whole:
             _analyze_robot_in_chunks(opts, chain, chunks,
                                      _inputs(opts, chain, p_source, q_source))
@@ -287,7 +287,7 @@ def _analyze_robot(opts: AnalyzeOptions) -> None:
         a = concatenate([c for _, c in chunks])
     opt = None
     if target is not None:
-        opt = optimize_at_pose(chain, target, tspace, p,
+        opt = optimize_at_pose(chain, target, task=tspace, probabilities=p,
                                q0=closest_configuration(a.configurations, a.positions, target),
                                starts=opts.starts, seed=opts.seed, failures=k)
     inputs = _inputs(opts, chain, p_source, q_source)
@@ -302,10 +302,11 @@ def _analyze_robot(opts: AnalyzeOptions) -> None:
 
         outputs["html"] = analysis_page(opts.html_file, chain, a, opts.threshold)
     if opts.out_file is not None:
-        writer = ColumnWriter(opts.out_file, len(a.fault_tolerance))
+        writer = ColumnWriter(opts.out_file, len(a))
         writer.add(0, a)
         outputs["columns"] = str(writer.close())
-    doc = document("analyze", inputs, a.to_dict(opts.threshold, opts.top), outputs)
+    summary = summarize(a, threshold=opts.threshold, top=opts.top)
+    doc = document("analyze", inputs, {**a.to_dict(), "summary": summary.to_dict()}, outputs)
     if opts.as_json:
         emit_json(doc)
         return

@@ -84,10 +84,11 @@ def plot_measure_histogram(
         Drawn as a vertical line (the failure-tolerant workspace threshold).
     """
     ax = _axes(ax)
-    F, W = analysis.fault_tolerance, analysis.worst_case
+    F, W = analysis.analysis.fault_tolerance, analysis.analysis.worst_case
     hi = float(max(F.max(), W.max(), threshold or 0.0))
     edges = np.linspace(0.0, hi * 1.02 if hi > 0 else 1.0, bins + 1)
-    over = "joints" if analysis.failures == 1 else f"{len(analysis.failure_sets)} failure sets"
+    m = analysis.analysis
+    over = "joints" if m.failures == 1 else f"{len(m.failure_sets)} failure sets"
     ax.hist(W, bins=edges, alpha=0.6, color="tab:orange", label=f"worst case (min over {over})")
     ax.hist(F, bins=edges, alpha=0.6, color="tab:blue", label="fault tolerance F, eq. (3)")
     if threshold is not None:
@@ -95,7 +96,7 @@ def plot_measure_histogram(
     unit = measure_unit(analysis.task)
     ax.set_xlabel(f"post-failure σ_min measure ({unit})")
     ax.set_ylabel("samples")
-    k = analysis.failures
+    k = analysis.analysis.failures
     ax.set_title(f"Fault tolerance over {len(F)} configurations"
                  + ("" if k == 1 else f", {k} simultaneous failures"))
     ax.legend(loc="upper right", fontsize="small")
@@ -110,15 +111,16 @@ def plot_efficiency_histogram(analysis: WorkspaceAnalysis, ax: Any = None,
     proved) the panel says so instead of drawing an empty histogram.
     """
     ax = _axes(ax)
-    e = analysis.efficiency
+    e = analysis.analysis.efficiency
     e = e[np.isfinite(e)]
     ax.set_xlim(0.0, 1.0)
     ax.set_xlabel("efficiency F / (σ₁ F*(w))  (1 = optimally fault tolerant)")
     ax.set_ylabel("samples")
     ax.set_title("Distance from the optimal bound σ₁ F*(w)")
     if e.size == 0:
-        why = (f"no proved optimal bound for k = {analysis.failures}\nsimultaneous failures: "
-               f"efficiency not defined" if analysis.failures > 1
+        k = analysis.analysis.failures
+        why = (f"no proved optimal bound for k = {k}\nsimultaneous failures: "
+               f"efficiency not defined" if k > 1
                else "no sample with a non-zero bound")
         ax.text(0.5, 0.5, why, transform=ax.transAxes, ha="center", va="center",
                 fontsize="medium", color="0.3")
@@ -162,14 +164,14 @@ def plot_workspace_map(
     """
     if measure not in _MEASURES:
         raise ValueError(f"measure must be one of {', '.join(_MEASURES)}, got {measure!r}")
-    if measure == "efficiency" and not analysis.has_bound:
-        raise ValueError(f"efficiency is not defined for {analysis.failures} simultaneous "
+    if measure == "efficiency" and not analysis.analysis.has_bound:
+        raise ValueError(f"efficiency is not defined for {analysis.analysis.failures} simultaneous "
                          f"failures (no proved bound); map fault_tolerance or worst_case")
     if plane is None:
         plane = "xy" if 2 not in analysis.task.rows else "rz"
     ax = _axes(ax, (6.4, 5.0))
     pts, xl, yl = _plane_coordinates(analysis.positions, plane)
-    values = getattr(analysis, measure)
+    values = getattr(analysis.analysis, measure)
     grid, xe, ye = binned_maximum(pts, values, bins)
     mesh = ax.pcolormesh(xe, ye, np.ma.masked_invalid(grid), cmap="viridis", shading="flat")
     cbar = ax.figure.colorbar(mesh, ax=ax)
@@ -269,21 +271,22 @@ def plot_along_configurations(analysis: WorkspaceAnalysis, ax: Any = None,
     would hurt most.
     """
     ax = _axes(ax, (8.0, 4.2))
-    k = np.arange(len(analysis.fault_tolerance))
-    finite_bound = np.isfinite(analysis.bound)
+    k = np.arange(len(analysis.analysis.fault_tolerance))
+    finite_bound = np.isfinite(analysis.analysis.bound)
     if np.any(finite_bound):
-        ax.plot(k, analysis.bound, color="k", ls=":", lw=1.2, label="bound σ₁ F*(w)")
-    ax.plot(k, analysis.fault_tolerance, color="tab:blue", lw=1.5,
+        ax.plot(k, analysis.analysis.bound, color="k", ls=":", lw=1.2, label="bound σ₁ F*(w)")
+    ax.plot(k, analysis.analysis.fault_tolerance, color="tab:blue", lw=1.5,
             label="fault tolerance F, eq. (3)")
-    ax.plot(k, analysis.worst_case, color="tab:orange", lw=1.2, label="worst case")
+    ax.plot(k, analysis.analysis.worst_case, color="tab:orange", lw=1.2, label="worst case")
     if threshold is not None:
         ax.axhline(threshold, color="tab:red", ls="--", lw=1.0, label=f"threshold {threshold:g}")
     ax.set_xlabel("configuration (row of the input file)")
     ax.set_ylabel(f"post-failure σ_min measure ({measure_unit(analysis.task)})")
     ax.set_title("Fault tolerance along the given configurations" + (
-        "" if analysis.failures == 1 else
-        f"\n({analysis.failures} simultaneous failures; no proved bound)"))
-    curves = analysis.bound[finite_bound] if np.any(finite_bound) else analysis.fault_tolerance
+        "" if analysis.analysis.failures == 1 else
+        f"\n({analysis.analysis.failures} simultaneous failures; no proved bound)"))
+    m = analysis.analysis
+    curves = m.bound[finite_bound] if np.any(finite_bound) else m.fault_tolerance
     top = float(np.max(curves)) if len(k) else 1.0
     ax.set_ylim(0.0, 1.35 * max(top, threshold or 0.0) or 1.0)
     ax.legend(loc="upper center", fontsize="small", ncol=2)
@@ -339,23 +342,23 @@ def analysis_figures(
     best = int(analysis.best(1)[0])
     r = analysis.configurations.shape[1] - analysis.task.m
     optimal = None
-    if analysis.failures == 1:
-        optimal = analysis.singular_values[best, 0] * optimal_null_space_row_norms(
-            analysis.weights, r)
-    series = {f"best sample (#{best}, F = {analysis.fault_tolerance[best]:.3g})":
-              analysis.post_failure_sigma_min[best]}
+    if analysis.analysis.failures == 1:
+        optimal = analysis.analysis.singular_values[best, 0] * optimal_null_space_row_norms(
+            analysis.analysis.weights, r)
+    series = {f"best sample (#{best}, F = {analysis.analysis.fault_tolerance[best]:.3g})":
+              analysis.analysis.post_failure_sigma_min[best]}
     if optimization is not None:
         series[f"optimized at target (F = {optimization.fault_tolerance:.3g})"] = (
             optimization.post_failure_sigma_min)
-    s = len(analysis.failure_sets)
+    s = len(analysis.analysis.failure_sets)
     size = (8.0, 4.6) if s <= MAX_VERTICAL_BARS else (10.0, 0.25 * s * max(1, len(series) / 1.5)
                                                        + 2.0)
-    labels = None if analysis.failures == 1 else [f"joints {lab}"
-                                                  for lab in analysis.set_labels()]
+    labels = None if analysis.analysis.failures == 1 else [f"joints {lab}"
+                                                  for lab in analysis.analysis.set_labels()]
     fig = Figure(figsize=size, layout="constrained")
     plot_post_failure_bars(series, ax=fig.add_subplot(), optimal=optimal,
-                           weights=analysis.set_weights, unit=measure_unit(analysis.task),
-                           joint_labels=labels, failures=analysis.failures)
+                           weights=analysis.analysis.set_weights, unit=measure_unit(analysis.task),
+                           joint_labels=labels, failures=analysis.analysis.failures)
     figs["post_failure_sigma_min"] = fig
     if along:
         fig = Figure(figsize=(8.0, 4.2), layout="constrained")

@@ -65,7 +65,7 @@ def no_long_work(monkeypatch):
     import ftdesign.sweep.engine as engine
 
     monkeypatch.setattr(engine, "run_sweep", boom)
-    monkeypatch.setattr(ws, "analyze_workspace", boom)
+    monkeypatch.setattr(ws, "analyze_configurations", boom)
     monkeypatch.setattr(feas, "feasibility_study", boom)
     monkeypatch.setattr(report, "build_report", boom)
 
