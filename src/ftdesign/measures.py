@@ -647,7 +647,7 @@ class FaultToleranceAnalysis:
         :func:`ftdesign.nullspace.optimal_fault_tolerance`): no Jacobian with the same
         largest singular value does better. NaN for ``k > 1``, where no optimum is proved.
         """
-        m, n = self.jacobian.shape[-2:]
+        m, n = self.singular_values.shape[-1], len(self.probabilities)
         sigma_1 = self.singular_values[..., 0]
         if self.failures > 1:
             return np.full(sigma_1.shape, np.nan)
@@ -674,7 +674,7 @@ class FaultToleranceAnalysis:
         """Row norms of the null-space basis, shape (..., n) (eq. 12 and 27)."""
         return np.linalg.norm(self.null_space, axis=-1)
 
-    @property
+    @cached_property  # a record of many rows reads it row by row
     def worst_case_possible(self) -> NDArray[np.float64]:
         """Minimum over the failure sets that can occur (weight > 0), shape (...)
         (:func:`worst_case_possible`)."""

@@ -199,6 +199,7 @@ def test_workers_and_dask_give_identical_results():
                                                 scheduler=cluster.scheduler_address)]
     for other in (two, dask):
         for a, b in zip(one, other, strict=True):
+            np.testing.assert_array_equal(a.poses, b.poses)
             for name in ("post_failure_sigma_min", "fault_tolerance", "singular_values",
                          "bound"):
                 np.testing.assert_array_equal(getattr(a.analysis, name),
