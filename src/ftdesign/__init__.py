@@ -28,7 +28,7 @@ from __future__ import annotations
 
 from importlib import metadata as _metadata
 
-from .analysis import analyze_workspace
+from .analysis import analyze_configurations
 from .interop import load_dh, load_urdf, to_rtb, write_urdf
 from .isotropic import isotropic_design, isotropic_jacobian
 from .kinematics import task_space
@@ -47,8 +47,8 @@ except _metadata.PackageNotFoundError:  # running from a source tree that was ne
 
 __all__ = [
     "SweepSpec",
+    "analyze_configurations",
     "analyze_jacobian",
-    "analyze_workspace",
     "design_multiple_failures",
     "fault_tolerance",
     "isotropic_design",

@@ -593,11 +593,11 @@ class FaultToleranceAnalysis:
     values with the reduced and relative manipulabilities built from them, are computed
     when first read: a large stack (a workspace) that needs only ``sigma_min`` never
     holds the ``(..., s, m)`` array.
-    """
 
     For a stack, the fields that follow its rows (``jacobian``, ``singular_values``,
     ``post_failure_sigma_min``, ``fault_tolerance``, ``worst_case``) are declared with
     :func:`per_row`: :func:`take_rows` and :func:`concatenate_rows` select and join rows.
+    """
 
     jacobian: NDArray[np.float64] = per_row()
     probabilities: NDArray[np.float64]
