@@ -6,6 +6,7 @@ purpose; the real quick run is in ``test_report_quick.py``.
 
 from __future__ import annotations
 
+import importlib.util
 import json
 
 import pytest
@@ -107,3 +108,59 @@ def test_out_is_a_file_exits_2(tmp_path, capsys, install):  # noqa: F811
     target.write_text("x")
     code, _, err = run(capsys, "--out", str(target))
     assert code == 2 and "is a file" in err
+
+
+def _needs_a_missing_extra(mod, sid: str = "V.B"):
+    """``mod`` declaring an extra whose module is not installed (it must not run)."""
+    mod.EXTRAS = {"urdf": ("ftdesign_no_such_module",)}
+    mod.run = lambda ctx: pytest.fail(f"section {sid} ran without its extra")
+    return mod
+
+
+def test_section_without_its_extra_is_skipped_not_a_mismatch(tmp_path, capsys, install):  # noqa: F811
+    beyond = _needs_a_missing_extra(fake_section("V.B", 80, [row_close(
+        "V.B", "beyond the paper", "x", 1.0, 1.0, 0.1)]))
+    install(complete_sections() + [beyond])
+    code, out, err = run(capsys, "--out", str(tmp_path))
+    assert code == 0, out + err
+    assert "1 section(s) skipped" in out
+    assert "SKIPPED V.B (Fake section V.B): skipped: needs `pip install ftdesign[urdf]`" in out
+    assert "[5/5] section V.B: skipped: needs `pip install ftdesign[urdf]`" in err
+    assert "FAIL" not in out and "MISSING" not in out
+    doc = json.loads((tmp_path / "results.json").read_text())
+    assert doc["schema"] == "ftdesign/reproduce/2" and doc["passed"] is True
+    by_id = {s["section"]: s for s in doc["sections"]}
+    assert by_id["V.B"]["skipped"] == "needs `pip install ftdesign[urdf]`"
+    assert by_id["V.B"]["rows"] == 0 and by_id["IV"]["skipped"] is None
+    assert all(r["section"] != "V.B" for r in doc["rows"])
+    page = (tmp_path / "report.html").read_text()
+    assert "skipped: needs <code>pip install ftdesign[urdf]</code>" in page
+    assert "Section V.B skipped: needs `pip install ftdesign[urdf]` (not a mismatch)." in page
+    md = (tmp_path / "report.md").read_text()
+    assert "> skipped: needs `pip install ftdesign[urdf]`" in md
+    if importlib.util.find_spec("jsonschema") is not None:
+        from ftdesign.schemas import validate
+
+        validate(doc)
+
+
+def test_published_results_of_a_skipped_section_are_skipped_not_missing(tmp_path, capsys,
+                                                                        install):  # noqa: F811
+    mods = complete_sections()
+    mods[0] = _needs_a_missing_extra(mods[0], "III.B")  # III.B.1, III.B.2, Figs. 1-2
+    install(mods)
+    code, out, err = run(capsys, "--out", str(tmp_path))
+    assert code == 0, out + err
+    cov = json.loads((tmp_path / "results.json").read_text())["coverage"]
+    status = {e["where"]: (e["status"], e["reason"], e["ok"]) for e in cov}
+    skipped = ("skipped (extra)", "needs `pip install ftdesign[urdf]`", True)
+    assert status["III.B.1, Fig. 1"] == status["Fig. 2"] == skipped
+    assert status["IV, Fig. 4"][0] == "pass"
+
+
+def test_a_section_that_raises_for_an_undeclared_extra_still_fails(tmp_path, capsys,
+                                                                   install):  # noqa: F811
+    """Only a declared extra skips: an ImportError of a section is a crash, exit 1."""
+    install([fake_section("V.B", 80, crash=ModuleNotFoundError("No module named 'coal'"))])
+    code, out, _ = run(capsys, "--out", str(tmp_path), "--only", "V.B")
+    assert code == 1 and "raised ModuleNotFoundError" in out

@@ -17,12 +17,12 @@ import numpy as np
 import pytest
 
 from ftdesign.cli.main import main
-from ftdesign.interop.examples import example_urdf
 from ftdesign.kinematics import DHLink, DHRobot
 from ftdesign.schemas import COMMANDS, load_schema, schema_id, validate
+from tests._extras import example_urdf
 from tests.report.test_build import complete_sections, install  # noqa: F401
 
-jsonschema = pytest.importorskip("jsonschema")
+jsonschema = pytest.importorskip("jsonschema", reason="needs pip install ftdesign[test]")
 
 P7 = ["0.1", "0.2", "0.3", "0.4", "0.5", "0.6", "0.7"]
 
@@ -36,7 +36,8 @@ def run_json(capsys, *args):
 
 def check(doc, command):
     """Validate ``doc`` and the meaning of the common keys."""
-    assert doc["schema"] == schema_id(command) == f"ftdesign/{command}/1"
+    version = {"reproduce": 2}.get(command, 1)  # docs/json.md says what changed
+    assert doc["schema"] == schema_id(command) == f"ftdesign/{command}/{version}"
     jsonschema.Draft202012Validator(load_schema(command)).validate(doc)
     validate(doc)  # the package helper agrees
     if "probabilities" in doc:
@@ -135,7 +136,7 @@ def test_analyze_robot_path_dh(capsys, dh_file, tmp_path):
 
 
 def test_analyze_robot_path_urdf_two_failures(capsys):
-    pytest.importorskip("pinocchio")
+    pytest.importorskip("pinocchio", reason="needs pip install ftdesign[urdf]")
     doc = check(run_json(capsys, "analyze", "--urdf", example_urdf("panda"), "--ee",
                          "panda_hand_tcp", "--task", "position", "--failures", 2,
                          "--samples", 8, "--threshold", 0.05), "analyze")

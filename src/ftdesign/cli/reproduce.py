@@ -44,6 +44,8 @@ class _SectionLog:
         verdict = "ok" if n_pass == len(res.rows) else "FAIL"
         text = (f"[{i + 1}/{count}] section {res.section}: {n_pass}/{len(res.rows)} rows "
                 f"pass in {res.seconds:.1f} s ({verdict})")
+        if res.skipped:
+            text = f"[{i + 1}/{count}] section {res.section}: skipped: {res.skipped}"
         if self.bar is None:
             click.echo(text, err=True)
             return
@@ -67,8 +69,13 @@ def reproduce(out_dir: str, quick: bool, full: bool, only: tuple[str, ...], seed
               as_json: bool) -> None:
     """Reproduce the paper's results: writes DIR/report.html (self-contained),
     DIR/report.md, DIR/results.json and the figures as PNG and SVG. Without --quick or
-    --full the default resolutions finish in under 2 minutes. Exits with code 1 if any
-    result does not match or a published result is missing."""
+    --full the default resolutions finish in under 2 minutes.
+
+    Exits with code 0 when every result that ran matches, 1 if a result does not match
+    or a published result is missing, 2 for a usage error. A section that needs an
+    optional extra which is not installed is skipped and says so ("skipped: needs `pip
+    install ftdesign[EXTRA]`"); a skip is never a mismatch and leaves the exit code at 0
+    (pip install "ftdesign[reproduce]" brings every extra the report uses)."""
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
@@ -105,9 +112,13 @@ def _echo_summary(doc: dict[str, Any], out_dir: str, seconds: float) -> None:
     failed = [r for r in rows if not r["passed"]]
     scope = [e for e in doc["coverage"] if e["status"] != "not run"]
     covered = sum(e["status"] == "pass" for e in scope)
+    skipped = [s for s in doc["sections"] if s["skipped"]]
+    n_skipped = f", {len(skipped)} section(s) skipped" if skipped else ""
     click.echo(f"{len(rows) - len(failed)}/{len(rows)} results reproduced, {covered}/"
-               f"{len(scope)} published results and figures covered, in {seconds:.1f} s; "
-               f"report: {out_dir}/report.html")
+               f"{len(scope)} published results and figures covered{n_skipped}, in "
+               f"{seconds:.1f} s; report: {out_dir}/report.html")
+    for s in skipped:
+        click.echo(f"  SKIPPED {s['section']} ({s['title']}): skipped: {s['skipped']}")
     for r in failed:
         gap = "n/a" if r["gap"] is None else f"{r['gap']:.3g}"
         click.echo(f"  FAIL {r['section']} {r['where']}: {r['item']}: paper {r['paper']}, "

@@ -58,3 +58,18 @@ def verdict_text(n_rows: int, n_failed: int, n_cov: int, n_uncovered: int) -> st
         parts.append(f"{n_uncovered} of {n_cov} published results or figures are failing "
                      f"or missing")
     return "; ".join(parts) + "."
+
+
+def skipped_text(report: Any) -> str:
+    """The sentence that follows the verdict when sections were skipped for a missing
+    optional extra (empty when none was).
+
+    Examples
+    --------
+    >>> from ftdesign.report.core import Report, SectionResult
+    >>> s = SectionResult("V.B", "Families", skipped="needs `pip install ftdesign[urdf]`")
+    >>> skipped_text(Report((s,), (), {}))
+    ' Section V.B skipped: needs `pip install ftdesign[urdf]` (not a mismatch).'
+    """
+    return "".join(f" Section {s.section} skipped: {s.skipped} (not a mismatch)."
+                   for s in report.skipped)

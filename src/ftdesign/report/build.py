@@ -2,12 +2,15 @@
 
 The builder only assembles: each section builds its rows and figures from library calls
 and plotting functions. A section that raises does not stop the report; it shows as one
-failing row with its traceback.
+failing row with its traceback. A section whose optional extra (its ``EXTRAS``) is not
+installed does not run; it shows as "skipped: needs `pip install ftdesign[EXTRA]`", with
+no rows, and is never counted as a mismatch.
 """
 
 from __future__ import annotations
 
 import importlib
+import importlib.util
 import math
 import os
 import pkgutil
@@ -34,6 +37,8 @@ __all__ = [
     "discover_sections",
     "select_sections",
     "run_sections",
+    "missing_extras",
+    "skip_reason",
     "build_report",
     "render_markdown",
     "render_html",
@@ -106,6 +111,47 @@ def select_sections(mods: Sequence[ModuleType], only: Sequence[str] | None) -> l
     return chosen
 
 
+def missing_extras(mod: ModuleType) -> list[str]:
+    """The optional extras a section module needs that are not installed, sorted.
+
+    A section declares ``EXTRAS``, a mapping from an extra of ftdesign (``"urdf"``) to
+    the top-level modules it brings that the section imports (``("pinocchio", "coal")``);
+    an extra is missing when one of its modules cannot be found.
+
+    Examples
+    --------
+    >>> import types
+    >>> mod = types.ModuleType("s")
+    >>> mod.EXTRAS = {"x": ("no_such_module_here",), "y": ("json",)}
+    >>> missing_extras(mod)
+    ['x']
+    """
+    extras = getattr(mod, "EXTRAS", {})
+    return sorted(extra for extra, modules in extras.items()
+                  if any(importlib.util.find_spec(m) is None for m in modules))
+
+
+def skip_reason(extras: Sequence[str]) -> str:
+    """What a section skipped for missing ``extras`` says: ``needs `pip install ...```.
+
+    Examples
+    --------
+    >>> skip_reason(["urdf"])
+    'needs `pip install ftdesign[urdf]`'
+    """
+    return f"needs `pip install ftdesign[{','.join(extras)}]`"
+
+
+def _skipped(mod: ModuleType, extras: Sequence[str]) -> SectionResult:
+    sid = str(mod.SECTION_ID)
+    needed = ", ".join(m for e in extras for m in getattr(mod, "EXTRAS", {})[e])
+    reason = skip_reason(extras)
+    text = (f"**skipped: {reason}.** This section needs {needed}, which are not installed; "
+            f"it did not run, and nothing in it counts as a mismatch. Install the extra "
+            f"and run the report again to see it.")
+    return SectionResult(sid, str(getattr(mod, "TITLE", sid)), text=text, skipped=reason)
+
+
 def _crashed(mod: ModuleType, exc: BaseException) -> SectionResult:
     sid = str(mod.SECTION_ID)
     msg = f"{type(exc).__name__}: {' '.join(str(exc).split())}"
@@ -165,12 +211,14 @@ def _check_figures(res: SectionResult, out_dir: Path) -> None:
 def run_sections(
     mods: Sequence[ModuleType],
     out_dir: Path,
+    *,
     mode: Mode,
     seed: int,
     section_progress: SectionProgress | None = None,
     section_done: SectionDone | None = None,
 ) -> list[SectionResult]:
-    """Run each section module, timing it and turning an exception into a failing row."""
+    """Run each section module, timing it and turning an exception into a failing row; a
+    section whose extras are missing (:func:`missing_extras`) is skipped instead."""
     results: list[SectionResult] = []
     seen: set[str] = set()
     for i, mod in enumerate(mods):
@@ -178,8 +226,9 @@ def run_sections(
         if section_progress is not None:
             ctx.progress = section_progress(mod.SECTION_ID, i, len(mods))
         ts = time.perf_counter()
+        extras = missing_extras(mod)
         try:
-            res = _check_result(mod, mod.run(ctx))
+            res = _skipped(mod, extras) if extras else _check_result(mod, mod.run(ctx))
         except Exception as exc:  # shown as a failing row with its traceback
             res = _crashed(mod, exc)
         res.seconds = time.perf_counter() - ts
@@ -226,6 +275,7 @@ def _environment(mode: Mode, seed: int, seconds: float, only: Sequence[str] | No
 
 def build_report(
     out_dir: str | Path,
+    *,
     mode: Mode = "default",
     seed: int = 0,
     only: Sequence[str] | None = None,
@@ -258,10 +308,11 @@ def build_report(
     Returns
     -------
     dict
-        The ``results.json`` document (schema ``ftdesign/reproduce/1``): ``schema``,
+        The ``results.json`` document (schema ``ftdesign/reproduce/2``): ``schema``,
         ``passed``, ``rows``, ``coverage``, ``sections`` and ``environment``. ``passed``
         is false when a row fails or a published result of the selected sections is
-        missing.
+        missing; a section skipped for a missing extra (its ``skipped`` says which) does
+        not make it false.
 
     Raises
     ------
@@ -279,13 +330,17 @@ def build_report(
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    results = run_sections(mods, out, mode, seed, section_progress, section_done)
+    results = run_sections(mods, out, mode=mode, seed=seed, section_progress=section_progress,
+                           section_done=section_done)
     env = _environment(mode, seed, time.perf_counter() - t0, only, command, results)
     rows = [r for res in results for r in res.rows]
     figures = [f for res in results for f in res.figures if not _file_problems(f, out)]
     skipped = {k: f"{res.section}: {v}" for res in results
                for k, v in res.figures_skipped.items()}
-    report = Report(tuple(results), tuple(coverage(rows, figures, only, skipped, mode)), env)
+    sections_skipped = {res.section: res.skipped for res in results if res.skipped}
+    report = Report(tuple(results), tuple(coverage(rows, figures, only=only, skipped=skipped,
+                                                   mode=mode,
+                                                   sections_skipped=sections_skipped)), env)
     doc = {
         "schema": schema_id("reproduce"),
         "passed": report.passed,
@@ -301,6 +356,7 @@ def build_report(
                 "rows": len(res.rows),
                 "error": res.error,
                 "figures_skipped": res.figures_skipped,
+                "skipped": res.skipped or None,
             }
             for res in results
         ],

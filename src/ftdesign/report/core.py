@@ -111,6 +111,11 @@ class SectionResult:
         reason, e.g. ``{"Fig. 1": "drawing skipped in quick mode"}``. The coverage table
         shows them as ``skipped (quick)`` in quick mode and as ``missing`` (a failure) in
         the other modes.
+    skipped : str
+        Why the section did not run, filled in by the report builder when an optional
+        extra it declares (``EXTRAS``) is not installed, e.g. ``"needs `pip install
+        ftdesign[urdf]`"``; empty when it ran. A skipped section has no rows and is never
+        counted as a mismatch.
     """
 
     section: str
@@ -122,6 +127,7 @@ class SectionResult:
     seconds: float = 0.0
     error: str | None = None
     figures_skipped: dict[str, str] = field(default_factory=dict)
+    skipped: str = ""
 
 
 @dataclass
@@ -258,11 +264,17 @@ class Report:
         return sum(not r.passed for r in self.rows)
 
     @property
+    def skipped(self) -> list[SectionResult]:
+        """Sections that did not run for a missing optional extra."""
+        return [s for s in self.sections if s.skipped]
+
+    @property
     def n_uncovered(self) -> int:
         """Published results and figures that are failing or missing."""
         return sum(not e.ok for e in self.coverage)
 
     @property
     def passed(self) -> bool:
-        """Every row passed and every published result in scope is covered and passed."""
+        """Every row passed and every published result in scope is covered and passed
+        (sections skipped for a missing extra have no rows and count as covered)."""
         return self.n_failed == 0 and self.n_uncovered == 0

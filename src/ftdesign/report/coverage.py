@@ -30,6 +30,10 @@ __all__ = [
 #: Status of a figure that its section does not draw in quick mode, by declaration.
 SKIPPED_QUICK = "skipped (quick)"
 
+#: Status of a published result or figure whose section did not run because an optional
+#: extra it needs is not installed (the entry's reason says which).
+SKIPPED_EXTRA = "skipped (extra)"
+
 
 def section_matches(section: str, selector: str) -> bool:
     """True when two section ids are equal or one contains the other (``III`` ~ ``III.B.1``).
@@ -160,13 +164,16 @@ class CoverageEntry:
         Indices (from 0) of the covering rows in the report's list of rows.
     figures : tuple of str
         Names of the covering report figures.
-    status : {"pass", "FAIL", "missing", "not run", "skipped (quick)"}
+    status : {"pass", "FAIL", "missing", "not run", "skipped (quick)", "skipped (extra)"}
         ``pass``: covered and every covering row passed; ``FAIL``: a covering row failed;
         ``missing``: in the sections that ran, nothing covers it; ``not run``: its section
         was left out by ``--only``; ``skipped (quick)``: a figure that its section declared
-        it does not draw in quick mode (:attr:`SectionResult.figures_skipped`).
+        it does not draw in quick mode (:attr:`SectionResult.figures_skipped`);
+        ``skipped (extra)``: its section did not run because an optional extra is not
+        installed (:attr:`SectionResult.skipped`).
     reason : str
-        Why a figure was skipped (empty otherwise).
+        Why it was skipped, e.g. ``"needs `pip install ftdesign[urdf]`"`` (empty
+        otherwise).
     """
 
     kind: str
@@ -180,7 +187,7 @@ class CoverageEntry:
     @property
     def ok(self) -> bool:
         """False for a failing or missing entry."""
-        return self.status in ("pass", "not run", SKIPPED_QUICK)
+        return self.status in ("pass", "not run", SKIPPED_QUICK, SKIPPED_EXTRA)
 
 
 def _in_scope(section: str, only: Sequence[str] | None) -> bool:
@@ -191,12 +198,22 @@ def _figure_where(fig: FigureRef) -> str:
     return fig.where or fig.caption
 
 
+def _skipped_reason(section: str, sections_skipped: Mapping[str, str] | None) -> str:
+    """The reason of the skipped report section that holds ``section`` ("" if none)."""
+    for sid, reason in (sections_skipped or {}).items():
+        if section_matches(section, sid):
+            return reason
+    return ""
+
+
 def coverage(
     rows: Sequence[ResultRow],
     figures: Sequence[FigureRef],
+    *,
     only: Sequence[str] | None = None,
     skipped: Mapping[str, str] | None = None,
     mode: str = "default",
+    sections_skipped: Mapping[str, str] | None = None,
 ) -> list[CoverageEntry]:
     """Match published results and paper figures with report rows and figures.
 
@@ -213,6 +230,9 @@ def coverage(
         In quick mode such a figure, if nothing draws it, is ``"skipped (quick)"``; in the
         other modes it is ``"missing"``.
     mode : {"quick", "default", "full"}
+    sections_skipped : mapping, optional
+        Report sections (``"V.B"``) that did not run for a missing extra, with the reason;
+        what nothing else covers in them is ``"skipped (extra)"``, never ``"missing"``.
 
     Returns
     -------
@@ -233,11 +253,15 @@ def coverage(
                     and re.search(pub.pattern, r.where, flags=re.IGNORECASE))
         figs = tuple(f.name for f in figures
                      if re.search(pub.pattern, _figure_where(f), flags=re.IGNORECASE))
+        reason = ""
         if idx:
             status = "pass" if all(rows[i].passed for i in idx) else "FAIL"
+        elif not _in_scope(pub.section, only):
+            status = "not run"
         else:
-            status = "missing" if _in_scope(pub.section, only) else "not run"
-        out.append(CoverageEntry("result", pub.where, pub.result, idx, figs, status))
+            reason = _skipped_reason(pub.section, sections_skipped)
+            status = SKIPPED_EXTRA if reason else "missing"
+        out.append(CoverageEntry("result", pub.where, pub.result, idx, figs, status, reason))
     for pf in PAPER_FIGURES:
         pattern = _figure_pattern(pf.number)
         figs = tuple(f.name for f in figures
@@ -247,6 +271,8 @@ def coverage(
             status, reason = "pass", ""
         elif not _in_scope(pf.section, only):
             status = "not run"
+        elif _skipped_reason(pf.section, sections_skipped):
+            status, reason = SKIPPED_EXTRA, _skipped_reason(pf.section, sections_skipped)
         else:
             status = SKIPPED_QUICK if reason and mode == "quick" else "missing"
         out.append(CoverageEntry("figure", pf.label, pf.shows, (), figs, status, reason))

@@ -16,10 +16,18 @@ from pathlib import Path
 from typing import Any
 
 from ..plotting.save import FIGURE_DPI
-from ._format import CITATION, DOI, gap_text, status_text, value_text, verdict_text
+from ._format import (
+    CITATION,
+    DOI,
+    gap_text,
+    skipped_text,
+    status_text,
+    value_text,
+    verdict_text,
+)
 from ._style import CSS
 from .core import FigureRef, Report, ResultRow, SectionResult
-from .coverage import SKIPPED_QUICK
+from .coverage import SKIPPED_EXTRA, SKIPPED_QUICK
 
 __all__ = ["render_html", "markdown_to_html"]
 
@@ -27,7 +35,7 @@ __all__ = ["render_html", "markdown_to_html"]
 CSS_PX_PER_INCH = 96
 
 _STATUS_CLASS = {"pass": "pass", "FAIL": "fail", "missing": "fail", "not run": "idle",
-                 SKIPPED_QUICK: "warn"}
+                 SKIPPED_QUICK: "warn", SKIPPED_EXTRA: "warn", "skipped": "warn"}
 
 
 def _e(text: Any) -> str:
@@ -189,7 +197,9 @@ def _coverage(report: Report) -> str:
         "<b>missing</b> means that no section of this run reproduces it, and counts as a "
         "failure; <b>not run</b> means its section was left out with <code>--only</code>; "
         "<b>skipped (quick)</b> marks a figure that its section declares it does not draw "
-        "in quick mode (a failure in the other modes)."
+        "in quick mode (a failure in the other modes); <b>skipped (extra)</b> marks what a "
+        "section that did not run for a missing optional extra would have shown (never a "
+        "mismatch)."
         "</p><div class='table-wrap'><table id='coverage-table'><thead><tr><th>published</th>"
         "<th>result</th><th>report rows</th><th>report figures</th><th>status</th></tr>"
         f"</thead><tbody>{''.join(body)}</tbody></table></div></section>"
@@ -238,9 +248,14 @@ def _section(res: SectionResult, first_row: int, first_fig: int, out: Path,
     status = "pass" if n_pass == len(res.rows) else "FAIL"
     meta = (f"<span class='meta'>{n_pass}/{len(res.rows)} rows pass &middot; "
             f"{res.seconds:.1f} s {_pill(status)}</span>")
+    if res.skipped:
+        meta = f"<span class='meta'>{_pill('skipped')}</span>"
     parts = [f"<section class='paper' id='{anchor}'>"
-             f"<h2><span class='secid'>{_e(res.section)}</span> {_e(res.title)} {meta}</h2>",
-             markdown_to_html(res.text)]
+             f"<h2><span class='secid'>{_e(res.section)}</span> {_e(res.title)} {meta}</h2>"]
+    if res.skipped:
+        parts.append(f"<div class='callout warn skipped'><h3>skipped: {_inline(res.skipped)}"
+                     "</h3></div>")
+    parts.append(markdown_to_html(res.text))
     if res.error:
         parts.append("<div class='callout fail'><h3>This section raised an exception</h3>"
                      f"<pre class='trace'>{_e(res.error)}</pre></div>")
@@ -284,6 +299,8 @@ def _stats(report: Report) -> str:
              report.n_failed > 0),
         stat("published results", covered(results), any(not e.ok for e in results)),
         stat("paper figures", covered(figures), any(not e.ok for e in figures)),
+        *([stat("sections skipped", ", ".join(s.section for s in report.skipped), True)]
+          if report.skipped else []),
         stat("mode", str(env.get("mode", ""))),
         stat("seed", str(env.get("seed", ""))),
         stat("run time", f"{env.get('run time (s)', 0)} s"),
@@ -307,7 +324,7 @@ def render_html(report: Report, out: Path) -> str:
     """
     rows = report.rows
     verdict = verdict_text(len(rows), report.n_failed, len(report.coverage),
-                           report.n_uncovered)
+                           report.n_uncovered) + skipped_text(report)
     sections, first_row, first_fig = [], 1, 1
     anchors = _anchors(report)
     for res in report.sections:

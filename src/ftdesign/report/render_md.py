@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ._format import CITATION, DOI, gap_text, value_text, verdict_text
+from ._format import CITATION, DOI, gap_text, skipped_text, value_text, verdict_text
 from .core import Report
 
 __all__ = ["render_markdown"]
@@ -29,7 +29,8 @@ def render_markdown(report: Report) -> str:
         "",
         f"{CITATION} doi:{DOI}",
         "",
-        f"**{verdict_text(len(rows), report.n_failed, len(report.coverage), report.n_uncovered)}**",
+        f"**{verdict_text(len(rows), report.n_failed, len(report.coverage), report.n_uncovered)}"
+        f"{skipped_text(report)}**",
         "",
         "## Summary",
         "",
@@ -54,6 +55,8 @@ def render_markdown(report: Report) -> str:
                          f"{_cell(figs)} | {status} |")
     for res in report.sections:
         lines += ["", f"## {res.section}: {res.title}", ""]
+        if res.skipped:
+            lines += [f"> skipped: {res.skipped}", ""]
         if res.text.strip():
             lines += [res.text.strip(), ""]
         if res.error:

@@ -27,9 +27,9 @@ from functools import cache
 from importlib import resources
 from typing import Any
 
-__all__ = ["COMMANDS", "SCHEMA_VERSION", "load_schema", "schema_id", "validate"]
+__all__ = ["COMMANDS", "SCHEMA_VERSION", "VERSIONS", "load_schema", "schema_id", "validate"]
 
-#: Version of every document layout; it grows when a key changes meaning or shape.
+#: Version of the document layouts that never changed.
 SCHEMA_VERSION = 1
 
 #: The commands whose ``--json`` documents have a schema (one file each).
@@ -37,11 +37,17 @@ COMMANDS = ("analyze", "design", "family", "feasibility-7r", "jacobian", "reprod
             "workspace")
 
 
+#: Version of each command's document layout; an entry grows when a key of that document
+#: changes meaning or shape, or a key is added (``docs/json.md`` says what changed).
+VERSIONS = {command: SCHEMA_VERSION for command in COMMANDS} | {"reproduce": 2}
+
+
 def schema_id(command: str) -> str:
-    """The ``schema`` value of the documents of ``command``: ``ftdesign/<command>/1``."""
+    """The ``schema`` value of the documents of ``command``: ``ftdesign/<command>/<version>``
+    with the version of :data:`VERSIONS`."""
     if command not in COMMANDS:
         raise ValueError(f"command must be one of {', '.join(COMMANDS)}, got {command!r}")
-    return f"ftdesign/{command}/{SCHEMA_VERSION}"
+    return f"ftdesign/{command}/{VERSIONS[command]}"
 
 
 @cache
@@ -61,9 +67,9 @@ def load_schema(name: str) -> dict[str, Any]:
     command = name
     if isinstance(name, str) and name.startswith("ftdesign/"):
         parts = name.split("/")
-        if len(parts) != 3 or parts[2] != str(SCHEMA_VERSION):
-            raise ValueError(f"unknown schema {name!r}; this ftdesign writes version "
-                             f"{SCHEMA_VERSION} (ftdesign/<command>/{SCHEMA_VERSION})")
+        if len(parts) != 3 or parts[1] not in VERSIONS or parts[2] != str(VERSIONS[parts[1]]):
+            raise ValueError(f"unknown schema {name!r}; this ftdesign writes "
+                             f"{', '.join(schema_id(c) for c in COMMANDS)}")
         command = parts[1]
     schema_id(command)  # validates the name
     return json.loads(_load(command))

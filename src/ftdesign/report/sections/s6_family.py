@@ -27,6 +27,9 @@ from ..core import ReportContext, ResultRow, SectionResult
 SECTION_ID = "V.B"
 TITLE = "Beyond the paper: the optimal families as whole robots (the future work of Section V)"
 ORDER = 80
+#: The extra this section needs: pinocchio builds the members' kinematics, coal checks
+#: their links for collisions (``pip install ftdesign[urdf]``).
+EXTRAS = {"urdf": ("pinocchio", "coal")}
 
 #: Not a paper figure: keeps the coverage table from reading "Fig. 1" in the captions.
 WHERE = "beyond the paper"
