@@ -654,7 +654,6 @@ class FaultToleranceAnalysis:
         return sigma_1 * optimal_fault_tolerance(self.weights, 1.0, n - m)
 
     @property
-    @property
     def efficiency(self) -> NDArray[np.float64]:
         """``F / bound`` in [0, 1], shape (...); NaN where ``J`` is zero or there is no
         bound (``k > 1``)."""
@@ -670,6 +669,7 @@ class FaultToleranceAnalysis:
         """1-based labels of the failure sets, such as ``"2+4"``."""
         return tuple("+".join(str(int(j) + 1) for j in S) for S in self.failure_sets)
 
+    @property
     def null_space_row_norms(self) -> NDArray[np.float64]:
         """Row norms of the null-space basis, shape (..., n) (eq. 12 and 27)."""
         return np.linalg.norm(self.null_space, axis=-1)
