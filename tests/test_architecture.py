@@ -54,6 +54,7 @@ CONFINED = {
     "roboticstoolbox": ("interop",),
     "spatialmath": ("interop",),
     "mujoco": ("interop",),
+    "pycapacity": ("interop",),
     "numba": ("_compiled",),
     "dask": ("executor",),
     "distributed": ("executor",),

@@ -159,6 +159,9 @@ def _polytope(J: NDArray[np.float64], lo: NDArray[np.float64], hi: NDArray[np.fl
     m, n = J.shape
     centre = J @ (0.5 * (hi + lo))
     G = J * (0.5 * (hi - lo))
+    lengths = np.linalg.norm(G, axis=0)
+    if n:  # a column of rounding residue (an axis through the end effector) is no generator
+        G[:, lengths <= RTOL_RANK * lengths.max()] = 0.0
     if n:
         Ub, sv, _ = np.linalg.svd(G, full_matrices=True)
         d = int(np.sum(sv > RTOL_RANK * sv[0])) if sv.size and sv[0] > 0 else 0
