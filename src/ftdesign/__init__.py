@@ -15,6 +15,12 @@ subpackage (see ``docs/architecture.md``): :mod:`ftdesign.measures` (Section II)
 :mod:`ftdesign.analysis` (existing robots) and :mod:`ftdesign.interop` (files and
 third-party libraries).
 
+``import ftdesign`` is cheap: each name of the front door is imported from its subpackage
+when first used (so the CLI and any script pay only for what they touch), and so are the
+subpackages themselves (``ftdesign.sweep``). The Jupyter displays of the records
+(:mod:`ftdesign.viewer.notebook`) are loaded by :mod:`ftdesign.display` the first time a
+record is displayed.
+
 Examples
 --------
 >>> import ftdesign as ft
@@ -26,29 +32,48 @@ True
 
 from __future__ import annotations
 
-from importlib import metadata as _metadata
+import importlib
+from typing import TYPE_CHECKING, Any
 
-from .analysis import analyze_configurations
-from .interop import load_dh, load_urdf, to_rtb, write_urdf
-from .isotropic import isotropic_design, isotropic_jacobian
-from .kinematics import task_space
-from .measures import analyze_jacobian, fault_tolerance, post_failure_sigma_min
-from .multifailure import design_multiple_failures
-from .nullspace import optimal_fault_tolerance
-from .realize import realize_planar, realize_positioning, realize_spatial
-from .spatial7r import optimal_revolute_jacobian
-from .sweep import SweepSpec, run_sweep
-from .viewer import notebook as _notebook  # noqa: F401  (registers the Jupyter displays)
+if TYPE_CHECKING:  # the names below, for type checkers and readers; imported lazily
+    from .analysis import analyze_configurations
+    from .interop import load_dh, load_urdf, to_rtb, write_urdf
+    from .isotropic import isotropic_design, isotropic_jacobian
+    from .kinematics import task_space
+    from .measures import analyze_jacobian, fault_tolerance, post_failure_sigma_min
+    from .multifailure import design_multiple_failures
+    from .nullspace import optimal_fault_tolerance
+    from .realize import realize_planar, realize_positioning, realize_spatial
+    from .spatial7r import optimal_revolute_jacobian
+    from .sweep import SweepSpec, run_sweep
 
-try:
-    __version__ = _metadata.version("ftdesign")
-except _metadata.PackageNotFoundError:  # running from a source tree that was never installed
-    __version__ = "0+unknown"
+#: Where each name of the front door lives (the subpackage it is imported from on first use).
+_WHERE = {
+    "SweepSpec": "sweep",
+    "analyze_jacobian": "measures",
+    "analyze_configurations": "analysis",
+    "design_multiple_failures": "multifailure",
+    "fault_tolerance": "measures",
+    "isotropic_design": "isotropic",
+    "isotropic_jacobian": "isotropic",
+    "load_dh": "interop",
+    "load_urdf": "interop",
+    "optimal_fault_tolerance": "nullspace",
+    "optimal_revolute_jacobian": "spatial7r",
+    "post_failure_sigma_min": "measures",
+    "realize_planar": "realize",
+    "realize_positioning": "realize",
+    "realize_spatial": "realize",
+    "run_sweep": "sweep",
+    "task_space": "kinematics",
+    "to_rtb": "interop",
+    "write_urdf": "interop",
+}
 
 __all__ = [
     "SweepSpec",
-    "analyze_configurations",
     "analyze_jacobian",
+    "analyze_configurations",
     "design_multiple_failures",
     "fault_tolerance",
     "isotropic_design",
@@ -66,3 +91,35 @@ __all__ = [
     "to_rtb",
     "write_urdf",
 ]
+
+
+def _version() -> str:
+    from importlib import metadata
+
+    try:
+        return metadata.version("ftdesign")
+    except metadata.PackageNotFoundError:  # a source tree that was never installed
+        return "0+unknown"
+
+
+def __getattr__(name: str) -> Any:
+    """A front-door name, ``__version__`` or a subpackage, imported on first use."""
+    if name in _WHERE:
+        value = getattr(importlib.import_module(f".{_WHERE[name]}", __name__), name)
+    elif name == "__version__":
+        value = _version()
+    elif not name.startswith("_"):
+        try:
+            value = importlib.import_module(f".{name}", __name__)
+        except ModuleNotFoundError as exc:
+            if exc.name != f"{__name__}.{name}":
+                raise
+            raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
+    else:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    globals()[name] = value  # the next access does not come here
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__) | {"__version__"})

@@ -59,7 +59,13 @@ __all__ = [
     "probabilities_from_mtbf",
     "probabilities_or_equal",
     "weights_from_probabilities",
+    "DEFAULT_CONCENTRATION",
 ]
+
+#: Dirichlet concentration of sampled failure weights (the feasibility study of
+#: :mod:`ftdesign.spatial7r.feasibility`): above 1 concentrates samples near equal weights,
+#: the region the paper asks about.
+DEFAULT_CONCENTRATION = 8.0
 
 
 def probabilities_or_equal(

@@ -12,7 +12,6 @@ from typing import Any
 
 import click
 
-from ..outputs import dumps_json
 from ..progress import ProgressCallback
 from ..schemas import schema_id
 
@@ -96,6 +95,8 @@ def read_json_document(path: str, label: str | None = None) -> Any:
 
 def emit_json(doc: Any) -> None:
     """Print one JSON document on stdout."""
+    from ..outputs import dumps_json  # numpy: not at import (``ftdesign --help`` stays light)
+
     click.echo(dumps_json(doc))
 
 

@@ -8,9 +8,7 @@ from typing import Any
 import click
 import numpy as np
 
-from ..interop.matrix import load_jacobian, load_matrix
 from ..kinematics.task import TASK_PRESETS
-from ..measures import analyze_jacobian
 from ._analyze_options import AnalyzeOptions
 from ._common import UsageFailure, console, document, emit_json, progress_bar
 from ._options import OutputPath, VariadicOption, floats
@@ -114,6 +112,9 @@ def analyze(**options: Any) -> None:
     if extra:
         raise UsageFailure(f"{', '.join(extra)} need a robot (--urdf, --mjcf, --xacro or --dh), "
                            f"not --jacobian")
+    from ..interop.matrix import load_jacobian
+    from ..measures import analyze_jacobian
+
     J = load_jacobian(opts.jacobian_file)
     p = floats(opts.probabilities, "--probabilities")
     doc = document("analyze", analyze_jacobian(J, p, opts.failures, opts.backend).to_dict())
@@ -219,6 +220,7 @@ def _configurations(chain: Any, opts: AnalyzeOptions,
     (drawn chunk by chunk)."""
     from ..analysis.large import SampledConfigurations
     from ..analysis.workspace import sample_configurations
+    from ..interop.matrix import load_matrix
 
     if opts.configurations_file is not None:
         if opts.samples is not None:

@@ -6,7 +6,7 @@ import click
 import numpy as np
 
 from ..limits import MAX_FEASIBILITY_SAMPLES, MAX_JOINTS_7R, MAX_STARTS, check_limit
-from ..spatial7r.feasibility import DEFAULT_CONCENTRATION, feasibility_study
+from ..probabilities import DEFAULT_CONCENTRATION
 from ..tolerances import ATOL_EXACT_7R
 from ._common import check_plot_path, console, document, emit_json, progress_bar
 from ._options import OutputPath
@@ -39,6 +39,8 @@ def feasibility_7r(samples: int, seed: int, joints: int, starts: int, nearest_st
             (nearest_starts, MAX_STARTS, "--nearest-starts", "solver starts per sample")):
         check_limit(value, limit, option, what)
     check_plot_path(plot)
+    from ..spatial7r.feasibility import feasibility_study  # scipy: only when the study runs
+
     with progress_bar("feasibility samples") as bar:
         st = feasibility_study(samples, n=joints, seed=seed, starts=starts,
                                nearest_starts=nearest_starts, concentration=concentration,

@@ -1,32 +1,142 @@
-"""The ``ftdesign`` command group and its entry point."""
+"""The ``ftdesign`` command group and its entry point.
+
+The group starts at once: a command's module (and what it imports: numpy, scipy, numba,
+matplotlib, pinocchio, ...) is imported only when that command runs or shows its help.
+``ftdesign --help`` lists the commands from the summaries kept in :data:`COMMANDS`, and
+``--version`` reads the installed metadata; neither imports numpy.
+"""
 
 from __future__ import annotations
 
+import importlib
 import signal
 import sys
 import threading
+from collections.abc import Iterator, MutableMapping
+from typing import Any
 
 import click
 
-from .. import __version__
-from ..outputs import OutputError
 from ._common import UsageFailure, one_line
 
-# (module, command) pairs registered below, one module per command.
-COMMANDS = [
-    ("feasibility", "feasibility_7r"),
-    ("analyze", "analyze"),
-    ("jacobian", "jacobian"),
-    ("reproduce", "reproduce"),
-    ("design", "design"),
-    ("sweep", "sweep"),
-    ("workspace", "workspace"),
-    ("family", "family"),
-]
+#: name -> (module in this package, command attribute, summary). The summary is the first
+#: sentence of the command's help (what ``ftdesign --help`` lists; a test keeps them equal).
+COMMANDS: dict[str, tuple[str, str, str]] = {
+    "feasibility-7r": (
+        "feasibility", "feasibility_7r",
+        "Sample failure weights and report which admit an exact optimally fault-tolerant "
+        "isotropic 7R Jacobian (Section III.C's open problem), with the distance to the "
+        "nearest realizable weights for the others."),
+    "analyze": (
+        "analyze", "analyze",
+        "Fault tolerance of a Jacobian (Section II): post-failure sigma_min for every "
+        "failure set, the measure F of eq."),
+    "jacobian": (
+        "jacobian", "jacobian",
+        "Isotropic m x n Jacobian whose null space is optimal for the given probabilities "
+        "(eq."),
+    "reproduce": (
+        "reproduce", "reproduce",
+        "Reproduce the paper's results: writes DIR/report.html (self-contained), "
+        "DIR/report.md, DIR/results.json and the figures as PNG and SVG."),
+    "design": (
+        "design", "design",
+        "Design a robot whose Jacobian at its design configuration is optimally fault "
+        "tolerant for the given joint failure probabilities (Sections III.A-III.D), and "
+        "print its DH table (standard DH, SI units, radians) and design configuration."),
+    "sweep": (
+        "sweep", "sweep",
+        "Design sweep of Section IV: evaluate every link-length design on a grid for "
+        "several failure-probability cases (eq."),
+    "workspace": (
+        "workspace", "workspace",
+        "Failure-tolerant workspace: the points an arm reaches before a failure (W(A)) "
+        "and, whichever joint locks wherever it is, after it (T_i(A)); their intersection "
+        "FTW(A); the reliability map rho(x) = sum_i w_i [x in T_i(A)] and its integral R(A)."),
+    "family": (
+        "family", "family",
+        "Characterize the optimal family of DESIGN.json (a 'ftdesign design --json' "
+        "document, planar, positioning or spatial; or a 'ftdesign sweep --json' document, "
+        "whose family is the level set of its best objective): every distinct member under "
+        "column sign flips and joint orders, measured as a whole robot at one total length "
+        "(workspace, failure-tolerant workspace and R with optimized artificial limits, F "
+        "over the workspace, self-collision of capsule links, joint limits), then ranked."),
+}
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100})
-@click.version_option(__version__, prog_name="ftdesign")
+def load_command(name: str) -> click.Command:
+    """The command ``name`` of :data:`COMMANDS`, importing its module now."""
+    module, attr, _ = COMMANDS[name]
+    return getattr(importlib.import_module(f"{__package__}.{module}"), attr)
+
+
+class _LazyCommands(MutableMapping[str, click.Command]):
+    """The group's commands: names known at once, each module imported on first use."""
+
+    def __init__(self) -> None:
+        self._loaded: dict[str, click.Command] = {}
+        self._added: dict[str, click.Command] = {}
+
+    def __getitem__(self, name: str) -> click.Command:
+        if name in self._added:
+            return self._added[name]
+        if name not in COMMANDS:
+            raise KeyError(name)
+        if name not in self._loaded:
+            self._loaded[name] = load_command(name)
+        return self._loaded[name]
+
+    def __setitem__(self, name: str, command: click.Command) -> None:
+        self._added[name] = command
+
+    def __delitem__(self, name: str) -> None:
+        del self._added[name]
+
+    def __iter__(self) -> Iterator[str]:
+        yield from COMMANDS
+        yield from (n for n in self._added if n not in COMMANDS)
+
+    def __len__(self) -> int:
+        return len(COMMANDS) + sum(n not in COMMANDS for n in self._added)
+
+
+class LazyGroup(click.Group):
+    """A click group whose commands are imported when they run or show their help."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.commands = _LazyCommands()
+
+    def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
+        """The command list of ``--help``, from the summaries (no command is imported)."""
+        names = self.list_commands(ctx)
+        if not names:
+            return
+        limit = formatter.width - 6 - max(len(n) for n in names)
+        rows = []
+        for name in names:
+            if name in COMMANDS:
+                text = click.utils.make_default_short_help(COMMANDS[name][2], limit)
+            else:
+                text = self.commands[name].get_short_help_str(limit)
+            rows.append((name, text))
+        with formatter.section("Commands"):
+            formatter.write_dl(rows)
+
+
+def _show_version(ctx: click.Context, param: click.Parameter, value: bool) -> None:
+    if not value or ctx.resilient_parsing:
+        return
+    from .. import __version__
+
+    click.echo(f"ftdesign, version {__version__}")
+    ctx.exit()
+
+
+@click.group(cls=LazyGroup,
+             context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100})
+@click.option("--version", is_flag=True, expose_value=False, is_eager=True,
+              callback=_show_version, help="Show the version and exit.")
 def cli() -> None:
     """Fault-tolerant kinematic design of robot manipulators.
 
@@ -36,22 +146,14 @@ def cli() -> None:
     """
 
 
-def _register() -> None:
-    import importlib
-
-    for module, attr in COMMANDS:
-        mod = importlib.import_module(f"{__package__}.{module}")
-        cli.add_command(getattr(mod, attr))
-
-
-_register()
-
 #: Exceptions that are the user's doing: one line on stderr, exit code 2. ``OSError`` covers
 #: every file problem (missing, a folder, read-only filesystem, parent is a file, disk full).
 USER_ERRORS = (ValueError, TypeError, OSError, MemoryError, RecursionError)
 
 
 def _error_text(exc: BaseException) -> str:
+    from ..outputs import OutputError
+
     if isinstance(exc, MemoryError):
         return "out of memory; use smaller sizes (--samples, --points, ...)"
     if isinstance(exc, RecursionError):  # e.g. a JSON input nested 100,000 levels deep

@@ -23,6 +23,7 @@ from numpy.typing import NDArray
 
 from ..checks import check_count
 from ..limits import MAX_FEASIBILITY_SAMPLES, MAX_JOINTS_7R, MAX_STARTS, check_limit
+from ..probabilities import DEFAULT_CONCENTRATION  # the CLI help reads it without scipy
 from ..progress import ProgressCallback, no_progress
 from ..tolerances import ATOL_EXACT_7R
 from .design import optimal_revolute_jacobian
@@ -30,10 +31,6 @@ from .nearest import NearestSearchFailed
 from .parameterization import TASK_DIM
 
 __all__ = ["FeasibilityStudy", "feasibility_study", "DEFAULT_CONCENTRATION"]
-
-#: Dirichlet concentration of the sampled weights: above 1 concentrates samples near
-#: equal weights, the region the paper asks about.
-DEFAULT_CONCENTRATION = 8.0
 
 
 @dataclass(frozen=True)
