@@ -33,7 +33,7 @@ __all__ = ["BUILDER_MODULES", "displayed", "html_for", "register_html", "registe
 
 #: Modules that register builders when imported; imported (by name, once) on the first
 #: lookup of a kind that has no builder yet.
-BUILDER_MODULES = ("ftdesign.viewer.notebook",)
+BUILDER_MODULES = ("ftdesign.viewer.notebook", "ftdesign.viewer.velocity")
 
 _BUILDERS: dict[str, Callable[[Any], str]] = {}
 _TEXTS: dict[str, Callable[[Any], str]] = {}

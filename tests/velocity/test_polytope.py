@@ -42,7 +42,7 @@ def test_a_box_polytope():
     assert P.guaranteed_speed == pytest.approx(0.5)
     np.testing.assert_allclose(P.centre, [0.0, 0.25])
     assert P.contains([0.0, 0.0]) and not P.contains([0.0, 1.1])
-    assert "facets=4" in repr(P) and P.to_dict()["joints"] == [1, 2, 3]
+    assert "facets=4" in repr(P) and "<table>" in P._repr_html_() and P.to_dict()["joints"] == [1, 2, 3]
 
 
 def test_planar_2r_after_a_failure_is_a_segment():

@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..checks import check_failures, check_jacobian, check_velocity_limits
-from ..display import html_for
+from ..display import displayed
 from ..measures import min_over_possible_sets
 from ..probabilities import failure_set_weights, failure_sets, probabilities_or_equal
 from .speed import speed_and_direction
@@ -24,6 +24,7 @@ from .speed import speed_and_direction
 __all__ = ["VelocityAnalysis", "analyze_velocity"]
 
 
+@displayed("velocity_analysis")
 @dataclass(frozen=True)
 class VelocityAnalysis:
     """Velocity-limited fault tolerance of one Jacobian or of a stack of them.
@@ -137,21 +138,6 @@ class VelocityAnalysis:
             "limiting_directions": self.limiting_directions.tolist(),
             "speed_before_failure": float(self.speed_before_failure),
         }
-
-    def __repr__(self) -> str:
-        m, n = self.jacobian.shape[-2:]
-        if self.shape:
-            F = np.asarray(self.fault_tolerance_velocity)
-            return (f"VelocityAnalysis({F.size} Jacobians {m}x{n}, k={self.failures}, "
-                    f"F_v in [{F.min():.4g}, {F.max():.4g}], median {np.median(F):.4g})")
-        return (f"VelocityAnalysis({m}x{n}, k={self.failures}, "
-                f"F_v={float(self.fault_tolerance_velocity):.6g}, "
-                f"worst_case={float(self.worst_case_velocity):.6g}, "
-                f"guaranteed_speed={np.round(self.guaranteed_speed, 6).tolist()})")
-
-    def _repr_html_(self) -> str | None:
-        """Jupyter display (:mod:`ftdesign.viewer.notebook`)."""
-        return html_for(self, "velocity_analysis")
 
 
 def analyze_velocity(J: ArrayLike, upper: ArrayLike, lower: ArrayLike | None = None, *,

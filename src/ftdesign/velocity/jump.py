@@ -25,12 +25,14 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..checks import check_failures, check_jacobian, check_vector, check_velocity_limits
+from ..display import displayed
 from ..probabilities import failure_sets
 from ..tolerances import TOL_VELOCITY_JUMP
 
 __all__ = ["VelocityJump", "velocity_jump"]
 
 
+@displayed("velocity_jump")
 @dataclass(frozen=True)
 class VelocityJump:
     """Velocity jumps of one configuration and joint velocity, per failure set.
@@ -77,11 +79,6 @@ class VelocityJump:
                                       self.minimum_jump, self.replanned_velocity, strict=True)
             ],
         }
-
-    def __repr__(self) -> str:
-        sets = ", ".join(f"{[int(j) + 1 for j in S]}: {b:.4g}"
-                         for S, b in zip(self.failure_sets, self.minimum_jump, strict=True))
-        return f"VelocityJump(minimum jump per failure set {{{sets}}})"
 
 
 def velocity_jump(J: ArrayLike, qdot: ArrayLike, upper: ArrayLike,

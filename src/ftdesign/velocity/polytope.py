@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..checks import check_failures, check_jacobian, check_velocity_limits
+from ..display import displayed
 from ..probabilities import failure_sets
 from ..tolerances import ATOL_POLYTOPE, RTOL_RANK
 from ._normals import facet_normals, subsets
@@ -31,6 +32,7 @@ __all__ = ["MAX_GENERATORS", "VelocityPolytope", "post_failure_polytopes", "velo
 MAX_GENERATORS = 16
 
 
+@displayed("velocity_polytope")
 @dataclass(frozen=True)
 class VelocityPolytope:
     """The velocity polytope ``{J qdot : lower <= qdot <= upper}`` of one Jacobian.
@@ -103,11 +105,6 @@ class VelocityPolytope:
             "guaranteed_speed": self.guaranteed_speed,
             "limiting_direction": self.limiting_direction.tolist(),
         }
-
-    def __repr__(self) -> str:
-        return (f"VelocityPolytope(m={self.m}, joints={[j + 1 for j in self.joints]}, "
-                f"dimension={self.dimension}, facets={len(self.offsets)}, "
-                f"vertices={len(self.vertices)}, guaranteed_speed={self.guaranteed_speed:.6g})")
 
 
 def _extent(G: NDArray[np.float64], c: NDArray[np.float64]) -> float:
