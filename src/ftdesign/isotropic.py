@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .checks import check_probabilities, check_sigma, check_task_dim, check_vector, check_weights
+from .display import displayed
 from .nullspace import optimal_null_space_row_norms
 from .probabilities import weights_from_probabilities
 from .tolerances import ATOL_ROW_NORMS, ATOL_ROW_NORMS_SUM
@@ -168,6 +169,7 @@ def _rotate_to(U: NDArray[np.float64], m: int, p: int, q: int, t: float,
     diag[q] = a + c - t
 
 
+@displayed("isotropic_design")
 @dataclass(frozen=True)
 class IsotropicDesign:
     """An optimally fault-tolerant isotropic Jacobian and its null space.

@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..display import displayed
 from ..probabilities import check_probabilities, weights_from_probabilities
 from ..progress import ProgressCallback, no_progress
 from ..realize import RobotDesign
@@ -33,6 +34,7 @@ from .ranking import Ranking, rank_family
 __all__ = ["FamilyStudy", "document_kind", "family_from_document", "study_family"]
 
 
+@displayed("family_study")
 @dataclass(frozen=True, eq=False)
 class FamilyStudy:
     """A family, every member's global measures, and the ranking.

@@ -10,7 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..checks import check_jacobian, check_joint_angles
-from ..display import html_for
+from ..display import displayed
 from ..exceptions import RealizationError
 from ..kinematics import DHLink, DHRobot, geometric_jacobian
 from ..kinematics.task import check_robot_kind, robot_task
@@ -59,6 +59,7 @@ def _readonly(a: Any) -> NDArray[np.float64]:
     return arr
 
 
+@displayed("robot_design")
 @dataclass(frozen=True, eq=False)
 class RobotDesign:
     """A robot that realizes a target Jacobian at its design configuration.
@@ -113,10 +114,6 @@ class RobotDesign:
     def realized_jacobian(self) -> NDArray[np.float64]:
         """The task rows of :attr:`full_jacobian` (equal to :attr:`jacobian` to 1e-9)."""
         return self.full_jacobian[list(self.task_rows)]
-
-    def _repr_html_(self) -> str | None:
-        """Jupyter display: DH table, measures and a drawing (:mod:`ftdesign.viewer.notebook`)."""
-        return html_for(self, "robot_design")
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready record: ``robot`` (the kind), ``jacobian``, ``dh``, ``q``, ``base``,

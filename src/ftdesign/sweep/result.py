@@ -9,6 +9,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from ..display import displayed
 from ..tolerances import ATOL_GRID
 
 __all__ = ["DesignResult", "SweepResult", "Variant", "VARIANTS", "FIELDS", "design_from_evaluation"]
@@ -111,6 +112,7 @@ def design_from_evaluation(
     )
 
 
+@displayed("sweep_result")
 @dataclass(frozen=True)
 class SweepResult:
     """All designs of a sweep, both variants.

@@ -1,9 +1,14 @@
 """What result records show in Jupyter: HTML tables and small inline SVG drawings.
 
-The records' ``_repr_html_`` methods find these builders through :mod:`ftdesign.display`,
-where this module registers them when it is imported (``import ftdesign`` does), so the math
-modules import nothing from here. The drawings are plain SVG made with numpy (no
-matplotlib, no script), so they survive in a saved notebook and in any HTML export.
+The records' ``_repr_html_`` and ``__repr__`` (written by
+:func:`ftdesign.display.displayed`) find these builders through :mod:`ftdesign.display`,
+where this module registers them when it is imported (the registry imports it on the first
+display), so the math modules import nothing from here. The drawings are plain SVG made
+with numpy (no matplotlib, no script), so they survive in a saved notebook and in any HTML
+export. Every kind has an HTML builder and a one-line text builder
+(:mod:`ftdesign.viewer._notebook_text`); the builders of the isotropic design, the sweep,
+the failure-tolerant workspace records and the family study are in
+:mod:`ftdesign.viewer._notebook_results`.
 
 - :func:`design_html` -- a :class:`~ftdesign.realize.RobotDesign`: its DH table and design
   configuration, its measures (singular values, post-failure ``sigma_min`` per joint,
@@ -23,104 +28,15 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..display import register_html
+from ..display import register_html, register_text
+from . import _notebook_results, _notebook_text
+from ._html import CSS as _CSS
+from ._html import histogram_svg
+from ._html import num as _f
+from ._html import table as _table
 
 __all__ = ["design_html", "jacobian_analysis_html", "workspace_html", "histogram_svg",
            "robot_svg"]
-
-_CSS = ("<style>.ftd{font-family:system-ui,sans-serif;font-size:13px}"
-        ".ftd table{border-collapse:collapse;margin:4px 16px 8px 0}"
-        ".ftd td,.ftd th{border:1px solid #ccd;padding:2px 7px;text-align:right}"
-        ".ftd th{background:#eef0f4}.ftd caption{text-align:left;font-weight:600}"
-        ".ftd .row{display:flex;flex-wrap:wrap;align-items:flex-start}</style>")
-
-
-def _f(x: float, digits: int = 4) -> str:
-    x = float(x)
-    if not np.isfinite(x):
-        return "&ndash;"
-    if abs(x) < 1e-12:  # rounding residue of an exact zero
-        x = 0.0
-    return f"{x + 0.0:.{digits}g}"
-
-
-def _table(caption: str, header: list[str], rows: list[list[str]]) -> str:
-    head = "".join(f"<th>{h}</th>" for h in header)
-    body = "".join("<tr>" + "".join(f"<td>{c}</td>" for c in r) + "</tr>" for r in rows)
-    return f"<table><caption>{caption}</caption><tr>{head}</tr>{body}</table>"
-
-
-def histogram_svg(values: ArrayLike, *, label: str, bins: int = 24, width: int = 320,
-                  height: int = 180, bars: list[str] | None = None) -> str:
-    """A histogram of ``values`` (or, with ``bars``, one bar per value) as inline SVG.
-
-    Parameters
-    ----------
-    values : array_like, shape (N,)
-        NaN entries are left out.
-    label : str
-        Axis label of the values.
-    bins : int
-    width, height : int
-        Pixels.
-    bars : list of str, optional
-        Draw one labelled bar per value instead of a histogram.
-
-    Returns
-    -------
-    str
-        An ``<svg>`` element.
-
-    Examples
-    --------
-    >>> histogram_svg([0.1, 0.2, 0.2, 0.4], label="F").startswith("<svg")
-    True
-    """
-    v = np.asarray(values, dtype=float).ravel()
-    v = v[np.isfinite(v)] if bars is None else np.nan_to_num(v)
-    left, bottom, top = 44, 34, 10
-    w, h = width - left - 10, height - bottom - top
-    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
-             f'viewBox="0 0 {width} {height}" role="img" aria-label="{html.escape(label)}">',
-             f'<rect width="{width}" height="{height}" fill="white"/>']
-    if bars is not None:
-        heights, labels = v, bars
-        edges = None
-    else:
-        if v.size == 0:
-            return parts[0] + parts[1] + (f'<text x="{width / 2}" y="{height / 2}" '
-                                          'text-anchor="middle">no finite values</text></svg>')
-        lo, hi = float(v.min()), float(v.max())
-        if hi <= lo:
-            lo, hi = lo - 0.5 * max(abs(lo), 1e-3), hi + 0.5 * max(abs(hi), 1e-3)
-        heights, edges = np.histogram(v, bins=bins, range=(lo, hi))
-        labels = None
-    peak = float(np.max(heights)) if len(heights) and np.max(heights) > 0 else 1.0
-    count = len(heights)
-    bw = w / max(count, 1)
-    for k, c in enumerate(heights):
-        bh = h * float(c) / peak
-        parts.append(f'<rect x="{left + k * bw + 0.5:.1f}" y="{top + h - bh:.1f}" '
-                     f'width="{max(bw - 1, 0.5):.1f}" height="{bh:.1f}" fill="#4c72b0"/>')
-        if labels is not None:
-            parts.append(f'<text x="{left + (k + 0.5) * bw:.1f}" y="{top + h + 13}" '
-                         f'font-size="10" text-anchor="middle">{html.escape(labels[k])}</text>')
-    parts.append(f'<line x1="{left}" y1="{top + h}" x2="{left + w}" y2="{top + h}" '
-                 f'stroke="black"/><line x1="{left}" y1="{top}" x2="{left}" y2="{top + h}" '
-                 f'stroke="black"/>')
-    if edges is not None:
-        for x, anchor in ((edges[0], "start"), (edges[-1], "end")):
-            px = left if anchor == "start" else left + w
-            parts.append(f'<text x="{px}" y="{top + h + 13}" font-size="10" '
-                         f'text-anchor="{anchor}">{_f(x, 3)}</text>')
-    parts.append(f'<text x="{left - 4}" y="{top + 8}" font-size="10" text-anchor="end">'
-                 f'{_f(peak, 3)}</text>')
-    ylab = "value" if bars is not None else "count"
-    parts.append(f'<text x="{left + w / 2}" y="{height - 4}" font-size="11" '
-                 f'text-anchor="middle">{html.escape(label)}</text>')
-    parts.append(f'<text x="12" y="{top + h / 2}" font-size="11" text-anchor="middle" '
-                 f'transform="rotate(-90 12 {top + h / 2})">{ylab}</text></svg>')
-    return "".join(parts)
 
 
 def _view(points: NDArray[np.float64], planar: bool) -> NDArray[np.float64]:
@@ -272,3 +188,7 @@ def workspace_html(a: Any) -> str:
 register_html("robot_design", design_html)
 register_html("fault_tolerance_analysis", jacobian_analysis_html)
 register_html("workspace_analysis", workspace_html)
+for _kind, _builder in _notebook_results.HTML_BUILDERS.items():
+    register_html(_kind, _builder)
+for _kind, _builder in _notebook_text.TEXT_BUILDERS.items():
+    register_text(_kind, _builder)
