@@ -15,7 +15,7 @@ from ftdesign.interop import load_urdf
 from ftdesign.interop.examples import example_urdf
 from ftdesign.kinematics import DHLink, DHRobot
 
-PANDA = "{panda}"  # example-robot-data's file, looked up when a test runs
+PANDA = str(example_urdf("panda"))
 EE = "panda_hand_tcp"
 
 
