@@ -16,7 +16,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-pytest.importorskip("numba")
+pytest.importorskip("numba", reason="needs pip install ftdesign[fast]")
 
 from ftdesign._compiled import _threads  # noqa: E402
 from ftdesign._compiled.kinematics import serial_kinematics, serial_poses  # noqa: E402
@@ -138,10 +138,10 @@ def test_one_joint_and_refusals():
 
 
 def test_panda_poses_equal_pinocchio_on_the_threaded_route():
-    pytest.importorskip("pinocchio")
+    pytest.importorskip("pinocchio", reason="needs pip install ftdesign[urdf]")
     from ftdesign._compiled import use_backend
     from ftdesign.interop import load_urdf
-    from ftdesign.interop.examples import example_urdf
+    from tests._extras import example_urdf
 
     chain = load_urdf(example_urdf("panda"), "panda_hand_tcp")
     B = 2 * _threads.PARALLEL_MIN_BATCH

@@ -20,11 +20,11 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-pytest.importorskip("numba")
+pytest.importorskip("numba", reason="needs pip install ftdesign[fast]")
 
 from ftdesign._compiled import AUTO_MIN_BATCH, _threads, use_backend  # noqa: E402
 from ftdesign._compiled.screw import screw_motions, screw_positions  # noqa: E402
-from ftdesign.ftw._spatial_kinematics import ScrewChain  # noqa: E402
+from ftdesign.ftw.spatial._kinematics import ScrewChain  # noqa: E402
 
 #: Agreement with the numpy route, relative to the chain's size.
 RTOL = 1e-12

@@ -29,9 +29,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.linalg import solve_triangular
 
-pytest.importorskip("numba")
+pytest.importorskip("numba", reason="needs pip install ftdesign[fast]")
 
 from ftdesign._compiled import spatial7r as kernels  # noqa: E402
+from ftdesign._compiled import use_backend  # noqa: E402
 from ftdesign.paper_data import EQ24_WEIGHTS  # noqa: E402
 from ftdesign.spatial7r import design as design_module  # noqa: E402
 from ftdesign.spatial7r._residual import IsotropyProblem, row_norms_from_weights  # noqa: E402
@@ -221,8 +222,6 @@ def test_lmder_returns_minpacks_counts_and_stops_at_maxfev():
 
 
 def test_penalty_kernels_are_the_reference_route():
-    from ftdesign._compiled import use_backend
-
     rng = np.random.default_rng(11)
     for _ in range(20):
         w = rng.dirichlet(np.ones(7))
@@ -268,3 +267,38 @@ def test_designs_equal_the_scipy_driven_run(monkeypatch, weights, kwargs):
         ref.exact, ref.starts, ref.solution.best_start)
     assert np.array_equal(fast.jacobian, ref.jacobian)
     assert np.array_equal(fast.weights, ref.weights) and fast.distance == ref.distance
+
+
+@given(st.integers(7, 8), st.integers(0, 7), st.integers(0, 2**32 - 1))
+def test_spatial7r_kernels_equal_the_numpy_reference(n, gauge, seed):
+    from ftdesign.spatial7r._residual import IsotropyProblem
+
+    gauge = gauge % n
+    rng = np.random.default_rng(seed)
+    fast = IsotropyProblem(n, gauge)
+    with use_backend("numpy"):
+        ref = IsotropyProblem(n, gauge)
+    assert fast._kernels is not None and ref._kernels is None
+    x = rng.uniform(-np.pi, np.pi, 3 * (n - 1))
+    v = rng.uniform(0.0, 1.5, n)
+    v[rng.integers(n)] = 0.0  # a joint without linear part
+    for name in ("residual", "jacobian_angles", "jacobian_norms"):
+        np.testing.assert_allclose(getattr(fast, name)(x, v), getattr(ref, name)(x, v),
+                                   rtol=0, atol=1e-14)
+
+
+@given(st.integers(0, 2**32 - 1))
+def test_penalty_norms_kernel_equals_the_numpy_reference(seed):
+    from ftdesign.spatial7r.nearest import _PenaltyProblem
+
+    rng = np.random.default_rng(seed)
+    w = rng.dirichlet(np.ones(7))
+    z = rng.normal(scale=0.1, size=6)
+    fast = _PenaltyProblem(w, int(rng.integers(7)))
+    with use_backend("numpy"):
+        ref = _PenaltyProblem(w, fast.iso.gauge)
+    (s, ds), (s0, ds0) = fast.norms(z), ref.norms(z)
+    # a small norm of entries of order one carries their rounding (seed 432: 47 eps)
+    np.testing.assert_allclose(s, s0, rtol=1e-14,
+                               atol=64 * np.finfo(float).eps * max(1.0, np.abs(s0).max()))
+    np.testing.assert_allclose(ds, ds0, rtol=0, atol=1e-13 * max(1.0, np.abs(ds0).max()))

@@ -4,7 +4,7 @@ numba is optional. Nothing here imports it at import time: :func:`resolve_backen
 looks it up, and the kernels in :mod:`ftdesign._compiled.postfailure` are imported when a
 computation runs on the ``numba`` backend. Without numba, ``"auto"`` selects the numpy
 route of :mod:`ftdesign.measures`, which is the reference: both give the same values to
-``1e-10`` relative (``tests/test_compiled.py`` checks it).
+``1e-10`` relative (``tests/_compiled/test_postfailure.py`` checks it).
 
 Backends
 --------

@@ -1,6 +1,6 @@
 """Compiled (numba) kinematics of a chain in screw form: positions and rigid motions.
 
-The chain is that of :class:`ftdesign.ftw._spatial_kinematics.ScrewChain`: joint ``j``
+The chain is that of :class:`ftdesign.ftw.spatial._kinematics.ScrewChain`: joint ``j``
 moves points by the screw motion ``g_j(q)`` about the unit direction ``w_j`` through the
 point ``a_j`` (revolute, ``x -> a_j + c r + s (w_j x r) + (1 - c)(w_j . r) w_j`` with
 ``r = x - a_j``) or along ``w_j`` (prismatic, ``x -> x + q w_j``).

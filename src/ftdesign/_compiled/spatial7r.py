@@ -7,7 +7,7 @@ entries, in the order of ``numpy.triu_indices(6)``), its derivatives with respec
 free angles and to the linear-velocity norms; and the penalized residual ``[R; mu z]`` of
 the nearest-weights search with its Jacobian
 (``ftdesign.spatial7r.nearest._PenaltyProblem``). Compiled without fastmath, they agree
-with the numpy ones to rounding (``tests/test_compiled.py``).
+with the numpy ones to rounding (``tests/_compiled/test_spatial7r.py``).
 
 A Levenberg-Marquardt run evaluates them a few hundred times on a 6 x 7 matrix, so the run
 is compiled too: :func:`lmder` is MINPACK's ``lmder`` calling them directly, without the
