@@ -35,7 +35,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("kinematics",),
     ("arm",),
     ("measures", "nullspace", "isotropic", "velocity"),
-    ("realize", "spatial7r", "multifailure", "sweep", "analysis", "ftw"),
+    ("realize", "spatial7r", "multifailure", "sweep", "analysis", "ftw", "completion"),
     ("interop",),
     ("family",),
     ("viewer",),
