@@ -43,7 +43,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ._compiled import resolve_backend
 from .checks import check_failures, check_jacobian
-from .display import html_for
+from .display import displayed
 from .nullspace import optimal_fault_tolerance
 from .probabilities import (
     failure_set_weights,
@@ -560,6 +560,7 @@ def _relative(sv_post: NDArray[np.float64], sv: NDArray[np.float64]) -> NDArray[
         return np.where(pre[..., None] > 0, reduced / pre[..., None], np.nan)
 
 
+@displayed("fault_tolerance_analysis")
 @dataclass(frozen=True)
 class FaultToleranceAnalysis:
     """Fault-tolerance analysis of one Jacobian, or of a stack of them.
@@ -679,10 +680,6 @@ class FaultToleranceAnalysis:
         """Minimum over the failure sets that can occur (weight > 0), shape (...)
         (:func:`worst_case_possible`)."""
         return min_over_possible_sets(self.post_failure_sigma_min, self.set_weights)
-
-    def _repr_html_(self) -> str | None:
-        """Jupyter display: summary table and histogram (:mod:`ftdesign.viewer.notebook`)."""
-        return html_for(self, "fault_tolerance_analysis")
 
     def to_dict(self) -> dict:
         """JSON-ready dictionary for a single Jacobian; joints numbered from 1.
