@@ -65,14 +65,13 @@ def family(design_file: str, link_radius: float, total_length: float, joint_limi
     fam, p = family_from_document(doc_in, probs)
     chosen = ints(members, "--members")
     if chosen is not None:
-        fam = fam.select([k - 1 for k in chosen])
-    limits = floats(joint_limits, "--joint-limits")
-    if limits is not None:
-        if len(limits) != 2 * fam.n:
-            raise UsageFailure(f"--joint-limits needs 2 values per joint ({2 * fam.n}), got "
-                               f"{len(limits)}")
-        limits = tuple((float(np.radians(lo)), float(np.radians(hi)))
-                       for lo, hi in zip(limits[0::2], limits[1::2], strict=True))
+        bad = [k for k in chosen if not 1 <= k <= len(fam.members)]
+        if bad or not chosen:
+            raise UsageFailure(f"--members must be numbers from 1 to {len(fam.members)} (the "
+                               f"family has {len(fam.members)} members), got "
+                               f"{' '.join(str(k) for k in bad)}")
+        fam = fam.select(chosen, first=1, name="--members")
+    limits = _limits(joint_limits, fam.n)
     settings = FamilySettings.preset(preset, total_length=total_length,
                                      link_radius=link_radius, joint_limits=limits, seed=seed)
     if workers is None and scheduler is None:

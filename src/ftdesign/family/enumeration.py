@@ -216,9 +216,24 @@ class Family:
     def n(self) -> int:
         return int(self.weights.size)
 
-    def select(self, indices: Sequence[int]) -> Family:
-        """The same family with only the members ``indices`` (0-based, in that order); the
-        counts and the explanation still describe the whole family.
+    def select(self, indices: Sequence[int], *, first: int = 0,
+               name: str = "indices") -> Family:
+        """The same family with only the members ``indices`` (in that order); the counts and
+        the explanation still describe the whole family.
+
+        Parameters
+        ----------
+        indices : sequence of int
+            Distinct member numbers: each member is one robot, measured once.
+        first : int
+            The number of the first member: 0 (Python) or 1 (the command line).
+        name : str
+            What ``indices`` are called in error messages (e.g. ``"--members"``).
+
+        Raises
+        ------
+        ValueError
+            If ``indices`` is empty, holds a number out of range or a member twice.
 
         Examples
         --------
@@ -227,11 +242,17 @@ class Family:
         >>> [m.index for m in fam.select([2, 0]).members]
         [2, 0]
         """
-        idx = [int(i) for i in indices]
+        given = [int(i) for i in indices]
+        idx = [i - int(first) for i in given]
         bad = [i for i in idx if not 0 <= i < len(self.members)]
         if bad or not idx:
-            raise ValueError(f"member indices must be in 0..{len(self.members) - 1} and not "
-                             f"empty, got {list(indices)}")
+            raise ValueError(f"{name}: member indices must be in {first}.."
+                             f"{len(self.members) - 1 + first} and not empty, got {given}")
+        twice = sorted({g for g in given if given.count(g) > 1})
+        if twice:
+            raise ValueError(f"{name}: member indices must be distinct (each member is one "
+                             f"robot, measured once): {', '.join(map(str, twice))} given "
+                             f"twice, got {given}")
         return Family(self.kind, self.source, self.jacobian, self.weights,
                       tuple(self.members[i] for i in idx), dict(self.counts),
                       self.explanation)
