@@ -20,7 +20,13 @@ See docs/velocity.md for the definitions.
 
 from .analysis import VelocityAnalysis, analyze_velocity
 from .jump import VelocityJump, velocity_jump
-from .polytope import VelocityPolytope, post_failure_polytopes, velocity_polytope
+from .polytope import (
+    VelocityPolytope,
+    polygon_vertices,
+    polytope_slice,
+    post_failure_polytopes,
+    velocity_polytope,
+)
 from .speed import guaranteed_speed, speed_and_direction
 
 __all__ = [
@@ -29,6 +35,8 @@ __all__ = [
     "VelocityPolytope",
     "analyze_velocity",
     "guaranteed_speed",
+    "polygon_vertices",
+    "polytope_slice",
     "post_failure_polytopes",
     "speed_and_direction",
     "velocity_jump",

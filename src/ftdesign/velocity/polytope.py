@@ -25,7 +25,8 @@ from ..tolerances import ATOL_POLYTOPE, RTOL_RANK
 from ._normals import facet_normals, subsets
 from .speed import speed_and_direction
 
-__all__ = ["MAX_GENERATORS", "VelocityPolytope", "post_failure_polytopes", "velocity_polytope"]
+__all__ = ["MAX_GENERATORS", "VelocityPolytope", "polygon_vertices", "polytope_slice",
+           "post_failure_polytopes", "velocity_polytope"]
 
 #: Vertex enumeration visits the ``2^n`` sign patterns of the generators; more than this
 #: many joints is refused (16 joints give 65,536 candidates).
@@ -251,3 +252,65 @@ def post_failure_polytopes(J: ArrayLike, upper: ArrayLike, lower: ArrayLike | No
         out.append(_polytope(J[:, keep].copy(), lo[keep].copy(), hi[keep].copy(),
                              tuple(int(j) for j in keep), float(r[s]), u[s].copy()))
     return tuple(out)
+
+
+def polygon_vertices(points: ArrayLike) -> NDArray[np.float64]:
+    """Vertices of a convex polygon in the plane, counter-clockwise about their centroid.
+
+    Parameters
+    ----------
+    points : array_like, shape (K, 2)
+        The vertices, in any order (a 2-D polytope's :attr:`VelocityPolytope.vertices`).
+
+    Returns
+    -------
+    ndarray, shape (K, 2)
+
+    Examples
+    --------
+    >>> polygon_vertices([[1, 1], [-1, -1], [1, -1], [-1, 1]]).tolist()
+    [[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]]
+    """
+    P = np.asarray(points, dtype=float).reshape(-1, 2)
+    c = P.mean(axis=0)
+    return P[np.argsort(np.arctan2(P[:, 1] - c[1], P[:, 0] - c[0]), kind="stable")]
+
+
+def polytope_slice(polytope: VelocityPolytope, plane: ArrayLike) -> NDArray[np.float64]:
+    """The section of a polytope by a plane through the origin, as a polygon.
+
+    Parameters
+    ----------
+    polytope : VelocityPolytope
+    plane : array_like, shape (2, m)
+        Two orthonormal vectors spanning the plane (for the ``xy`` plane of a position
+        task, ``[[1, 0, 0], [0, 1, 0]]``).
+
+    Returns
+    -------
+    ndarray, shape (K, 2)
+        Polygon vertices in the plane's coordinates, counter-clockwise (:func:`polygon_vertices`).
+        The disc of radius ``guaranteed_speed`` about the origin lies inside.
+
+    Examples
+    --------
+    >>> cube = velocity_polytope(np.eye(3), 1.0)
+    >>> polytope_slice(cube, [[1, 0, 0], [0, 1, 0]]).tolist()
+    [[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]]
+    """
+    B = np.asarray(plane, dtype=float)
+    if B.shape != (2, polytope.m) or not np.allclose(B @ B.T, np.eye(2), atol=ATOL_POLYTOPE):
+        raise ValueError(f"plane must be two orthonormal vectors of length {polytope.m}, got "
+                         f"{B.tolist()}")
+    A = polytope.normals @ B.T  # (F, 2)
+    b = polytope.offsets
+    keep = np.linalg.norm(A, axis=1) > ATOL_POLYTOPE  # a facet parallel to the plane: 0 <= b
+    A, b = A[keep], b[keep]
+    i, j = np.triu_indices(len(A), 1)
+    det = A[i, 0] * A[j, 1] - A[i, 1] * A[j, 0]
+    ok = np.abs(det) > ATOL_POLYTOPE
+    i, j, det = i[ok], j[ok], det[ok]
+    x = np.c_[(b[i] * A[j, 1] - b[j] * A[i, 1]) / det, (A[i, 0] * b[j] - A[j, 0] * b[i]) / det]
+    tol = ATOL_POLYTOPE * max(_extent(polytope.generators, polytope.centre), 1.0)
+    x = x[np.all(x @ A.T <= b + tol, axis=1)]
+    return polygon_vertices(x[_unique_rows(x, tol)])
