@@ -130,13 +130,13 @@ def check_planar(study, family, settings):
         assert np.allclose(got, ref, atol=1e-12), float(np.max(np.abs(got - ref)))
         # the collision ban's reference areas against the exact planar FTW
         e = m.exclusion_ftw
-        r = planar_ftw(L, m.ftw.artificial_limits, None, w,
+        r = planar_ftw(L, w, artificial_limits=m.ftw.artificial_limits,
                        resolution=settings.exclusion_resolution)
-        gap = abs(e.ftw_area["none"] - r.ftw_area)
+        gap = abs(e.ftw_area["none"] - r.ftw_measure)
         # W(A) from sampled self-motions (inner) and sampled lock angles (outer): a few
         # boundary cells, well within the grid's own error estimate
         assert gap <= max(r.error_estimate, 2 * e.cell_measure), (e.ftw_area["none"],
-                                                                   r.ftw_area)
+                                                                   r.ftw_measure)
         gaps.append(gap)
     return t_plain / 2000, t_coal / 2000, max(gaps)
 

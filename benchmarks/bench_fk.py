@@ -38,7 +38,7 @@ import numpy as np
 
 from ftdesign._compiled import use_backend
 from ftdesign._compiled.kinematics import serial_kinematics, serial_poses
-from ftdesign.ftw._spatial_kinematics import screw_chain
+from ftdesign.ftw.spatial._kinematics import screw_chain
 from ftdesign.interop import load_urdf
 from ftdesign.interop.examples import example_urdf
 

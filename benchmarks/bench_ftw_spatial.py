@@ -46,9 +46,9 @@ def _limits(chain, fraction: float) -> np.ndarray:
 
 
 def _volumes(r) -> str:
-    t = ", ".join(f"{v:.4f}" for v in r.tolerant_area)
-    return (f"|W(A)| = {r.pre_failure_area:.4f} m^3, |W ∩ T_i| = [{t}] m^3, "
-            f"|FTW| = {r.ftw_area:.4f} m^3, R(A) = {r.expected_tolerant_area:.4f} m^3")
+    t = ", ".join(f"{v:.4f}" for v in r.tolerant_measure)
+    return (f"|W(A)| = {r.pre_failure_measure:.4f} m^3, |W ∩ T_i| = [{t}] m^3, "
+            f"|FTW| = {r.ftw_measure:.4f} m^3, R(A) = {r.expected_tolerant_measure:.4f} m^3")
 
 
 def check_coarse(chain, A, resolution: int, lock_samples: int, workers: int,
@@ -62,17 +62,18 @@ def check_coarse(chain, A, resolution: int, lock_samples: int, workers: int,
                             lock_samples=lock_samples)
     t_ref = time.perf_counter() - t
     assert ref.grid == fast.grid, "the reference must use the fast path's grid"
-    bound = fast.extra["volume_error_bound"]
-    diffs = [abs(fast.pre_failure_area - ref.pre_failure_area), abs(fast.ftw_area - ref.ftw_area)]
-    diffs += [abs(a - b) for a, b in zip(fast.tolerant_area, ref.tolerant_area, strict=True)]
+    bound = fast.budget.volume_error_bound
+    diffs = [abs(fast.pre_failure_measure - ref.pre_failure_measure),
+             abs(fast.ftw_measure - ref.ftw_measure)]
+    diffs += [abs(a - b) for a, b in zip(fast.tolerant_measure, ref.tolerant_measure, strict=True)]
     assert max(diffs) <= bound, (
         f"fast path and reference differ by {max(diffs):.4g} m^3, above the stated bound "
         f"{bound:.4g} m^3")
     mism = [int((fast.pre_failure ^ ref.pre_failure).sum())]
     mism += [int((fast.tolerant[i] & fast.pre_failure ^ ref.tolerant[i] & ref.pre_failure).sum())
              for i in range(fast.n)]
-    allowed = [fast.extra["error_bound_voxels"]["pre_failure"]]
-    allowed += fast.extra["error_bound_voxels"]["tolerant"]
+    allowed = [fast.budget.error_bound_voxels.pre_failure]
+    allowed += list(fast.budget.error_bound_voxels.tolerant)
     assert all(m <= a for m, a in zip(mism, allowed, strict=True)), (
         f"mismatched voxels {mism} exceed the stated error in voxels {allowed}")
     n_cells = fast.grid.n_cells
@@ -114,7 +115,7 @@ def main() -> None:
     r = spatial_workspace(chain, artificial_limits=A, resolution=args.resolution,
                           lock_samples=args.lock_samples, workers=args.workers)
     wall = time.perf_counter() - t
-    e = r.extra
+    e = r.details()
     print(f"fine grid: {'x'.join(map(str, r.grid.shape))} voxels "
           f"(edge {1000 * r.grid.cell_size:.1f} mm), {args.lock_samples} lock angles per "
           f"joint, {args.workers} workers")

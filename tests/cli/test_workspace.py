@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from ftdesign.cli.main import main
-from ftdesign.ftw import planar_ftw
+from ftdesign.ftw.planar import planar_ftw
 from ftdesign.schemas import validate
 
 LIMITS = ["--artificial-limits", -60, 60, -90, 90, -90, 90]
@@ -22,6 +22,7 @@ def run(capsys, *args):
 
 
 def run_json(capsys, *args):
+    pytest.importorskip("jsonschema", reason="needs pip install ftdesign[test]")  # validate
     code, out, err = run(capsys, *args, "--json")
     assert code == 0, err
     doc = json.loads(out)
@@ -39,13 +40,13 @@ def tasks_file(tmp_path_factory):
 def test_json_matches_the_library(capsys):
     doc = run_json(capsys, "workspace", "--links", 1, 1, 1, *LIMITS, "--probabilities",
                    0.2, 0.3, 0.5, "--resolution", 64)
-    r = planar_ftw([1, 1, 1], np.radians([[-60, 60], [-90, 90], [-90, 90]]),
-                   probabilities=[0.2, 0.3, 0.5], resolution=64)
-    assert doc["schema"] == "ftdesign/workspace/1" and doc["robot"] == "planar"
+    r = planar_ftw([1, 1, 1], [0.2, 0.3, 0.5], resolution=64,
+                   artificial_limits=np.radians([[-60, 60], [-90, 90], [-90, 90]]))
+    assert doc["schema"] == "ftdesign/workspace/2" and doc["robot"] == "planar"
     for key in ("pre_failure_area", "ftw_area", "expected_tolerant_area", "expected_fraction",
                 "error_estimate"):
-        assert doc[key] == pytest.approx(getattr(r, key))
-    assert doc["tolerant_area"] == pytest.approx(r.tolerant_area.tolist())
+        assert doc[key] == pytest.approx(getattr(r, key.replace("_area", "_measure")))
+    assert doc["tolerant_area"] == pytest.approx(r.tolerant_measure.tolist())
     assert np.allclose(doc["artificial_limits"], [[-60, 60], [-90, 90], [-90, 90]], atol=1e-12)
     assert doc["resolution"] == 64 and doc["joints"] == [1, 2, 3]
     assert doc["probabilities"] == [0.2, 0.3, 0.5]
@@ -101,7 +102,7 @@ def test_planar_design_document_and_plots(capsys, tmp_path):
     (["--links", 1, 1, 1, "--optimize-limits", "--objective", "tasks"], "needs --tasks"),
     (["--links", 1, 1, 1, "--optimize-links"], "goes with --optimize-limits"),
     (["--links", 1, 1, 1, "--joint-limits", -10, 10, -10, 10, -10, 10, *LIMITS],
-     "inside its joint_limits"),
+     "--artificial-limits of joint 1 must lie inside --joint-limits -10 10 (deg), got -60 60"),
     (["--urdf", "x.urdf"], "needs --ee"),
     (["--links", 1, 1, 1, "--ee", "tool"], "--ee goes with --urdf"),
 ])

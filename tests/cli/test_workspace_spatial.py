@@ -14,6 +14,7 @@ from tests.ftw.test_spatial import ARM_4R
 def test_command_line_runs_a_dh_arm_through_the_spatial_code(capsys, tmp_path):
     """``ftdesign workspace --dh`` reaches spatial_workspace: the document validates and
     its volumes are the library's (same defaults, same seed)."""
+    pytest.importorskip("jsonschema", reason="needs pip install ftdesign[test]")  # validate
     from ftdesign.cli.main import main
     from ftdesign.schemas import validate
 
@@ -27,7 +28,7 @@ def test_command_line_runs_a_dh_arm_through_the_spatial_code(capsys, tmp_path):
     validate(doc)
     lib = spatial_workspace(dh_chain(ARM_4R), [0.1, 0.2, 0.3, 0.4], resolution=8)
     assert doc["dimension"] == 3 and doc["estimate_direction"] == "two-sided"
-    assert doc["tolerant_area"] == pytest.approx(lib.tolerant_area.tolist())
-    assert doc["pre_failure_area"] == pytest.approx(lib.pre_failure_area)
+    assert doc["tolerant_area"] == pytest.approx(lib.tolerant_measure.tolist())
+    assert doc["pre_failure_area"] == pytest.approx(lib.pre_failure_measure)
     assert [p.rsplit("/", 1)[-1] for p in doc["plots"]] == ["workspace_sets.png",
                                                             "workspace_reliability.png"]

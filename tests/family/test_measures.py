@@ -18,7 +18,7 @@ from ftdesign.ftw.planar import planar_ftw
 from ftdesign.kinematics import DHLink, DHRobot
 from ftdesign.realize import realize_planar
 
-pytest.importorskip("pinocchio")
+pytest.importorskip("pinocchio", reason="needs pip install ftdesign[urdf]")
 
 #: Small enough for a test (about a second per planar member).
 TINY = FamilySettings.preset(
@@ -70,11 +70,11 @@ def test_sampled_distribution_agrees_with_the_planar_kernel():
 def test_exclusion_without_a_ban_matches_the_exact_ftw():
     L = [1 / 3, 1 / 3, 1 / 3]
     e = planar_exclusion(L, A, _free, resolution=48, lock_samples=60, samples=180)
-    r = planar_ftw(L, A, resolution=48)
+    r = planar_ftw(L, artificial_limits=A, resolution=48)
     assert len(set(e.ftw_area.values())) == 1
-    assert e.ftw_area["none"] == pytest.approx(r.ftw_area, abs=2 * e.cell_measure)
-    assert e.pre_failure_area["none"] == pytest.approx(r.pre_failure_area, rel=0.01)
-    assert e.expected_tolerant_area["none"] == pytest.approx(r.expected_tolerant_area,
+    assert e.ftw_area["none"] == pytest.approx(r.ftw_measure, abs=2 * e.cell_measure)
+    assert e.pre_failure_area["none"] == pytest.approx(r.pre_failure_measure, rel=0.01)
+    assert e.expected_tolerant_area["none"] == pytest.approx(r.expected_tolerant_measure,
                                                              rel=0.01)
 
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ftdesign.ftw._chain import (
+from ftdesign.ftw.planar._chain import (
     Chain,
     after_first_joint,
     arc_cos_range,

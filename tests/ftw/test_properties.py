@@ -8,8 +8,8 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ftdesign.ftw import planar_ftw, planar_membership
-from ftdesign.ftw.closed_form import annuli_area, full_turn_annuli
+from ftdesign.ftw.planar import planar_ftw, planar_membership
+from ftdesign.ftw.planar.closed_form import annuli_area, full_turn_annuli
 
 RES = 24
 
@@ -39,17 +39,17 @@ def probabilities(draw, n=3):
 @given(arms(), probabilities())
 def test_expected_area_is_at_most_the_workspace(arm, p):
     lengths, A = arm
-    r = planar_ftw(lengths, A, probabilities=p, resolution=RES)
-    assert r.expected_tolerant_area <= r.pre_failure_area + 1e-12
+    r = planar_ftw(lengths, p, artificial_limits=A, resolution=RES)
+    assert r.expected_tolerant_measure <= r.pre_failure_measure + 1e-12
     assert 0.0 <= r.expected_fraction <= 1.0
-    assert r.ftw_area <= r.tolerant_area.min() + 1e-12
+    assert r.ftw_measure <= r.tolerant_measure.min() + 1e-12
 
 
 @settings(max_examples=25)
 @given(arms())
 def test_ftw_lies_in_every_tolerant_set(arm):
     lengths, A = arm
-    r = planar_ftw(lengths, A, resolution=RES)
+    r = planar_ftw(lengths, artificial_limits=A, resolution=RES)
     for i in range(3):
         assert not np.any(r.ftw & ~r.tolerant[i])
     assert not np.any(r.ftw & ~r.pre_failure)
@@ -65,8 +65,8 @@ def test_shrinking_a_never_shrinks_a_tolerant_set(arm, fractions):
     lo = A[:, 0] + width * np.minimum(f[:, 0], f[:, 1])
     hi = A[:, 0] + width * np.maximum(f[:, 0], f[:, 1])
     B = np.stack([lo, hi], axis=1)
-    big = planar_ftw(lengths, A, resolution=RES)
-    small = planar_ftw(lengths, B, resolution=RES)
+    big = planar_ftw(lengths, artificial_limits=A, resolution=RES)
+    small = planar_ftw(lengths, artificial_limits=B, resolution=RES)
     assert not np.any(big.tolerant & ~small.tolerant)  # T_i(B) contains T_i(A)
     assert not np.any(small.pre_failure & ~big.pre_failure)  # W(B) lies in W(A)
 
@@ -77,9 +77,9 @@ def test_weight_on_one_joint_gives_its_tolerant_area(arm, i):
     lengths, A = arm
     p = np.zeros(3)
     p[i] = 0.7
-    r = planar_ftw(lengths, A, probabilities=p, resolution=RES)
-    assert r.expected_tolerant_area == r.tolerant_area[i]
-    assert r.expected_tolerant_area == float((r.pre_failure & r.tolerant[i]).sum()) \
+    r = planar_ftw(lengths, p, artificial_limits=A, resolution=RES)
+    assert r.expected_tolerant_measure == r.tolerant_measure[i]
+    assert r.expected_tolerant_measure == float((r.pre_failure & r.tolerant[i]).sum()) \
         * r.grid.cell_measure
 
 
@@ -91,7 +91,7 @@ def test_forward_kinematics_points_are_members(arm, seed):
     th = rng.uniform(A[:, 0], A[:, 1], (50, 3))
     cum = np.cumsum(th, axis=1)
     pts = np.stack([(lengths * np.cos(cum)).sum(1), (lengths * np.sin(cum)).sum(1)], 1)
-    W, T = planar_membership(lengths, A, pts)
+    W, T = planar_membership(lengths, pts, artificial_limits=A)
     assert W.all()
     # a point in T_i is reached with joint i locked at a random angle of A_i: check one
     # lock angle per point by the IK of the other two joints
@@ -100,8 +100,8 @@ def test_forward_kinematics_points_are_members(arm, seed):
             lam = rng.uniform(*A[i])
             lims = np.tile([-np.inf, np.inf], (3, 1))
             lims[i] = (lam, lam)
-            w, _ = planar_membership(lengths, np.where(np.isfinite(lims), lims,
-                                                       [[-np.pi, np.pi]] * 3), pts[k:k + 1])
+            w, _ = planar_membership(lengths, pts[k:k + 1], artificial_limits=np.where(
+                np.isfinite(lims), lims, [[-np.pi, np.pi]] * 3))
             assert w[0]
 
 

@@ -10,13 +10,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import ndimage
 
-from ftdesign.ftw._spatial_kinematics import screw_chain
 from ftdesign.ftw.spatial import (
     check_spatial_arm,
     spatial_reference,
     spatial_tasks,
     spatial_workspace,
 )
+from ftdesign.ftw.spatial._kinematics import screw_chain
 from ftdesign.interop.dh import dh_chain
 from ftdesign.kinematics import DHLink, DHRobot, forward_kinematics, geometric_jacobian
 
@@ -109,7 +109,7 @@ def test_damped_step_stays_solvable_at_the_damping_floor():
     """Rows of J that are multiples of each other (two active joints moving the point in
     one direction) make J J^T singular; the damping floor must survive rounding against
     its entries (1e-9 of the arm's size squared does not: s + mu^2 == s)."""
-    from ftdesign.ftw._spatial_ik import _DAMPING_MIN, _dls_step
+    from ftdesign.ftw.spatial._ik import _DAMPING_MIN, _dls_step
 
     J = np.array([[[0.3, 0.2, 0.0], [0.6, 0.4, 0.0], [0.0, 0.0, 0.0]]])
     e = np.array([[0.01, 0.02, 0.0]])
@@ -161,8 +161,8 @@ def test_4r_unlimited_matches_closed_forms(full_4r):
     shell = (rad >= lo) & (rad <= hi)
     _assert_matches_near_boundary(r.tolerant[3], shell, 0.05)
     exact = 4 / 3 * np.pi * (hi**3 - lo**3)
-    assert abs(r.tolerant_area[3] - exact) <= r.extra["volume_error_bound"]
-    assert r.ftw_area == 0.0
+    assert abs(r.tolerant_measure[3] - exact) <= r.budget.volume_error_bound
+    assert r.ftw_measure == 0.0
     assert r.estimate_direction == "two-sided"
 
 
@@ -182,8 +182,8 @@ def test_idle_joint_gets_one_lock_angle_and_keeps_the_workspace():
     leaves W_5(lambda) = W(C), so T_5 = W(C) = W(A) when A = C."""
     arm = DHRobot(ARM_4R.links + (DHLink(0.0, 0.0, 0.0),))
     r = spatial_workspace(dh_chain(arm), **FAST)
-    assert r.extra["idle_joints"] == [5]
-    assert r.extra["lock_angles"][4] == 1
+    assert r.run.idle_joints == (5,)
+    assert r.run.lock_angles[4] == 1
     W, T5 = r.pre_failure, r.tolerant[4]
     assert (W ^ T5).sum() <= 0.02 * W.sum()
 
@@ -219,10 +219,10 @@ def test_one_hot_probabilities_give_that_joints_tolerant_volume(chain_4r, joint,
     A = [[-2.0, 2.0], [-1.5, 1.5], [-2.5, 2.5], [-1.0, 2.0]]
     r = spatial_workspace(chain_4r, probabilities=p, artificial_limits=A, seed=seed,
                           resolution=8, lock_samples=3)
-    assert r.expected_tolerant_area == pytest.approx(r.tolerant_area[joint])
-    assert r.expected_tolerant_area <= r.pre_failure_area + 1e-12
+    assert r.expected_tolerant_measure == pytest.approx(r.tolerant_measure[joint])
+    assert r.expected_tolerant_measure <= r.pre_failure_measure + 1e-12
     assert np.all(r.ftw <= r.tolerant) and np.all(r.ftw <= r.pre_failure)
-    assert r.ftw_area <= r.tolerant_area.min() + 1e-12
+    assert r.ftw_measure <= r.tolerant_measure.min() + 1e-12
     assert np.all((r.reliability > 0) <= r.pre_failure)
 
 
@@ -242,7 +242,7 @@ def test_shrinking_A_never_shrinks_any_tolerant_set(chain_4r, K, data):
                                 lock_samples=b - a + 1)
     assert r_small.grid == r_big.grid
     assert np.all(r_big.tolerant <= r_small.tolerant)
-    assert np.all(r_small.tolerant_area >= r_big.tolerant_area - 1e-12)
+    assert np.all(r_small.tolerant_measure >= r_big.tolerant_measure - 1e-12)
 
 
 # --- the reference, determinism, distribution ------------------------------------------------
@@ -257,9 +257,9 @@ def test_fast_path_agrees_with_the_per_voxel_reference(chain_4r):
     ref = spatial_reference(chain_4r, **kw, pool=1024, starts=3)
     assert ref.grid == fast.grid
     cm = fast.grid.cell_measure
-    bound = fast.extra["volume_error_bound"]
-    assert abs(fast.pre_failure_area - ref.pre_failure_area) <= bound
-    assert np.all(np.abs(fast.tolerant_area - ref.tolerant_area) <= bound)
+    bound = fast.budget.volume_error_bound
+    assert abs(fast.pre_failure_measure - ref.pre_failure_measure) <= bound
+    assert np.all(np.abs(fast.tolerant_measure - ref.tolerant_measure) <= bound)
     # the two decide voxel centres the same way except near boundaries
     n_diff = int((fast.pre_failure ^ ref.pre_failure).sum())
     assert n_diff <= 0.05 * ref.pre_failure.sum() + 2
@@ -277,7 +277,7 @@ def test_same_answer_whatever_the_workers_and_chunks(chain_4r):
 
 
 def test_dask_path_gives_the_local_answer(chain_4r):
-    distributed = pytest.importorskip("distributed")
+    distributed = pytest.importorskip("distributed", reason="needs pip install ftdesign[dask]")
     kw = {"resolution": 8, "lock_samples": 3}
     local = spatial_workspace(chain_4r, **kw)
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
@@ -302,10 +302,9 @@ def test_progress_reaches_the_total_and_the_record_is_json(chain_4r):
 def test_unrefined_sets_contain_only_hit_voxels(chain_4r):
     refined = spatial_workspace(chain_4r, **FAST)
     raw = spatial_workspace(chain_4r, **FAST, refine=False)
-    assert raw.extra["ik_problems"] == 0
+    assert raw.run.ik_problems == 0
     # the refinement only decides voxels in the band: far from it both agree
-    assert (raw.pre_failure ^ refined.pre_failure).sum() <= refined.extra[
-        "ik_decided_voxels"]["pre_failure"]
+    assert (raw.pre_failure ^ refined.pre_failure).sum() <= refined.run.ik_decided_voxels.pre_failure
 
 
 # --- checks -------------------------------------------------------------------------------
@@ -329,15 +328,15 @@ def test_checks_name_the_bad_argument(chain_4r):
 
 
 def test_panda_urdf_runs_and_finds_its_idle_flange_joint():
-    pytest.importorskip("pinocchio")
+    pytest.importorskip("pinocchio", reason="needs pip install ftdesign[urdf]")
     from ftdesign.interop import load_urdf
-    from ftdesign.interop.examples import example_urdf
+    from tests._extras import example_urdf
 
     try:
         chain = load_urdf(example_urdf("panda"), "panda_hand_tcp")
     except FileNotFoundError:
         pytest.skip("example-robot-data is not installed")
     r = spatial_workspace(chain, resolution=8, lock_samples=2, points=1 << 15)
-    assert r.extra["idle_joints"] == [7]
-    assert r.pre_failure_area > 0
+    assert r.run.idle_joints == (7,)
+    assert r.pre_failure_measure > 0
     assert r.tolerant[3].sum() == 0  # the elbow fixes the shoulder-wrist distance

@@ -6,7 +6,7 @@ import matplotlib.image as mpimg
 import numpy as np
 import pytest
 
-from ftdesign.ftw.result import FailureTolerantWorkspace, WorkspaceGrid
+from ftdesign.ftw import FailureTolerantWorkspace, WorkspaceGrid
 from ftdesign.plotting.ftw_spatial import (
     plot_reliability_3d,
     plot_reliability_slice,
@@ -25,8 +25,8 @@ def record():
     W = r <= 0.9
     T = np.stack([W & (c[..., 2] > 0), r <= 0.6])
     return FailureTolerantWorkspace.from_masks(
-        g, W, T, [0.25, 0.75], [[-1, 1], [-1, 1]], [[-2, 2], [-2, 2]], lock_samples=4,
-        estimate_direction="two-sided")
+        g, W, T, [0.25, 0.75], physical_limits=[[-2, 2], [-2, 2]],
+        artificial_limits=[[-1, 1], [-1, 1]], lock_samples=4, estimate_direction="two-sided")
 
 
 def test_slice_point_is_the_largest_horizontal_section(record):
@@ -70,7 +70,7 @@ def test_bad_arguments(record):
         plot_set_slice(record, "z", 5.0)
     g2 = WorkspaceGrid(2, (0.0, 0.0), 1.0, (2, 2))
     flat = FailureTolerantWorkspace.from_masks(
-        g2, np.ones((2, 2), bool), np.ones((1, 2, 2), bool), [1.0], [[-1, 1]], [[-1, 1]],
-        lock_samples=2, estimate_direction="outer")
+        g2, np.ones((2, 2), bool), np.ones((1, 2, 2), bool), [1.0], physical_limits=[[-1, 1]],
+        artificial_limits=[[-1, 1]], lock_samples=2, estimate_direction="outer")
     with pytest.raises(TypeError, match="spatial FailureTolerantWorkspace"):
         plot_reliability_3d(flat)

@@ -13,7 +13,7 @@ import pytest
 
 from ftdesign import isotropic_jacobian
 from ftdesign.cli.main import main
-from ftdesign.ftw import planar_ftw
+from ftdesign.ftw.planar import planar_ftw
 from ftdesign.realize import realize_planar
 from ftdesign.schemas import validate
 from ftdesign.viewer import planar_arm, scene_from, workspace_cloud, write_workspace_html
@@ -27,7 +27,7 @@ RESOLUTION = 48
 
 @pytest.fixture(scope="module")
 def planar_result():
-    return planar_ftw([1.0, 1.0, 1.0], np.radians(LIMITS_DEG), probabilities=[0.2, 0.3, 0.5],
+    return planar_ftw([1.0, 1.0, 1.0], [0.2, 0.3, 0.5], artificial_limits=np.radians(LIMITS_DEG),
                       resolution=RESOLUTION)
 
 
@@ -46,7 +46,7 @@ def assert_self_contained(path):
 
 def test_cloud_is_w_coloured_by_rho(planar_result):
     r = planar_result
-    assert r.ftw_area > 0
+    assert r.ftw_measure > 0
     pts, rho, stride = workspace_cloud(r)
     assert stride == 1 and len(pts) == int(r.pre_failure.sum())
     np.testing.assert_array_equal(pts[:, 2], 0.0)
@@ -147,7 +147,7 @@ def test_workspace_html_spatial(capsys, tmp_path):
 @pytest.fixture(scope="module")
 def family_design(tmp_path_factory):
     """The Fig. 1(c) design (joint 2 certain to fail): a family of three planar robots."""
-    pytest.importorskip("pinocchio")
+    pytest.importorskip("pinocchio", reason="needs pip install ftdesign[urdf]")
     doc = realize_planar(isotropic_jacobian(2, [0, 1, 0])).to_dict()
     doc["probabilities"] = [0.0, 1.0, 0.0]
     path = tmp_path_factory.mktemp("family") / "design.json"

@@ -15,7 +15,7 @@ scale_design`) :func:`characterize_member` computes
   banned before, after or both (:mod:`ftdesign.family.exclusion`);
 - with physical joint limits, the same measures without them, and the ratios.
 
-Artificial limits. Planar arms use :func:`ftdesign.ftw.optimize.optimize_limits` (seeded
+Artificial limits. Planar arms use :func:`ftdesign.ftw.planar.optimize_planar_limits` (seeded
 multi-start differential evolution and Nelder-Mead). :mod:`ftdesign.ftw` has no optimizer
 for spatial arms, so positioning and spatial members try a few artificial limits centred on
 the design configuration with one common half-width (``settings.spatial_half_widths``) and
@@ -37,9 +37,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..ftw.optimize import optimize_limits
-from ..ftw.planar import planar_ftw
-from ..ftw.result import FailureTolerantWorkspace, limits_to_degrees
+from ..ftw import FailureTolerantWorkspace, LimitSearch, limits_to_degrees
+from ..ftw.planar import optimize_planar_limits, planar_ftw
 from ..ftw.spatial import spatial_workspace
 from ..interop.dh import dh_chain
 from ..kinematics.task import robot_task
@@ -97,7 +96,7 @@ class FamilySettings:
         planar arms, the DH joint variable otherwise); ``None``: unlimited.
     resolution, search_resolution, refine_resolution, starts, maxiter, refine_iterations,
     lock_samples : int
-        Planar artificial-limit optimization (:func:`ftdesign.ftw.optimize.optimize_limits`)
+        Planar artificial-limit optimization (:func:`ftdesign.ftw.planar.optimize_planar_limits`)
         and the final planar FTW grid.
     points, manifold_samples : int
         Planar F distribution.
@@ -217,15 +216,15 @@ class LimitChoice:
     @property
     def value(self) -> float:
         ws = self.workspace
-        return ws.ftw_area if self.objective == "ftw" else ws.expected_tolerant_area
+        return ws.ftw_measure if self.objective == "ftw" else ws.expected_tolerant_measure
 
     def to_dict(self) -> dict[str, Any]:
         ws = self.workspace
         return {"objective": self.objective, "value": self.value,
                 "artificial_limits": limits_to_degrees(self.artificial_limits),
-                "pre_failure_area": ws.pre_failure_area, "ftw_area": ws.ftw_area,
-                "expected_tolerant_area": ws.expected_tolerant_area,
-                "tolerant_area": ws.tolerant_area.tolist(),
+                "pre_failure_area": ws.pre_failure_measure, "ftw_area": ws.ftw_measure,
+                "expected_tolerant_area": ws.expected_tolerant_measure,
+                "tolerant_area": ws.tolerant_measure.tolist(),
                 "error_estimate": ws.error_estimate,
                 "estimate_direction": ws.estimate_direction, "spread": dict(self.spread),
                 "method": self.method}
@@ -285,11 +284,11 @@ class MemberMeasures:
 
     @property
     def ftw_area(self) -> float:
-        return self.ftw.workspace.ftw_area
+        return self.ftw.workspace.ftw_measure
 
     @property
     def expected_tolerant_area(self) -> float:
-        return self.expected.workspace.expected_tolerant_area
+        return self.expected.workspace.expected_tolerant_measure
 
     @property
     def collision_free_fraction(self) -> float:
@@ -363,12 +362,13 @@ def _spread(values: NDArray[np.float64]) -> dict[str, float]:
 
 def _planar_limits(design: RobotDesign, weights, C, settings: FamilySettings,
                    objective: str) -> LimitChoice:
-    opt = optimize_limits(
-        design.link_lengths, weights, C, objective=objective,
+    search = LimitSearch(
         resolution=settings.resolution, search_resolution=settings.search_resolution,
         refine_resolution=settings.refine_resolution, starts=settings.starts,
         maxiter=settings.maxiter, refine_iterations=settings.refine_iterations,
-        lock_samples=settings.lock_samples, seed=settings.seed, backend=settings.backend)
+        lock_samples=settings.lock_samples, seed=settings.seed)
+    opt = optimize_planar_limits(design.link_lengths, weights, physical_limits=C,
+                                 objective=objective, search=search, backend=settings.backend)
     method = (f"ftdesign.ftw.optimize_limits: {settings.starts} start(s) of differential "
               f"evolution and Nelder-Mead, final grid {settings.resolution}")
     return LimitChoice(objective, opt.artificial_limits, opt.workspace, opt.spread(), method)
@@ -391,8 +391,8 @@ def _centred_limits(q: NDArray[np.float64], half: float, C: NDArray[np.float64] 
 
 def _spatial_workspace(design: RobotDesign, weights, A, C, resolution: int,
                        settings: FamilySettings) -> FailureTolerantWorkspace:
-    return spatial_workspace(dh_chain(design.robot), weights / weights.max(), A,
-                             None if C is None else C, resolution=resolution,
+    return spatial_workspace(dh_chain(design.robot), weights / weights.max(),
+                             physical_limits=C, artificial_limits=A, resolution=resolution,
                              lock_samples=settings.spatial_lock_samples, seed=settings.seed)
 
 
@@ -404,7 +404,7 @@ def _spatial_limits(design: RobotDesign, weights, C, settings: FamilySettings
                                 settings) for A in cands]
     out = []
     for objective in ("ftw", "expected"):
-        vals = np.array([e.ftw_area if objective == "ftw" else e.expected_tolerant_area
+        vals = np.array([e.ftw_measure if objective == "ftw" else e.expected_tolerant_measure
                          for e in evals])
         best = int(np.argmax(vals))
         ws = _spatial_workspace(design, weights, cands[best], C, settings.spatial_resolution,
@@ -427,7 +427,7 @@ def _measure(member: Member, design: RobotDesign, settings: FamilySettings,
                          resolution=settings.collision_resolution, seed=settings.seed,
                          threads=settings.threads)
     if kind == "planar":
-        base = planar_ftw(design.link_lengths, None if C is None else C, C, w,
+        base = planar_ftw(design.link_lengths, w, physical_limits=C, artificial_limits=C,
                           resolution=settings.resolution, lock_samples=2,
                           backend=settings.backend)
         ftw = _planar_limits(design, w, C, settings, "ftw")
@@ -468,7 +468,7 @@ def _measure(member: Member, design: RobotDesign, settings: FamilySettings,
                 samples=settings.exclusion_spatial_samples, seed=settings.seed)
     return MemberMeasures(
         member=member, design=design, design_fault_tolerance=fault,
-        pre_failure_area=base.pre_failure_area, pre_failure_error=base.error_estimate,
+        pre_failure_area=base.pre_failure_measure, pre_failure_error=base.error_estimate,
         ftw=ftw, expected=expected, local=local, collision=cmap,
         exclusion_ftw=ban(ftw.artificial_limits),
         exclusion_expected=ban(expected.artificial_limits),
@@ -515,11 +515,12 @@ def _at_least(choice: LimitChoice, limited: LimitChoice, design: RobotDesign,
     w = limited.workspace.weights
     A = limited.artificial_limits
     if design.kind == "planar":
-        ws = planar_ftw(design.link_lengths, A, None, w, resolution=settings.resolution,
-                        lock_samples=settings.lock_samples, backend=settings.backend)
+        ws = planar_ftw(design.link_lengths, w, artificial_limits=A,
+                        resolution=settings.resolution, lock_samples=settings.lock_samples,
+                        backend=settings.backend)
     else:
         ws = _spatial_workspace(design, w, A, None, settings.spatial_resolution, settings)
-    value = ws.ftw_area if choice.objective == "ftw" else ws.expected_tolerant_area
+    value = ws.ftw_measure if choice.objective == "ftw" else ws.expected_tolerant_measure
     if value <= choice.value:
         return choice
     return LimitChoice(choice.objective, A, ws, choice.spread,

@@ -14,7 +14,7 @@ be banned
 Each variant gives its own |W|, |FTW| and R; ``"none"`` is the same computation without
 the ban, so the ratios compare like with like. Two routes:
 
-- planar 3R (:func:`planar_exclusion`): on the grid of :func:`ftdesign.ftw.planar_ftw`.
+- planar 3R (:func:`planar_exclusion`): on the grid of :func:`ftdesign.ftw.planar.planar_ftw`.
   A point is in W(A) when one of the sampled configurations of its self-motion
   (:func:`ftdesign.sweep.manifold.configurations_from_samples`, ``samples`` per turn, both
   elbow branches) lies in A (and in F): an inner estimate, exact up to the self-motion
@@ -40,8 +40,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..ftw.grid import WorkspaceGrid
 from ..ftw.planar import lock_angles
-from ..ftw.result import WorkspaceGrid
 from ..kinematics import DHRobot, forward_kinematics
 from ..probabilities import normalized_weights
 from ..sweep.manifold import configurations_from_samples, manifold_samples
@@ -205,7 +205,7 @@ def planar_exclusion(
     weights : array_like, shape (3,), optional
     resolution : int
         Cells along each axis of the square ``[-sum l, sum l]^2`` (as in
-        :func:`ftdesign.ftw.planar_ftw`).
+        :func:`ftdesign.ftw.planar.planar_ftw`).
     lock_samples : int
         Lock angles per joint.
     samples : int

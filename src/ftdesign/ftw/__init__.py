@@ -5,62 +5,70 @@ Maciejewski, Mechanism and Machine Theory 143 (2020) 103635, combined with the f
 probabilities of Xie & Maciejewski (2018), eq. (4). See ``docs/workspace.md`` for the
 definitions of W(A), W_i(lambda), T_i(A), FTW(A), rho, R(A) and P(X, A).
 
-This package is not :mod:`ftdesign.analysis.workspace`, which samples configurations of an
-existing robot to map the local measure F.
+This package is not :func:`ftdesign.analysis.analyze_configurations`, which samples
+configurations of an existing robot to map the local measure F.
 
-Modules
--------
-result
-    The records :class:`WorkspaceGrid`, :class:`FailureTolerantWorkspace` and
-    :class:`TaskEvaluation`, shared by the planar and spatial back ends.
+Entry points (each takes an :class:`ftdesign.arm.Arm` and picks the planar or spatial route)
+------------------------------------------------------------------------------------------
+failure_tolerant_workspace
+    W, T_i, FTW, rho and R on a grid (areas for planar arms, volumes for spatial ones).
+evaluate_tasks
+    rho, guarantees and P(X, A) at task points, each decided at the point itself.
+optimize_limits
+    Artificial limits (and link lengths) maximizing R(A), |FTW(A)| or P(X, A).
+
+Subpackages and records
+-----------------------
 planar
-    Planar 3R and 4R arms: :func:`planar_ftw` (W, T_i, FTW, rho, R on a grid) and
-    :func:`planar_tasks` (rho, guarantees and P(X, A) at task points), exact wherever the
-    geometry allows.
-optimize
-    :func:`optimize_limits`: artificial limits (and link lengths) maximizing R(A),
-    |FTW(A)| or P(X, A), by a seeded multi-start search.
-reference
-    The straightforward per-point, per-lock-angle reference that checks the fast path.
+    The planar 3R / 4R routes (exact wherever the geometry allows) and their reference.
+spatial
+    The spatial routes (voxels, forward-kinematics marking, inverse-kinematics refinement)
+    and their reference.
+result, budget, grid
+    The records shared by both routes: :class:`FailureTolerantWorkspace`,
+    :class:`TaskEvaluation`, :class:`LimitOptimization` and :class:`LimitSearch`; the error
+    budgets; the grid :class:`WorkspaceGrid`.
 """
 
-from .optimize import OBJECTIVES, LimitOptimization, optimize_limits
-from .planar import (
-    LOCK_METHODS,
-    PlanarArm,
-    check_planar_arm,
-    planar_ftw,
-    planar_membership,
-    planar_tasks,
+from .budget import (
+    PlanarErrorBudget,
+    ReferenceRun,
+    SpatialErrorBudget,
+    SpatialRun,
+    ThinSet,
+    VoxelCounts,
 )
-from .reference import reference_ftw, reference_membership
+from .grid import WorkspaceGrid, boundary_cells, grid_error_estimate
+from .optimize import OBJECTIVES, optimize_limits
 from .result import (
     ESTIMATE_DIRECTIONS,
     FailureTolerantWorkspace,
+    LimitOptimization,
+    LimitSearch,
     TaskEvaluation,
-    WorkspaceGrid,
-    boundary_cells,
-    grid_error_estimate,
     limits_to_degrees,
 )
+from .workspace import PLANAR_RESOLUTION, evaluate_tasks, failure_tolerant_workspace
 
 __all__ = [
     "ESTIMATE_DIRECTIONS",
-    "LOCK_METHODS",
     "OBJECTIVES",
+    "PLANAR_RESOLUTION",
     "FailureTolerantWorkspace",
     "LimitOptimization",
-    "PlanarArm",
+    "LimitSearch",
+    "PlanarErrorBudget",
+    "ReferenceRun",
+    "SpatialErrorBudget",
+    "SpatialRun",
     "TaskEvaluation",
+    "ThinSet",
+    "VoxelCounts",
     "WorkspaceGrid",
     "boundary_cells",
-    "check_planar_arm",
+    "evaluate_tasks",
+    "failure_tolerant_workspace",
     "grid_error_estimate",
     "limits_to_degrees",
     "optimize_limits",
-    "planar_ftw",
-    "planar_membership",
-    "planar_tasks",
-    "reference_ftw",
-    "reference_membership",
 ]

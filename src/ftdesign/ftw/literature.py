@@ -30,7 +30,8 @@ import numpy as np
 
 from ..paper_data import FIG1_LINK_LENGTHS, FIG4_OPTIMAL_L3
 from ..progress import ProgressCallback, no_progress
-from .optimize import LimitOptimization, optimize_limits
+from .planar import optimize_planar_limits
+from .result import LimitOptimization, LimitSearch
 
 __all__ = ["LOCAL_DESIGNS", "SECTION_IV_X", "LiteratureComparison", "compare_with_literature"]
 
@@ -131,7 +132,7 @@ def compare_with_literature(
     progress : callable
         ``progress(done, total)`` over designs.
     **search
-        Passed to :func:`~ftdesign.ftw.optimize_limits` (``search_resolution``,
+        Fields of :class:`~ftdesign.ftw.LimitSearch` (``search_resolution``,
         ``maxiter``, ...).
     """
     designs = dict(LOCAL_DESIGNS if designs is None else designs)
@@ -141,13 +142,14 @@ def compare_with_literature(
         kw = dict(search, starts=starts)
         if min(lengths) <= 0.0:
             kw.update(starts=1, maxiter=1, popsize=1, refine_iterations=0)
-        local[name] = optimize_limits(lengths, objective="ftw", resolution=resolution,
-                                      min_width=min_width, seed=seed, **kw)
+        local[name] = optimize_planar_limits(
+            lengths, objective="ftw", min_width=min_width,
+            search=LimitSearch(resolution=resolution, seed=seed, **kw))
         progress(k + 1, total)
     best = max(local.values(), key=lambda v: v.value)
-    joint = optimize_limits(best.lengths, objective="ftw", optimize_links=True,
-                            resolution=resolution, starts=joint_starts, min_width=min_width,
-                            initial=(best.lengths, best.artificial_limits), seed=seed,
-                            **search)
+    joint = optimize_planar_limits(
+        best.lengths, objective="ftw", optimize_links=True, min_width=min_width,
+        initial=(best.lengths, best.artificial_limits),
+        search=LimitSearch(resolution=resolution, starts=joint_starts, seed=seed, **search))
     progress(total, total)
     return LiteratureComparison(local, joint, float(min_width))

@@ -1,295 +1,69 @@
-"""Optimal artificial limits A (and link lengths) for the planar failure-tolerant workspace.
+"""Optimal artificial limits A of an arm: the entry point.
 
-Three objectives, for given failure probabilities (weights w of eq. 4):
+:func:`optimize_limits` takes an :class:`~ftdesign.arm.Arm` and chooses the route itself.
+Planar arms go to :func:`ftdesign.ftw.planar.optimize_planar_limits` (seeded multi-start
+differential evolution and Nelder-Mead, coarse to fine); spatial arms have no optimizer yet
+and are refused with a message.
 
-- ``"expected"``: R(A) = sum_i w_i |W(A) ∩ T_i(A)|, the expected failure-tolerant area;
-- ``"ftw"``: |FTW(A)|, the area guaranteed whichever joint fails (Hoover et al. 2015; Bader
-  & Maciejewski 2020);
-- ``"tasks"``: P(X, A), the probability that every task point of X survives one failure
-  (points outside W(A) count as lost), with R(A) as the tie-break.
+Three objectives, for the arm's failure probabilities (weights w of eq. 4):
 
-The objective is piecewise constant on a grid and, in the limit, continuous but not
-smooth: its gradient jumps wherever the set of curves bounding the FTW changes. So the
-search is derivative-free and global: ``starts`` independent runs of
-:func:`scipy.optimize.differential_evolution` (each seeded from ``seed``) on a coarse grid,
-each polished by Nelder-Mead on a finer grid, each start's result evaluated once more on
-the final grid. The best start is returned with the spread of all of them.
-
-Parameterization. A joint with an unlimited physical range gets a centre and a half-width
-in [0, pi]; a limited one gets two fractions of its range C_i (the smaller one is the
-lower limit), so A stays inside C. With joint 1 unlimited and no tasks, rotating A_1 only
-rotates every set, so A_1 is centred on 0. Link lengths at a fixed total length (planar
-arms, ``optimize_links=True``) are parameterized by stick-breaking fractions.
+- ``"expected"``: R(A) = sum_i w_i |W(A) ∩ T_i(A)|;
+- ``"ftw"``: |FTW(A)|, the area guaranteed whichever joint fails;
+- ``"tasks"``: P(X, A), with R(A) as the tie-break.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Any
+from dataclasses import replace
 
-import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-from ..probabilities import probabilities_or_equal, weights_from_probabilities
+from ..arm import Arm
 from ..progress import ProgressCallback, no_progress
-from ..sweep.kernel import resolve_backend
-from ._chain import is_full
-from .planar import _membership, check_planar_arm, planar_ftw, planar_tasks
-from .result import FailureTolerantWorkspace, TaskEvaluation, WorkspaceGrid
+from .planar import OBJECTIVES, optimize_planar_limits
+from .result import LimitOptimization, LimitSearch
+from .workspace import _check_arm
 
-__all__ = ["OBJECTIVES", "LimitOptimization", "optimize_limits"]
-
-#: Objectives of :func:`optimize_limits`.
-OBJECTIVES = ("expected", "ftw", "tasks")
-
-#: Weight of R(A) / (pi L^2) (at most 1) added to P(X, A) as the tie-break of ``"tasks"``.
-TASK_TIE_BREAK = 1e-6
-
-
-@dataclass(frozen=True)
-class LimitOptimization:
-    """The best artificial limits found, with the spread over the starts.
-
-    Attributes
-    ----------
-    objective : str
-    value : float
-        The objective of the best start on the final grid (R, |FTW| or P(X, A)).
-    lengths : ndarray, shape (n,)
-    artificial_limits : ndarray, shape (n, 2)
-        Radians.
-    start_values : ndarray, shape (starts,)
-        Each start's result on the final grid.
-    start_lengths : ndarray, shape (starts, n)
-    start_limits : ndarray, shape (starts, n, 2)
-    workspace : FailureTolerantWorkspace
-        The best design on the final grid.
-    tasks : TaskEvaluation or None
-    evaluations : int
-        Objective evaluations over all starts.
-    settings : dict
-        Seed, starts, grids and search sizes.
-    """
-
-    objective: str
-    value: float
-    lengths: NDArray[np.float64]
-    artificial_limits: NDArray[np.float64]
-    start_values: NDArray[np.float64]
-    start_lengths: NDArray[np.float64]
-    start_limits: NDArray[np.float64]
-    workspace: FailureTolerantWorkspace
-    tasks: TaskEvaluation | None
-    evaluations: int
-    settings: dict[str, Any] = field(default_factory=dict)
-
-    def spread(self) -> dict[str, float]:
-        """Best, median, worst and standard deviation of the starts' values."""
-        v = self.start_values
-        return {"best": float(v.max()), "median": float(np.median(v)),
-                "worst": float(v.min()), "std": float(v.std())}
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict (angles in degrees, as the CLI shows them)."""
-        return {
-            "objective": self.objective,
-            "value": self.value,
-            "links": self.lengths.tolist(),
-            "artificial_limits": np.degrees(self.artificial_limits).tolist(),
-            "starts": [
-                {"value": float(v), "links": ln.tolist(),
-                 "artificial_limits": np.degrees(a).tolist()}
-                for v, ln, a in zip(self.start_values, self.start_lengths, self.start_limits,
-                                    strict=True)
-            ],
-            "spread": self.spread(),
-            "evaluations": self.evaluations,
-            "settings": dict(self.settings),
-        }
-
-
-class _Problem:
-    """Decoding of the search vector and the objective on one grid."""
-
-    def __init__(self, lengths, joint_limits, weights, objective, tasks, optimize_links,
-                 lock_samples, backend, min_width=0.0):
-        self.arm0 = check_planar_arm(lengths, None, joint_limits)
-        self.n = self.arm0.n
-        self.total = self.arm0.reach
-        self.C = self.arm0.joint_limits
-        self.w = weights
-        self.objective = objective
-        self.tasks = tasks
-        self.optimize_links = optimize_links
-        self.lock_samples = lock_samples
-        self.backend = backend
-        self.min_width = float(min_width)
-        self.fix_first = is_full(*self.C[0]) and objective != "tasks"
-        self.bounds: list[tuple[float, float]] = []
-        self.kinds: list[str] = []
-        for i in range(self.n):
-            if is_full(*self.C[i]):
-                if not (i == 0 and self.fix_first):
-                    self.bounds.append((-np.pi, np.pi))
-                    self.kinds.append("centre")
-                self.bounds.append((0.5 * self.min_width, np.pi))
-                self.kinds.append("half")
-            else:
-                self.bounds += [(0.0, 1.0), (0.0, 1.0)]
-                self.kinds += ["frac", "frac"]
-        if optimize_links:
-            self.bounds += [(0.0, 1.0)] * (self.n - 1)
-        self.evaluations = 0
-        self.grids: dict[int, tuple[NDArray[np.float64], float]] = {}
-
-    def decode(self, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        A = np.zeros((self.n, 2))
-        k = 0
-        for i in range(self.n):
-            if is_full(*self.C[i]):
-                if i == 0 and self.fix_first:
-                    c = 0.0
-                else:
-                    c = float(x[k])
-                    k += 1
-                h = float(np.clip(x[k], 0.5 * self.min_width, np.pi))
-                k += 1
-                A[i] = (c - h, c + h)
-            else:
-                lo, hi = self.C[i]
-                u, v = sorted((float(np.clip(x[k], 0, 1)), float(np.clip(x[k + 1], 0, 1))))
-                k += 2
-                need = min(1.0, self.min_width / (hi - lo))
-                if v - u < need:  # widen about the middle, inside [0, 1]
-                    mid = float(np.clip(0.5 * (u + v), 0.5 * need, 1.0 - 0.5 * need))
-                    u, v = mid - 0.5 * need, mid + 0.5 * need
-                A[i] = (lo + u * (hi - lo), lo + v * (hi - lo))
-        if self.optimize_links:
-            lengths = np.zeros(self.n)
-            rest = self.total
-            for i in range(self.n - 1):
-                lengths[i] = rest * float(np.clip(x[k + i], 0.0, 1.0))
-                rest -= lengths[i]
-            lengths[-1] = rest
-        else:
-            lengths = self.arm0.lengths.copy()
-        return lengths, A
-
-    def encode(self, lengths: NDArray[np.float64], A: NDArray[np.float64]) -> NDArray[np.float64]:
-        """The search vector of (lengths, A), inside the bounds (inverse of :meth:`decode`
-        where A fits the parameterization; a joint 1 fixed at centre 0 keeps its width)."""
-        x: list[float] = []
-        for i in range(self.n):
-            lo, hi = A[i]
-            if is_full(*self.C[i]):
-                if not (i == 0 and self.fix_first):
-                    x.append(float(np.angle(np.exp(0.5j * (lo + hi)))))
-                x.append(0.5 * (hi - lo))
-            else:
-                clo, chi = self.C[i]
-                x += [(lo - clo) / (chi - clo), (hi - clo) / (chi - clo)]
-        if self.optimize_links:
-            rest = self.total
-            for i in range(self.n - 1):
-                x.append(lengths[i] / rest if rest > 0 else 0.0)
-                rest -= lengths[i]
-        lo_b, hi_b = np.array(self.bounds).T
-        return np.clip(np.array(x), lo_b, hi_b)
-
-    def points(self, resolution: int) -> tuple[NDArray[np.float64], float]:
-        if resolution not in self.grids:
-            g = WorkspaceGrid.covering_disc(self.total, resolution)
-            pts = g.centers().reshape(-1, 2)
-            inside = np.hypot(pts[:, 0], pts[:, 1]) <= self.total * (1 + 1e-12)
-            self.grids[resolution] = (np.ascontiguousarray(pts[inside]), g.cell_measure)
-        return self.grids[resolution]
-
-    def scores(self, x: NDArray[np.float64], resolution: int) -> dict[str, float]:
-        lengths, A = self.decode(x)
-        arm = check_planar_arm(lengths, A, self.C)
-        pts, cm = self.points(resolution)
-        mem = _membership(arm, pts, self.lock_samples, backend=self.backend)
-        self.evaluations += 1
-        WT = mem.T & mem.W
-        R = float(self.w @ WT.sum(axis=1)) * cm
-        ftw = float((mem.W & mem.T.all(axis=0)).sum()) * cm
-        out = {"expected": R, "ftw": ftw}
-        if self.objective == "tasks":
-            tw, tt = self.tasks_membership(arm)
-            ok = tt.all(axis=1) if tw.all() else np.zeros(self.n, bool)
-            out["tasks"] = float(self.w @ ok)
-            out["score"] = out["tasks"] + TASK_TIE_BREAK * R / (np.pi * self.total**2)
-        else:
-            out["score"] = out[self.objective]
-        return out
-
-    def tasks_membership(self, arm):
-        mem = _membership(arm, self.tasks, self.lock_samples, backend=self.backend)
-        return mem.W, mem.T
-
-    def loss(self, x: NDArray[np.float64], resolution: int) -> float:
-        return -self.scores(x, resolution)["score"]
+__all__ = ["OBJECTIVES", "optimize_limits"]
 
 
 def optimize_limits(
-    lengths: ArrayLike,
-    probabilities: ArrayLike | None = None,
-    joint_limits: ArrayLike | None = None,
+    arm: Arm,
     *,
     objective: str = "expected",
     tasks: ArrayLike | None = None,
     optimize_links: bool = False,
-    resolution: int = 128,
-    search_resolution: int = 40,
-    refine_resolution: int = 80,
-    starts: int = 4,
-    popsize: int = 8,
-    maxiter: int = 40,
-    refine_iterations: int = 150,
-    lock_samples: int = 180,
     min_width: float = 0.0,
     initial: tuple[ArrayLike, ArrayLike] | None = None,
-    seed: int = 0,
+    search: LimitSearch | None = None,
+    resolution: int | None = None,
+    starts: int | None = None,
+    seed: int | None = None,
     backend: str = "auto",
-    progress: ProgressCallback = no_progress,
+    progress: ProgressCallback | None = None,
 ) -> LimitOptimization:
-    """Artificial limits A (and, with ``optimize_links``, link lengths at the same total
-    length) that maximize ``objective`` for a planar 3R or 4R arm.
+    """Artificial limits A inside the arm's C (and, with ``optimize_links``, link lengths at
+    the same total length) that maximize ``objective``.
 
     Parameters
     ----------
-    lengths : array_like, shape (n,)
-        Link lengths (their sum is kept when ``optimize_links``).
-    probabilities : array_like, shape (n,), optional
-        Joint failure probabilities (default equal).
-    joint_limits : array_like, shape (n, 2), optional
-        C, radians (default unlimited).
+    arm : Arm
+        A planar arm (its link lengths, C and probabilities; its A is not used).
     objective : {"expected", "ftw", "tasks"}
     tasks : array_like, shape (k, 2), optional
         Task points X; required for ``"tasks"``.
     optimize_links : bool
-    resolution : int
-        Final grid (the reported workspace and each start's value).
-    search_resolution, refine_resolution : int
-        Grids of the global search and of the Nelder-Mead polish.
-    starts : int
-        Independent seeded global searches.
-    popsize, maxiter : int
-        Differential-evolution population factor and generations per start.
-    refine_iterations : int
-        Nelder-Mead iterations per start (0: no polish).
-    lock_samples : int
-        Lock angles where lambda must be sampled (see :func:`~ftdesign.ftw.planar_ftw`).
     min_width : float
-        Smallest width of every A_i, radians (default 0: a joint may be held still before a
-        failure, a spare joint in standby; ``docs/workspace.md`` discusses it).
+        Smallest width of every A_i, radians (default 0).
     initial : (lengths, A), optional
-        A known design (link lengths, A in radians) placed in the first start's population
-        (``x0`` of differential evolution); the other starts begin at random.
-    seed : int
+        A known design placed in the first start's population.
+    search : LimitSearch, optional
+        Grids, starts, search sizes and seed (default ``LimitSearch()``).
+    resolution, starts, seed : int, optional
+        Shorthands that replace those fields of ``search``.
     backend : {"auto", "numba", "numpy"}
-    progress : callable
-        ``progress(done, total)`` over generations and polishes of all starts.
+    progress : callable, optional
+        ``progress(done, total)``.
 
     Returns
     -------
@@ -297,113 +71,22 @@ def optimize_limits(
 
     Examples
     --------
-    >>> opt = optimize_limits([1, 1, 1], objective="ftw", resolution=48, search_resolution=24,
-    ...                       refine_resolution=32, starts=2, maxiter=8, refine_iterations=20)
+    >>> from ftdesign.arm import arm_from_links
+    >>> opt = optimize_limits(arm_from_links([1, 1, 1]), objective="ftw", search=LimitSearch(
+    ...     resolution=48, search_resolution=24, refine_resolution=32, starts=2, maxiter=8,
+    ...     refine_iterations=20))
     >>> bool(opt.value > 0), opt.start_values.size
     (True, 2)
     """
-    from scipy.optimize import differential_evolution, minimize
-
-    if objective not in OBJECTIVES:
-        raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
-    for name, v, least in (("resolution", resolution, 2), ("search_resolution",
-                           search_resolution, 2), ("refine_resolution", refine_resolution, 2),
-                           ("starts", starts, 1), ("popsize", popsize, 1),
-                           ("maxiter", maxiter, 1), ("refine_iterations", refine_iterations, 0),
-                           ("seed", seed, 0)):
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < least:
-            raise ValueError(f"{name} must be an integer >= {least}, got {v!r}")
-    task_pts = None
-    if objective == "tasks":
-        if tasks is None:
-            raise ValueError("objective 'tasks' needs task points (tasks=...)")
-        task_pts = np.asarray(tasks, float)
-        if task_pts.ndim != 2 or task_pts.shape[1] != 2 or task_pts.shape[0] == 0 \
-                or not np.all(np.isfinite(task_pts)):
-            raise ValueError(f"tasks must be a (k, 2) array of finite points, got shape "
-                             f"{task_pts.shape}")
-    if not (np.isfinite(min_width) and 0.0 <= min_width <= 2 * np.pi):
-        raise ValueError(f"min_width must be in [0, 2 pi] radians, got {min_width!r}")
-    arm0 = check_planar_arm(lengths, None, joint_limits)
-    w = weights_from_probabilities(probabilities_or_equal(probabilities, arm0.n))
-    backend = resolve_backend(backend)
-    prob = _Problem(arm0.lengths, arm0.joint_limits, w, objective, task_pts, optimize_links,
-                    int(lock_samples), backend, min_width)
-    seeds = np.random.SeedSequence(int(seed)).generate_state(int(starts))
-    total = int(starts) * (int(maxiter) + 2)
-    done = 0
-    results = []
-    for s in range(int(starts)):
-        def tick(*_args, **_kw):
-            nonlocal done
-            done = min(done + 1, total)
-            progress(done, total)
-
-        x0 = None
-        if initial is not None and s == 0:
-            x0 = prob.encode(np.asarray(initial[0], float),
-                             np.asarray(initial[1], float).reshape(prob.n, 2))
-        de = differential_evolution(
-            prob.loss, prob.bounds, args=(int(search_resolution),), seed=int(seeds[s]),
-            popsize=int(popsize), maxiter=int(maxiter), polish=False, tol=0.0,
-            init="latinhypercube", callback=tick, x0=x0,
-        )
-        x = de.x
-        if refine_iterations > 0:
-            res = minimize(prob.loss, x, args=(int(refine_resolution),), method="Nelder-Mead",
-                           bounds=prob.bounds,
-                           options={"maxiter": int(refine_iterations), "xatol": 1e-4,
-                                    "fatol": 0.0, "initial_simplex": _simplex(x, prob.bounds)})
-            if res.fun <= prob.loss(x, int(refine_resolution)):
-                x = res.x
-        done = s * (int(maxiter) + 2) + int(maxiter) + 1
-        progress(done, total)
-        value = prob.scores(x, int(resolution))
-        results.append((value, x))
-        done = (s + 1) * (int(maxiter) + 2)
-        progress(done, total)
-    values = np.array([r[0][objective] for r in results])
-    scores = np.array([r[0]["score"] for r in results])
-    best = int(np.argmax(scores))
-    decoded = [prob.decode(r[1]) for r in results]
-    lengths_b, A_b = decoded[best]
-    ws = planar_ftw(lengths_b, A_b, arm0.joint_limits, w, resolution=int(resolution),
-                    lock_samples=int(lock_samples), backend=backend)
-    ev = None
-    if task_pts is not None:
-        ev = planar_tasks(lengths_b, A_b, task_pts, arm0.joint_limits, w,
-                          lock_samples=int(lock_samples), backend=backend)
-    return LimitOptimization(
-        objective=objective,
-        value=float(values[best]),
-        lengths=lengths_b,
-        artificial_limits=A_b,
-        start_values=values,
-        start_lengths=np.array([d[0] for d in decoded]),
-        start_limits=np.array([d[1] for d in decoded]),
-        workspace=ws,
-        tasks=ev,
-        evaluations=prob.evaluations,
-        settings={
-            "seed": int(seed), "starts": int(starts), "popsize": int(popsize),
-            "maxiter": int(maxiter), "refine_iterations": int(refine_iterations),
-            "search_resolution": int(search_resolution),
-            "refine_resolution": int(refine_resolution), "resolution": int(resolution),
-            "lock_samples": int(lock_samples), "optimize_links": bool(optimize_links),
-            "min_width_deg": float(np.degrees(min_width)),
-            "total_length": float(arm0.reach), "method": "differential evolution + "
-            "Nelder-Mead, multi-start",
-        },
-    )
-
-
-def _simplex(x: NDArray[np.float64], bounds) -> NDArray[np.float64]:
-    """A Nelder-Mead start simplex of 5 % of each bound's width around ``x``."""
-    x = np.asarray(x, float)
-    pts = [x.copy()]
-    for k, (lo, hi) in enumerate(bounds):
-        y = x.copy()
-        step = 0.05 * (hi - lo)
-        y[k] = y[k] + step if y[k] + step <= hi else y[k] - step
-        pts.append(y)
-    return np.array(pts)
+    arm = _check_arm(arm)
+    search = LimitSearch() if search is None else search
+    changes = {k: v for k, v in (("resolution", resolution), ("starts", starts),
+                                 ("seed", seed)) if v is not None}
+    search = replace(search, **changes) if changes else search
+    if not arm.is_planar:
+        raise ValueError("optimize_limits is for planar arms (link lengths); a spatial arm "
+                         "has no limit optimizer yet")
+    return optimize_planar_limits(
+        arm.link_lengths, arm.probabilities, physical_limits=arm.physical_limits,
+        objective=objective, tasks=tasks, optimize_links=optimize_links, min_width=min_width,
+        initial=initial, search=search, backend=backend, progress=progress or no_progress)

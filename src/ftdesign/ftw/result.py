@@ -1,7 +1,7 @@
 """Result records of the failure-tolerant workspace (planar and spatial alike).
 
-A :class:`WorkspaceGrid` describes the regular grid (pixels in 2-D, voxels in 3-D) on which
-the sets are sampled; a :class:`FailureTolerantWorkspace` holds the sampled sets
+On the grid of :class:`~ftdesign.ftw.grid.WorkspaceGrid` (pixels in 2-D, voxels in 3-D), a
+:class:`FailureTolerantWorkspace` holds the sampled sets
 
 - ``pre_failure``: W(A), the points reachable inside the artificial limits A;
 - ``tolerant[i]``: T_i(A), the points still reachable after joint i locks anywhere in
@@ -9,10 +9,13 @@ the sets are sampled; a :class:`FailureTolerantWorkspace` holds the sampled sets
 - ``ftw``: FTW(A) = W(A) intersected with every T_i(A);
 - ``reliability``: rho(x) = sum_i w_i [x in T_i(A)] on W(A) (zero outside W(A));
 
-together with their areas (volumes in 3-D). A :class:`TaskEvaluation` holds rho, the
-guarantee ``x in FTW(A)`` and P(X, A) for a task set X. Both planar and spatial back ends
-build these records through :meth:`FailureTolerantWorkspace.from_masks` and
-:meth:`TaskEvaluation.from_membership`, so the areas are counted one way everywhere.
+together with their measures (areas in 2-D, volumes in 3-D) and the terms of their error
+estimate (:mod:`ftdesign.ftw.budget`). A :class:`TaskEvaluation` holds rho, the guarantee
+``x in FTW(A)`` and P(X, A) for a task set X. Both planar and spatial back ends build these
+records through :meth:`FailureTolerantWorkspace.from_masks` and
+:meth:`TaskEvaluation.from_membership`, so the measures are counted one way everywhere.
+:class:`LimitOptimization` is the result of :func:`ftdesign.ftw.optimize_limits`, with its
+search settings :class:`LimitSearch`.
 
 Angles are radians in the records and degrees in :meth:`~FailureTolerantWorkspace.to_dict`
 (as the CLI shows them); joints are numbered from 0 in the API and from 1 in the dict.
@@ -27,14 +30,16 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..checks import check_weights
+from ..display import displayed
+from .budget import PlanarErrorBudget, ReferenceRun, SpatialErrorBudget, SpatialRun
+from .grid import WorkspaceGrid, boundary_cells, grid_error_estimate
 
 __all__ = [
     "ESTIMATE_DIRECTIONS",
     "FailureTolerantWorkspace",
+    "LimitOptimization",
+    "LimitSearch",
     "TaskEvaluation",
-    "WorkspaceGrid",
-    "boundary_cells",
-    "grid_error_estimate",
     "limits_to_degrees",
 ]
 
@@ -43,196 +48,6 @@ __all__ = [
 #: contain the true ones at the sample points: lock angles were sampled),
 #: ``"inner"`` (the sampled sets are contained in the true ones), ``"two-sided"``.
 ESTIMATE_DIRECTIONS = ("exact", "outer", "inner", "two-sided")
-
-
-@dataclass(frozen=True)
-class WorkspaceGrid:
-    """A regular grid of square (2-D) or cubic (3-D) cells.
-
-    Cell ``idx`` (a tuple of ``dim`` integers, ``0 <= idx[k] < shape[k]``) is the box
-    ``origin + idx * cell_size + [0, cell_size]^dim`` and is represented by its centre.
-    Axis k of a mask is coordinate k (x, y[, z]), so ``mask[ix, iy]`` is the cell at
-    ``(x, y) = origin + ((ix, iy) + 0.5) * cell_size``.
-
-    Attributes
-    ----------
-    dim : int
-        2 (planar, areas) or 3 (spatial, volumes).
-    origin : tuple of float, length dim
-        Lower corner of the grid box, in metres (or the link-length unit).
-    cell_size : float
-        Edge length of a cell.
-    shape : tuple of int, length dim
-        Number of cells along each axis.
-
-    Examples
-    --------
-    >>> g = WorkspaceGrid.covering_disc(1.0, 4)
-    >>> g.shape, g.cell_size, g.cell_measure
-    ((4, 4), 0.5, 0.25)
-    >>> g.centers()[0, 0].tolist()
-    [-0.75, -0.75]
-    """
-
-    dim: int
-    origin: tuple[float, ...]
-    cell_size: float
-    shape: tuple[int, ...]
-
-    def __post_init__(self) -> None:
-        if self.dim not in (2, 3):
-            raise ValueError(f"grid dim must be 2 or 3, got {self.dim!r}")
-        origin = tuple(float(v) for v in self.origin)
-        shape = tuple(int(v) for v in self.shape)
-        if len(origin) != self.dim or len(shape) != self.dim:
-            raise ValueError(
-                f"grid origin and shape must have {self.dim} entries, "
-                f"got origin {origin} and shape {shape}"
-            )
-        if not np.all(np.isfinite(origin)):
-            raise ValueError(f"grid origin must be finite, got {origin}")
-        if not (np.isfinite(self.cell_size) and self.cell_size > 0):
-            raise ValueError(f"grid cell_size must be positive and finite, got {self.cell_size}")
-        if min(shape) < 1:
-            raise ValueError(f"grid shape must be positive, got {shape}")
-        object.__setattr__(self, "origin", origin)
-        object.__setattr__(self, "shape", shape)
-        object.__setattr__(self, "cell_size", float(self.cell_size))
-
-    @classmethod
-    def covering_disc(cls, radius: float, resolution: int, center: ArrayLike = (0.0, 0.0)):
-        """A ``resolution x resolution`` grid over the square ``[-radius, radius]^2`` about
-        ``center`` (the reach disc of a planar arm)."""
-        return cls.covering_box(np.asarray(center, float) - radius,
-                                np.asarray(center, float) + radius, resolution)
-
-    @classmethod
-    def covering_box(cls, lower: ArrayLike, upper: ArrayLike, resolution: int):
-        """A grid of cubic cells over the box ``[lower, upper]`` with ``resolution`` cells
-        along its longest edge (the other edges get as many cells as cover them)."""
-        lo = np.asarray(lower, float)
-        hi = np.asarray(upper, float)
-        if lo.shape != hi.shape or lo.ndim != 1 or lo.size not in (2, 3):
-            raise ValueError(f"box corners must both have 2 or 3 entries, got {lo} and {hi}")
-        if int(resolution) < 1:
-            raise ValueError(f"resolution must be a positive integer, got {resolution!r}")
-        ext = hi - lo
-        if not np.all(ext > 0):
-            raise ValueError(f"box must have positive extent, got lower {lo} upper {hi}")
-        h = float(ext.max()) / int(resolution)
-        shape = tuple(max(1, int(np.ceil(e / h - 1e-9))) for e in ext)
-        center = (lo + hi) / 2
-        origin = center - np.asarray(shape) * h / 2
-        return cls(lo.size, tuple(origin), h, shape)
-
-    @property
-    def cell_measure(self) -> float:
-        """Area (2-D) or volume (3-D) of one cell."""
-        return self.cell_size**self.dim
-
-    @property
-    def n_cells(self) -> int:
-        return int(np.prod(self.shape))
-
-    def axes(self) -> list[NDArray[np.float64]]:
-        """Cell-centre coordinates along each axis, a list of ``dim`` arrays.
-
-        Computed from the middle of the grid outwards, so that a grid centred on the
-        origin is exactly symmetric: mirrored cells have negated coordinates, bit for bit
-        (the planar kernels share work between points of equal radius).
-        """
-        out = []
-        for k in range(self.dim):
-            n = self.shape[k]
-            middle = self.origin[k] + n * self.cell_size / 2
-            out.append(middle + (np.arange(n) + 0.5 - n / 2) * self.cell_size)
-        return out
-
-    def centers(self) -> NDArray[np.float64]:
-        """Cell centres, shape ``(*shape, dim)``."""
-        return np.stack(np.meshgrid(*self.axes(), indexing="ij"), axis=-1)
-
-    def index_of(self, points: ArrayLike) -> tuple[NDArray[np.intp], NDArray[np.bool_]]:
-        """Cell index of each point, and whether the point lies inside the grid box.
-
-        Parameters
-        ----------
-        points : array_like, shape (k, dim)
-
-        Returns
-        -------
-        idx : ndarray of int, shape (k, dim)
-            Clipped to the grid.
-        inside : ndarray of bool, shape (k,)
-        """
-        p = np.atleast_2d(np.asarray(points, float))
-        if p.shape[-1] != self.dim:
-            raise ValueError(f"points must have {self.dim} coordinates, got shape {p.shape}")
-        rel = (p - np.asarray(self.origin)) / self.cell_size
-        idx = np.floor(rel).astype(np.intp)
-        shape = np.asarray(self.shape)
-        inside = np.all((idx >= 0) & (idx < shape), axis=-1)
-        return np.clip(idx, 0, shape - 1), inside
-
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "dim": self.dim,
-            "origin": list(self.origin),
-            "cell_size": self.cell_size,
-            "shape": list(self.shape),
-        }
-
-
-def boundary_cells(mask: NDArray[np.bool_]) -> int:
-    """Number of cells of ``mask`` with a face neighbour of the other value.
-
-    The area of a set counted by cell centres can be wrong only in such cells, so
-    ``boundary_cells(mask) * cell_measure`` bounds the counting error of a set whose
-    boundary is resolved by the grid.
-
-    Examples
-    --------
-    >>> m = np.zeros((5, 5), bool); m[1:4, 1:4] = True
-    >>> boundary_cells(m)  # the 8 ring cells inside and the 12 face neighbours outside
-    20
-    """
-    m = np.asarray(mask, bool)
-    edge = np.zeros(m.shape, bool)
-    for ax in range(m.ndim):
-        d = np.diff(m, axis=ax)
-        lo = [slice(None)] * m.ndim
-        hi = [slice(None)] * m.ndim
-        lo[ax] = slice(0, -1)
-        hi[ax] = slice(1, None)
-        edge[tuple(lo)] |= d
-        edge[tuple(hi)] |= d
-    return int(edge.sum())
-
-
-def grid_error_estimate(masks: list[NDArray[np.bool_]], cell_measure: float) -> float:
-    """Estimated counting error of the areas of ``masks``: the largest change of any area
-    when it is counted on one of the ``2^dim`` sub-lattices of every second cell.
-
-    A sub-lattice is a grid twice as coarse, shifted by a cell; its area differs from the
-    full count by about the coarse grid's error, which is larger than the fine grid's
-    (lattice counting errors of smooth sets fall like ``h^p`` with ``p >= 1``), so the
-    estimate is conservative. It needs no knowledge of the true set.
-
-    Examples
-    --------
-    >>> m = np.zeros((8, 8), bool); m[2:6, 2:6] = True
-    >>> grid_error_estimate([m], 1.0)  # every sub-lattice sees 4 of the 16 cells
-    0.0
-    """
-    worst = 0.0
-    for mask in masks:
-        m = np.asarray(mask, bool)
-        full = float(m.sum()) * cell_measure
-        scale = float(2**m.ndim)
-        for offset in np.ndindex(*(2,) * m.ndim):
-            sub = m[tuple(slice(o, None, 2) for o in offset)]
-            worst = max(worst, abs(float(sub.sum()) * scale * cell_measure - full))
-    return worst
 
 
 def limits_to_degrees(limits: NDArray[np.float64]) -> list[list[float | None]]:
@@ -245,6 +60,7 @@ def limits_to_degrees(limits: NDArray[np.float64]) -> list[list[float | None]]:
     return out
 
 
+@displayed("task_evaluation")
 @dataclass(frozen=True)
 class TaskEvaluation:
     """rho, guarantees and P(X, A) for a task set X of points.
@@ -318,11 +134,15 @@ class TaskEvaluation:
         }
 
 
+@displayed("failure_tolerant_workspace")
 @dataclass(frozen=True)
 class FailureTolerantWorkspace:
     """The sampled failure-tolerant workspace of one robot for one choice of A.
 
-    Build it with :meth:`from_masks`, which counts every area from the masks.
+    Build it with :meth:`from_masks`, which counts every measure from the masks. A measure
+    is an area for a planar arm (``grid.dim == 2``) and a volume for a spatial one
+    (:attr:`measure_name`); the JSON document keeps the keys ``*_area`` for both
+    (``docs/json.md``).
 
     Attributes
     ----------
@@ -337,17 +157,17 @@ class FailureTolerantWorkspace:
         rho(x) = sum_i w_i [x in T_i(A)] on W(A); 0 outside W(A).
     weights : ndarray, shape (n,)
         w_i = p_i / sum p (eq. 4).
+    physical_limits : ndarray, shape (n, 2)
+        C, radians (metres for prismatic joints); ``-inf``/``inf`` for an unlimited joint.
     artificial_limits : ndarray, shape (n, 2)
-        A, radians.
-    joint_limits : ndarray, shape (n, 2)
-        C, radians; ``-inf``/``inf`` for an unlimited joint.
-    pre_failure_area : float
-        |W(A)| (area in 2-D, volume in 3-D).
-    tolerant_area : ndarray, shape (n,)
-        |W(A) ∩ T_i(A)| per joint, so that R(A) = w @ tolerant_area.
-    ftw_area : float
+        A, radians (metres for prismatic joints).
+    pre_failure_measure : float
+        |W(A)|.
+    tolerant_measure : ndarray, shape (n,)
+        |W(A) ∩ T_i(A)| per joint, so that R(A) = w @ tolerant_measure.
+    ftw_measure : float
         |FTW(A)|.
-    expected_tolerant_area : float
+    expected_tolerant_measure : float
         R(A) = sum_i w_i |W(A) ∩ T_i(A)|.
     expected_fraction : float
         R(A) / |W(A)| (0 when W(A) is empty).
@@ -356,14 +176,26 @@ class FailureTolerantWorkspace:
     lock_samples : int
         Lock angles sampled per joint (0 where the lock interval was treated exactly).
     error_estimate : float
-        Estimated absolute error of the reported areas: the counting error of the grid,
-        bounded by the boundary cells of the masks (see :func:`boundary_cells`), times the
-        cell measure.
+        Estimated absolute error of the reported measures (the back end's
+        :attr:`budget` itemizes it).
     estimate_direction : str
         One of :data:`ESTIMATE_DIRECTIONS`: how the sampled T_i(A) relate to the true ones
         at the sample points.
+    grid_error_bound : float
+        The cell measure times the largest number of boundary cells
+        (:func:`~ftdesign.ftw.grid.boundary_cells`) of the counted sets: a bound on the
+        counting error whenever the grid resolves the boundary.
     method : str
         A short description of how membership was decided.
+    link_lengths : ndarray, shape (n,), or None
+        A planar arm's link lengths (None for a spatial arm).
+    budget : PlanarErrorBudget or SpatialErrorBudget or None
+        The terms of ``error_estimate``.
+    run : SpatialRun or ReferenceRun or None
+        How the sampled route went (counts, timings).
+    warnings : tuple of str
+        What the caller should know about the estimate (for example a set thinner than a
+        grid cell); the command line prints each on one line.
     """
 
     grid: WorkspaceGrid
@@ -372,24 +204,38 @@ class FailureTolerantWorkspace:
     ftw: NDArray[np.bool_]
     reliability: NDArray[np.float64]
     weights: NDArray[np.float64]
+    physical_limits: NDArray[np.float64]
     artificial_limits: NDArray[np.float64]
-    joint_limits: NDArray[np.float64]
-    pre_failure_area: float
-    tolerant_area: NDArray[np.float64]
-    ftw_area: float
-    expected_tolerant_area: float
+    pre_failure_measure: float
+    tolerant_measure: NDArray[np.float64]
+    ftw_measure: float
+    expected_tolerant_measure: float
     expected_fraction: float
     resolution: int
     lock_samples: int
     error_estimate: float
     estimate_direction: str
+    grid_error_bound: float
     method: str = ""
-    extra: dict[str, Any] = field(default_factory=dict)
+    link_lengths: NDArray[np.float64] | None = None
+    budget: PlanarErrorBudget | SpatialErrorBudget | None = None
+    run: SpatialRun | ReferenceRun | None = None
+    warnings: tuple[str, ...] = ()
 
     @property
     def n(self) -> int:
         """Number of joints."""
         return int(self.weights.size)
+
+    @property
+    def measure_name(self) -> str:
+        """``"area"`` (planar grid) or ``"volume"`` (voxel grid): what the measures are."""
+        return "area" if self.grid.dim == 2 else "volume"
+
+    @property
+    def counted_sets(self) -> list[NDArray[np.bool_]]:
+        """The masks whose measures are reported: W(A), FTW(A), then each W(A) ∩ T_i(A)."""
+        return [self.pre_failure, self.ftw] + [self.pre_failure & t for t in self.tolerant]
 
     @classmethod
     def from_masks(
@@ -398,22 +244,23 @@ class FailureTolerantWorkspace:
         pre_failure: ArrayLike,
         tolerant: ArrayLike,
         weights: ArrayLike,
-        artificial_limits: ArrayLike,
-        joint_limits: ArrayLike,
         *,
+        physical_limits: ArrayLike,
+        artificial_limits: ArrayLike,
         lock_samples: int,
         estimate_direction: str,
         method: str = "",
         error_estimate: float | None = None,
-        extra: dict[str, Any] | None = None,
+        link_lengths: ArrayLike | None = None,
+        budget: PlanarErrorBudget | SpatialErrorBudget | None = None,
+        run: SpatialRun | ReferenceRun | None = None,
+        warnings: tuple[str, ...] = (),
     ) -> FailureTolerantWorkspace:
-        """Count areas, FTW(A) and rho from the masks W(A) and T_i(A).
+        """Count measures, FTW(A) and rho from the masks W(A) and T_i(A).
 
-        ``error_estimate`` defaults to :func:`grid_error_estimate` of W(A), of every
-        W(A) ∩ T_i(A) and of FTW(A); a back end that samples lock angles adds its own
-        sampling term. ``extra["grid_error_bound"]`` is the cell measure times the largest
-        number of boundary cells (:func:`boundary_cells`) of those masks, a bound on the
-        counting error whenever the grid resolves the boundary.
+        ``error_estimate`` defaults to :func:`~ftdesign.ftw.grid.grid_error_estimate` of
+        W(A), of every W(A) ∩ T_i(A) and of FTW(A); a back end that samples lock angles
+        adds its own sampling term.
 
         Examples
         --------
@@ -421,10 +268,13 @@ class FailureTolerantWorkspace:
         >>> W = np.ones((2, 2), bool)
         >>> T = np.array([[[1, 1], [0, 0]], [[1, 1], [1, 1]]], bool)
         >>> r = FailureTolerantWorkspace.from_masks(
-        ...     g, W, T, [0.25, 0.75], [[-1, 1], [-1, 1]], [[-4, 4], [-4, 4]],
-        ...     lock_samples=0, estimate_direction="exact")
-        >>> r.pre_failure_area, r.tolerant_area.tolist(), r.ftw_area, r.expected_tolerant_area
-        (4.0, [2.0, 4.0], 2.0, 3.5)
+        ...     g, W, T, [0.25, 0.75], physical_limits=[[-4, 4], [-4, 4]],
+        ...     artificial_limits=[[-1, 1], [-1, 1]], lock_samples=0,
+        ...     estimate_direction="exact")
+        >>> r.pre_failure_measure, r.tolerant_measure.tolist(), r.ftw_measure
+        (4.0, [2.0, 4.0], 2.0)
+        >>> r.expected_tolerant_measure, r.measure_name
+        (3.5, 'area')
         """
         W = np.asarray(pre_failure, bool)
         T = np.asarray(tolerant, bool)
@@ -436,7 +286,7 @@ class FailureTolerantWorkspace:
         n = T.shape[0]
         w = check_weights(weights, n)
         A = np.asarray(artificial_limits, float).reshape(n, 2)
-        C = np.asarray(joint_limits, float).reshape(n, 2)
+        C = np.asarray(physical_limits, float).reshape(n, 2)
         if estimate_direction not in ESTIMATE_DIRECTIONS:
             raise ValueError(
                 f"estimate_direction must be one of {ESTIMATE_DIRECTIONS}, "
@@ -446,15 +296,12 @@ class FailureTolerantWorkspace:
         ftw = W & T.all(axis=0)
         rho = np.where(W, np.tensordot(w, T.astype(float), axes=1), 0.0)
         cm = grid.cell_measure
-        w_area = float(W.sum()) * cm
-        t_area = WT.reshape(n, -1).sum(axis=1).astype(float) * cm
-        ftw_area = float(ftw.sum()) * cm
-        r = float(w @ t_area)
+        w_measure = float(W.sum()) * cm
+        t_measure = WT.reshape(n, -1).sum(axis=1).astype(float) * cm
+        r = float(w @ t_measure)
         counted = [W, ftw] + [WT[i] for i in range(n)]
         if error_estimate is None:
             error_estimate = grid_error_estimate(counted, cm)
-        extra = dict(extra or {})
-        extra.setdefault("grid_error_bound", max(boundary_cells(m) for m in counted) * cm)
         return cls(
             grid=grid,
             pre_failure=W,
@@ -462,20 +309,39 @@ class FailureTolerantWorkspace:
             ftw=ftw,
             reliability=rho,
             weights=w,
+            physical_limits=C,
             artificial_limits=A,
-            joint_limits=C,
-            pre_failure_area=w_area,
-            tolerant_area=t_area,
-            ftw_area=ftw_area,
-            expected_tolerant_area=r,
-            expected_fraction=r / w_area if w_area > 0 else 0.0,
+            pre_failure_measure=w_measure,
+            tolerant_measure=t_measure,
+            ftw_measure=float(ftw.sum()) * cm,
+            expected_tolerant_measure=r,
+            expected_fraction=r / w_measure if w_measure > 0 else 0.0,
             resolution=int(max(grid.shape)),
             lock_samples=int(lock_samples),
             error_estimate=float(error_estimate),
             estimate_direction=estimate_direction,
+            grid_error_bound=max(boundary_cells(m) for m in counted) * cm,
             method=method,
-            extra=extra,
+            link_lengths=None if link_lengths is None else np.asarray(link_lengths, float),
+            budget=budget,
+            run=run,
+            warnings=tuple(warnings),
         )
+
+    def details(self) -> dict[str, Any]:
+        """The ``details`` of the JSON document: the link lengths (planar), the budget's
+        terms, the run's counts and ``grid_error_bound``, with the warnings if any."""
+        doc: dict[str, Any] = {}
+        if self.link_lengths is not None:
+            doc["links"] = self.link_lengths.tolist()
+        if self.budget is not None:
+            doc.update(self.budget.to_dict())
+        if self.run is not None:
+            doc.update(self.run.to_dict())
+        doc["grid_error_bound"] = self.grid_error_bound
+        if self.warnings:
+            doc["warnings"] = list(self.warnings)
+        return doc
 
     def evaluate_points(self, points: ArrayLike) -> TaskEvaluation:
         """rho, guarantees and P(X, A) for task points, read from the cells that hold them.
@@ -488,8 +354,8 @@ class FailureTolerantWorkspace:
         --------
         >>> g = WorkspaceGrid(2, (0.0, 0.0), 1.0, (2, 1))
         >>> r = FailureTolerantWorkspace.from_masks(
-        ...     g, [[True], [True]], [[[True], [False]]], [1.0], [[-1, 1]], [[-4, 4]],
-        ...     lock_samples=0, estimate_direction="exact")
+        ...     g, [[True], [True]], [[[True], [False]]], [1.0], physical_limits=[[-4, 4]],
+        ...     artificial_limits=[[-1, 1]], lock_samples=0, estimate_direction="exact")
         >>> r.evaluate_points([[0.5, 0.5], [1.5, 0.5]]).rho.tolist()
         [1.0, 0.0]
         """
@@ -512,20 +378,20 @@ class FailureTolerantWorkspace:
             "dimension": self.grid.dim,
             "joints": list(range(1, self.n + 1)),
             "weights": self.weights.tolist(),
-            "pre_failure_area": self.pre_failure_area,
-            "tolerant_area": self.tolerant_area.tolist(),
-            "ftw_area": self.ftw_area,
-            "expected_tolerant_area": self.expected_tolerant_area,
+            "pre_failure_area": self.pre_failure_measure,
+            "tolerant_area": self.tolerant_measure.tolist(),
+            "ftw_area": self.ftw_measure,
+            "expected_tolerant_area": self.expected_tolerant_measure,
             "expected_fraction": self.expected_fraction,
             "artificial_limits": limits_to_degrees(self.artificial_limits),
-            "joint_limits": limits_to_degrees(self.joint_limits),
+            "joint_limits": limits_to_degrees(self.physical_limits),
             "resolution": self.resolution,
             "lock_samples": self.lock_samples,
             "error_estimate": self.error_estimate,
             "estimate_direction": self.estimate_direction,
             "method": self.method,
             "grid": self.grid.to_dict(),
-            "details": {k: v for k, v in self.extra.items()},
+            "details": self.details(),
         }
         if masks:
             doc["masks"] = {
@@ -535,3 +401,125 @@ class FailureTolerantWorkspace:
                 "reliability": self.reliability.tolist(),
             }
         return doc
+
+
+@dataclass(frozen=True)
+class LimitSearch:
+    """How :func:`~ftdesign.ftw.optimize_limits` searches: grids, starts and search sizes.
+
+    Attributes
+    ----------
+    resolution : int
+        Final grid (the reported workspace and each start's value).
+    search_resolution, refine_resolution : int
+        Grids of the global search and of the Nelder-Mead polish.
+    starts : int
+        Independent seeded global searches.
+    popsize, maxiter : int
+        Differential-evolution population factor and generations per start.
+    refine_iterations : int
+        Nelder-Mead iterations per start (0: no polish).
+    lock_samples : int
+        Lock angles where lambda must be sampled (see
+        :func:`~ftdesign.ftw.planar.planar_ftw`).
+    seed : int
+
+    Examples
+    --------
+    >>> LimitSearch(starts=2).starts
+    2
+    >>> LimitSearch(maxiter=0)
+    Traceback (most recent call last):
+    ...
+    ValueError: maxiter must be an integer >= 1, got 0
+    """
+
+    resolution: int = 128
+    search_resolution: int = 40
+    refine_resolution: int = 80
+    starts: int = 4
+    popsize: int = 8
+    maxiter: int = 40
+    refine_iterations: int = 150
+    lock_samples: int = 180
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        least = {"resolution": 2, "search_resolution": 2, "refine_resolution": 2,
+                 "starts": 1, "popsize": 1, "maxiter": 1, "refine_iterations": 0,
+                 "lock_samples": 2, "seed": 0}
+        for name, low in least.items():
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < low:
+                raise ValueError(f"{name} must be an integer >= {low}, got {v!r}")
+            object.__setattr__(self, name, int(v))
+
+    def to_dict(self) -> dict[str, int]:
+        return {"seed": self.seed, "starts": self.starts, "popsize": self.popsize,
+                "maxiter": self.maxiter, "refine_iterations": self.refine_iterations,
+                "search_resolution": self.search_resolution,
+                "refine_resolution": self.refine_resolution, "resolution": self.resolution,
+                "lock_samples": self.lock_samples}
+
+
+@displayed("limit_optimization")
+@dataclass(frozen=True)
+class LimitOptimization:
+    """The best artificial limits found, with the spread over the starts.
+
+    Attributes
+    ----------
+    objective : str
+    value : float
+        The objective of the best start on the final grid (R, |FTW| or P(X, A)).
+    lengths : ndarray, shape (n,)
+    artificial_limits : ndarray, shape (n, 2)
+        Radians.
+    start_values : ndarray, shape (starts,)
+        Each start's result on the final grid.
+    start_lengths : ndarray, shape (starts, n)
+    start_limits : ndarray, shape (starts, n, 2)
+    workspace : FailureTolerantWorkspace
+        The best design on the final grid.
+    tasks : TaskEvaluation or None
+    evaluations : int
+        Objective evaluations over all starts.
+    settings : dict
+        Seed, starts, grids and search sizes.
+    """
+
+    objective: str
+    value: float
+    lengths: NDArray[np.float64]
+    artificial_limits: NDArray[np.float64]
+    start_values: NDArray[np.float64]
+    start_lengths: NDArray[np.float64]
+    start_limits: NDArray[np.float64]
+    workspace: FailureTolerantWorkspace
+    tasks: TaskEvaluation | None
+    evaluations: int
+    settings: dict[str, Any] = field(default_factory=dict)
+
+    def spread(self) -> dict[str, float]:
+        """Best, median, worst and standard deviation of the starts' values."""
+        v = self.start_values
+        return {"best": float(v.max()), "median": float(np.median(v)),
+                "worst": float(v.min()), "std": float(v.std())}
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict (angles in degrees, as the CLI shows them)."""
+        return {
+            "objective": self.objective,
+            "value": self.value,
+            "links": self.lengths.tolist(),
+            "artificial_limits": np.degrees(self.artificial_limits).tolist(),
+            "starts": [
+                {"value": float(v), "links": ln.tolist(),
+                 "artificial_limits": np.degrees(a).tolist()}
+                for v, ln, a in zip(self.start_values, self.start_lengths, self.start_limits,
+                                    strict=True)
+            ],
+            "spread": self.spread(),
+            "evaluations": self.evaluations,
+            "settings": dict(self.settings),
+        }

@@ -249,14 +249,14 @@ def member_ftw_figure(m: MemberMeasures) -> Figure:
     a1, a2 = fig.subplots(1, 2)
     ftw, exp = m.ftw.workspace, m.expected.workspace
     if ftw.grid.dim == 2:
-        plot_workspace_sets(ftw, ax=a1, title=f"limits maximizing |FTW|: {ftw.ftw_area:.3g}")
+        plot_workspace_sets(ftw, ax=a1, title=f"limits maximizing |FTW|: {ftw.ftw_measure:.3g}")
         plot_reliability_map(exp, ax=a2, title=f"limits maximizing R: "
-                                               f"{exp.expected_tolerant_area:.3g}")
+                                               f"{exp.expected_tolerant_measure:.3g}")
     else:
         plot_set_slice(ftw, "z", ax=a1)
-        a1.set_title(f"limits maximizing |FTW| ({ftw.ftw_area:.3g}): z slice", fontsize=9)
+        a1.set_title(f"limits maximizing |FTW| ({ftw.ftw_measure:.3g}): z slice", fontsize=9)
         plot_reliability_slice(exp, "z", ax=a2)
-        a2.set_title(f"limits maximizing R ({exp.expected_tolerant_area:.3g}): z slice",
+        a2.set_title(f"limits maximizing R ({exp.expected_tolerant_measure:.3g}): z slice",
                      fontsize=9)
     fig.suptitle(f"member {m.label}", fontsize=11)
     return fig

@@ -27,7 +27,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Wedge
 from numpy.typing import ArrayLike, NDArray
 
-from ..ftw.result import FailureTolerantWorkspace
+from ..ftw import FailureTolerantWorkspace
 from .save import save_figures
 
 __all__ = [
@@ -50,8 +50,8 @@ def _check(result: FailureTolerantWorkspace) -> FailureTolerantWorkspace:
     if not isinstance(result, FailureTolerantWorkspace) or result.grid.dim != 2:
         raise TypeError("result must be a planar FailureTolerantWorkspace (a 2-D grid), "
                         f"got {type(result).__name__}")
-    if "links" not in result.extra:
-        raise ValueError("result has no link lengths (extra['links']); use planar_ftw")
+    if result.link_lengths is None:
+        raise ValueError("result has no link lengths (link_lengths); use planar_ftw")
     return result
 
 
@@ -99,8 +99,8 @@ def plot_workspace_sets(result: FailureTolerantWorkspace, ax: Any = None, *,
     ax.imshow(np.where(_image(r.ftw), 1.0, np.nan), origin="lower", extent=ext,
               cmap=_single(_FTW_COLOUR), vmin=0, vmax=1, interpolation="nearest", alpha=0.85)
     xs, ys = r.grid.axes()
-    handles: list[Any] = [Patch(color=_W_COLOUR, label=f"W(A)  {r.pre_failure_area:.3g}"),
-                          Patch(color=_FTW_COLOUR, label=f"FTW(A)  {r.ftw_area:.3g}")]
+    handles: list[Any] = [Patch(color=_W_COLOUR, label=f"W(A)  {r.pre_failure_measure:.3g}"),
+                          Patch(color=_FTW_COLOUR, label=f"FTW(A)  {r.ftw_measure:.3g}")]
     for i in range(r.n):
         colour = _JOINT_COLOURS[i % len(_JOINT_COLOURS)]
         t = r.tolerant[i].astype(float)
@@ -108,7 +108,7 @@ def plot_workspace_sets(result: FailureTolerantWorkspace, ax: Any = None, *,
             ax.contour(xs, ys, _image(t), levels=[0.5], colors=[colour], linewidths=1.4)
         handles.append(Line2D([], [], color=colour, lw=1.4,
                               label=f"T_{i + 1}(A), joint {i + 1} locked  "
-                                    f"{r.tolerant_area[i]:.3g} in W"))
+                                    f"{r.tolerant_measure[i]:.3g} in W"))
     ax.set_aspect("equal")
     ax.set_xlim(ext[0], ext[1])
     ax.set_ylim(ext[2], ext[3])
@@ -149,7 +149,7 @@ def plot_reliability_map(result: FailureTolerantWorkspace, ax: Any = None, *,
                    interpolation="nearest")
     cbar = ax.figure.colorbar(im, ax=ax, shrink=0.85)
     cbar.set_label("rho: probability of finishing a task after one failure")
-    lengths = np.asarray(r.extra["links"], float)
+    lengths = np.asarray(r.link_lengths, float)
     qq = _middle_configuration(r) if q is None else np.asarray(q, float)
     pts = arm_points(lengths, qq)
     heading = np.r_[0.0, np.cumsum(qq)]
@@ -179,7 +179,7 @@ def plot_reliability_map(result: FailureTolerantWorkspace, ax: Any = None, *,
     ax.set_ylim(ext[2], ext[3])
     ax.set_xlabel("x")
     ax.set_ylabel("y")
-    ax.set_title(title or f"reliability map: R(A) = {r.expected_tolerant_area:.3g}, "
+    ax.set_title(title or f"reliability map: R(A) = {r.expected_tolerant_measure:.3g}, "
                           f"R/|W| = {r.expected_fraction:.2f}", fontsize=9)
     return ax
 
@@ -210,8 +210,8 @@ def plot_design_comparison(names: Sequence[str], areas: ArrayLike, ax: Any = Non
 
 
 def _caption(r: FailureTolerantWorkspace) -> str:
-    links = ", ".join(f"{v:.3g}" for v in r.extra["links"])
-    return (f"l = [{links}]: |W| = {r.pre_failure_area:.3g}, |FTW| = {r.ftw_area:.3g} "
+    links = ", ".join(f"{v:.3g}" for v in r.link_lengths)
+    return (f"l = [{links}]: |W| = {r.pre_failure_measure:.3g}, |FTW| = {r.ftw_measure:.3g} "
             f"(+- {r.error_estimate:.2g}, {r.estimate_direction})")
 
 

@@ -20,7 +20,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 from numpy.typing import ArrayLike, NDArray
 
-from ..ftw.result import FailureTolerantWorkspace
+from ..ftw import FailureTolerantWorkspace
 from .save import save_figures
 
 __all__ = [
@@ -65,11 +65,12 @@ def slice_point(result: FailureTolerantWorkspace) -> NDArray[np.float64]:
 
     Examples
     --------
-    >>> from ftdesign.ftw.result import WorkspaceGrid
+    >>> from ftdesign.ftw import WorkspaceGrid
     >>> g = WorkspaceGrid(3, (-1.0, -1.0, 0.0), 0.5, (4, 4, 4))
     >>> W = np.zeros((4, 4, 4), bool); W[:, :, 1] = True
-    >>> r = FailureTolerantWorkspace.from_masks(g, W, W[None], [1.0], [[-1, 1]], [[-2, 2]],
-    ...                                         lock_samples=2, estimate_direction="outer")
+    >>> r = FailureTolerantWorkspace.from_masks(
+    ...     g, W, W[None], [1.0], physical_limits=[[-2, 2]], artificial_limits=[[-1, 1]],
+    ...     lock_samples=2, estimate_direction="outer")
     >>> slice_point(r).tolist()
     [0.0, 0.0, 0.75]
     """
@@ -235,7 +236,7 @@ def plot_reliability_3d(result: FailureTolerantWorkspace, ax: Any = None,
     ax.set_zlabel("z [m]")
     ext = np.ptp(pts, axis=0) if pts.size else np.ones(3)
     ax.set_box_aspect(np.maximum(ext, 1e-9 + 0.05 * ext.max()))
-    ax.set_title(f"W(A) surface coloured by rho; FTW {r.ftw_area:.3g} m³"
+    ax.set_title(f"W(A) surface coloured by rho; FTW {r.ftw_measure:.3g} m³"
                  f"{'' if f.size else ' (empty)'}")
     if colorbar:
         ax.figure.colorbar(sc, ax=ax, shrink=0.6, label="rho")
@@ -278,15 +279,15 @@ def spatial_reliability_figure(result: FailureTolerantWorkspace,
         plot_reliability_slice(r, axis, float(p[AXES[axis][0]]), ax=fig.add_subplot(2, 2, j + 1),
                                colorbar=j == 2)
     plot_reliability_3d(r, ax=fig.add_subplot(2, 2, 4, projection="3d"))
-    fig.suptitle(f"reliability map, R(A) = {r.expected_tolerant_area:.3g} m³ "
+    fig.suptitle(f"reliability map, R(A) = {r.expected_tolerant_measure:.3g} m³ "
                  f"({100 * r.expected_fraction:.1f} % of |W(A)|)")
     return fig
 
 
 def _caption(r: FailureTolerantWorkspace) -> str:
-    t = ", ".join(f"{v:.3g}" for v in r.tolerant_area)
-    return (f"|W(A)| = {r.pre_failure_area:.3g} m³, |W ∩ T_i| = [{t}] m³, "
-            f"|FTW| = {r.ftw_area:.3g} m³ (grid {'x'.join(map(str, r.grid.shape))}, "
+    t = ", ".join(f"{v:.3g}" for v in r.tolerant_measure)
+    return (f"|W(A)| = {r.pre_failure_measure:.3g} m³, |W ∩ T_i| = [{t}] m³, "
+            f"|FTW| = {r.ftw_measure:.3g} m³ (grid {'x'.join(map(str, r.grid.shape))}, "
             f"error estimate {r.error_estimate:.2g} m³)")
 
 

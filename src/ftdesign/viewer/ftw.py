@@ -6,7 +6,7 @@ the failure-tolerant workspace FTW(A) is the part of the cloud where every T_i h
 :func:`write_workspace_html` writes the page of an arm together with that cloud, on the
 fixed colour scale rho = 0 (dark) to rho = 1 (yellow), so that when every weight is
 positive the yellow points are FTW(A); :func:`planar_arm` is the planar arm that
-:func:`~ftdesign.ftw.planar_ftw` measures, as a chain the page can draw.
+:func:`~ftdesign.ftw.planar.planar_ftw` measures, as a chain the page can draw.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from .page import write_html
 from .scene import as_chain
 
 if TYPE_CHECKING:  # the ftw package is imported only when a workspace is drawn
-    from ..ftw.result import FailureTolerantWorkspace
+    from ..ftw import FailureTolerantWorkspace
 
 __all__ = ["MAX_CLOUD_POINTS", "planar_arm", "workspace_cloud", "write_workspace_html"]
 
@@ -56,13 +56,13 @@ def workspace_cloud(result: FailureTolerantWorkspace, max_points: int = MAX_CLOU
 
     Examples
     --------
-    >>> from ftdesign.ftw import planar_ftw
+    >>> from ftdesign.ftw.planar import planar_ftw
     >>> r = planar_ftw([1.0, 1.0, 1.0], resolution=16)
     >>> pts, rho, s = workspace_cloud(r)
     >>> pts.shape == (int(r.pre_failure.sum()), 3), s, bool(np.all(pts[:, 2] == 0))
     (True, 1, True)
     """
-    from ..ftw.result import FailureTolerantWorkspace
+    from ..ftw import FailureTolerantWorkspace
 
     if not isinstance(result, FailureTolerantWorkspace):
         raise TypeError(f"result must be a FailureTolerantWorkspace, got "
@@ -86,7 +86,7 @@ def workspace_cloud(result: FailureTolerantWorkspace, max_points: int = MAX_CLOU
 
 
 def planar_arm(links: ArrayLike, joint_limits: ArrayLike | None = None) -> KinematicChain:
-    """The planar arm of :func:`~ftdesign.ftw.planar_ftw` as a DH chain.
+    """The planar arm of :func:`~ftdesign.ftw.planar.planar_ftw` as a DH chain.
 
     Parameters
     ----------

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...ftw import WorkspaceGrid, planar_ftw, planar_membership, reference_membership
-from ...ftw.closed_form import annuli_area, full_turn_annuli, tolerant_annulus
-from ...ftw.convergence import area_convergence, lock_convergence
+from ...arm import arm_from_links
+from ...ftw import LimitSearch, WorkspaceGrid, optimize_limits
 from ...ftw.literature import LOCAL_DESIGNS, compare_with_literature
-from ...ftw.optimize import optimize_limits
+from ...ftw.planar import planar_ftw, planar_membership, reference_membership
+from ...ftw.planar.closed_form import annuli_area, full_turn_annuli, tolerant_annulus
+from ...ftw.planar.convergence import area_convergence, lock_convergence
 from ...plotting.ftw import plot_design_comparison, plot_reliability_map, plot_workspace_sets
 from ..core import ReportContext, ResultRow, SectionResult
 
@@ -64,7 +65,7 @@ def _exact_rows(res: int) -> list[ResultRow]:
         r = planar_ftw(ln, resolution=res)
         want = [annuli_area(exact["W"])] + [annuli_area(t) for t in exact["T"]] \
             + [annuli_area(exact["FTW"])]
-        got = [r.pre_failure_area, *r.tolerant_area.tolist(), r.ftw_area]
+        got = [r.pre_failure_measure, *r.tolerant_measure.tolist(), r.ftw_measure]
         gap = float(np.max(np.abs(np.subtract(want, got))))
         rows.append(ResultRow(
             "V", WHERE, f"{name}, C unlimited, A = full turns: |W|, |T_1|, |T_2|, |T_3|, "
@@ -73,13 +74,13 @@ def _exact_rows(res: int) -> list[ResultRow]:
     ln = LOCAL_DESIGNS["Section IV, x = 0.3"]
     A = np.tile([-np.pi, np.pi], (3, 1))
     A[1] = np.radians([-90, 90])
-    r = planar_ftw(ln, A, resolution=res)
+    r = planar_ftw(ln, artificial_limits=A, resolution=res)
     want = annuli_area(tolerant_annulus(ln, 1, *A[1]))
-    gap = abs(r.tolerant_area[1] - want)
+    gap = abs(r.tolerant_measure[1] - want)
     rows.append(ResultRow(
         "V", WHERE, "l = [0.3, 0.3, 0.4], joint 2 locked in [-90, 90] deg: |T_2| against the "
         "annulus of the extreme merged link lengths", f"{want:.5f}",
-        f"{r.tolerant_area[1]:.5f}", f"error estimate {r.error_estimate:.1e}",
+        f"{r.tolerant_measure[1]:.5f}", f"error estimate {r.error_estimate:.1e}",
         gap <= r.error_estimate, gap))
     return rows
 
@@ -94,7 +95,7 @@ def _convergence_rows(resolutions, lock_samples) -> tuple[list[ResultRow], str, 
     ex = {"pre_failure_area": annuli_area(exact["W"]),
           "tolerant_area": [annuli_area(t) for t in exact["T"]],
           "ftw_area": annuli_area(exact["FTW"])}
-    table = area_convergence(ln, None, resolutions, exact=ex)
+    table = area_convergence(ln, resolutions, exact=ex)
     errors = [t["error"] for t in table]
     estimates = [t["error_estimate"] for t in table]
     falls = errors[-1] < errors[0]
@@ -107,7 +108,7 @@ def _convergence_rows(resolutions, lock_samples) -> tuple[list[ResultRow], str, 
     conv = "; ".join(f"{t['resolution']}: error {t['error']:.1e} (estimate "
                      f"{t['error_estimate']:.1e})" for t in table)
     A = np.radians([[-20, 20], [-105, 105], [-108, 108]])
-    locks = lock_convergence(LOCAL_DESIGNS["Fig. 1, joint 2"], A, lock_samples,
+    locks = lock_convergence(LOCAL_DESIGNS["Fig. 1, joint 2"], lock_samples, artificial_limits=A,
                              resolution=resolutions[-2])
     missing = sum(t["missing_cells"] for t in locks)
     extra = [t["extra_cells"] for t in locks]
@@ -126,9 +127,9 @@ def _convergence_rows(resolutions, lock_samples) -> tuple[list[ResultRow], str, 
 def _reference_row(res: int) -> ResultRow:
     ln = [1.0, 0.8, 0.6]
     pts = WorkspaceGrid.covering_disc(sum(ln), res).centers().reshape(-1, 2)
-    W, T = planar_membership(ln, REFERENCE_A, pts, REFERENCE_C, lock_samples=90)
-    Wr, Tr = reference_membership(ln, REFERENCE_A, REFERENCE_C, pts, lock_samples=90,
-                                  samples=360)
+    limits = {"physical_limits": REFERENCE_C, "artificial_limits": REFERENCE_A}
+    W, T = planar_membership(ln, pts, **limits, lock_samples=90)
+    Wr, Tr = reference_membership(ln, pts, **limits, lock_samples=90, samples=360)
     differ = int((W != Wr).sum() + (T != Tr).sum())
     return ResultRow(
         "V", WHERE, f"fast path against the per-point, per-lock-angle inverse-kinematics "
@@ -167,9 +168,10 @@ def run(ctx: ReportContext) -> SectionResult:
 
     # R(A) against |FTW(A)|: unequal probabilities move the optimal limits
     p = (0.5, 0.25, 0.25)
-    expected = optimize_limits(LOCAL_DESIGNS["Fig. 1, joint 1"], p, objective="expected",
-                               resolution=cfg["resolution"], starts=cfg["starts"],
-                               seed=ctx.seed, **cfg["search"])
+    expected = optimize_limits(
+        arm_from_links(LOCAL_DESIGNS["Fig. 1, joint 1"], probabilities=p), objective="expected",
+        search=LimitSearch(resolution=cfg["resolution"], starts=cfg["starts"], seed=ctx.seed,
+                           **cfg["search"]))
     names = list(cmp.local) + ["joint optimum"]
     areas = [v.value for v in cmp.local.values()] + [cmp.joint.value]
     figures = [

@@ -30,10 +30,11 @@ T_i(A) otherwise
 
 Examples
 --------
->>> r = planar_ftw([1, 1, 1], np.radians([[-60, 60], [-90, 90], [-90, 90]]), resolution=64)
+>>> r = planar_ftw([1, 1, 1], artificial_limits=np.radians([[-60, 60], [-90, 90], [-90, 90]]),
+...                resolution=64)
 >>> r.estimate_direction
 'exact'
->>> bool(r.ftw_area <= r.tolerant_area.min() <= r.pre_failure_area)
+>>> bool(r.ftw_measure <= r.tolerant_measure.min() <= r.pre_failure_measure)
 True
 """
 
@@ -44,11 +45,14 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..checks import check_joint_limits, short_repr
-from ..probabilities import probabilities_or_equal, weights_from_probabilities
-from ..progress import ProgressCallback, no_progress
-from ..sweep.kernel import resolve_backend
-from ..tolerances import ATOL_FTW_ANGLE, ATOL_FTW_LENGTH
+from ..._compiled import resolve_backend
+from ...checks import check_joint_limits, short_repr
+from ...probabilities import probabilities_or_equal, weights_from_probabilities
+from ...progress import ProgressCallback, no_progress
+from ...tolerances import ATOL_FTW_ANGLE, ATOL_FTW_LENGTH
+from ..budget import PlanarErrorBudget, ThinSet
+from ..grid import WorkspaceGrid, boundary_cells
+from ..result import FailureTolerantWorkspace, TaskEvaluation
 from ._chain import (
     TWO_PI,
     Chain,
@@ -59,18 +63,25 @@ from ._chain import (
     simplify,
 )
 from ._kernels import and_over, erode_points, or_over, reach_points
-from .result import FailureTolerantWorkspace, TaskEvaluation, WorkspaceGrid, boundary_cells
 
 __all__ = [
     "CHUNK_POINTS",
+    "LENGTH_SCALE_RANGE",
     "LOCK_METHODS",
     "PlanarArm",
+    "check_length_scale",
     "check_planar_arm",
     "lock_angles",
     "planar_ftw",
     "planar_membership",
     "planar_tasks",
+    "thin_sets",
 ]
+
+#: The sizes of an arm (planar: the sum of its link lengths; spatial: its largest reach
+#: radius) that the workspace code accepts. Inside it, squares, cubes and the products of
+#: lengths in the membership tests stay normal floating-point numbers.
+LENGTH_SCALE_RANGE = (1e-100, 1e100)
 
 #: Grid points handled at once (bounds the memory of the membership tests).
 CHUNK_POINTS = 32768
@@ -87,14 +98,14 @@ class PlanarArm:
     Attributes
     ----------
     lengths : ndarray, shape (n,)
-    joint_limits : ndarray, shape (n, 2)
+    physical_limits : ndarray, shape (n, 2)
         C, radians; ``(-inf, inf)`` for an unlimited joint.
     artificial_limits : ndarray, shape (n, 2)
         A, radians, inside C.
     """
 
     lengths: NDArray[np.float64]
-    joint_limits: NDArray[np.float64]
+    physical_limits: NDArray[np.float64]
     artificial_limits: NDArray[np.float64]
 
     @property
@@ -107,7 +118,7 @@ class PlanarArm:
 
     def chain(self, which: str) -> Chain:
         """The arm as a :class:`~ftdesign.ftw._chain.Chain` with ranges ``"A"`` or ``"C"``."""
-        lim = self.artificial_limits if which == "A" else self.joint_limits
+        lim = self.artificial_limits if which == "A" else self.physical_limits
         return Chain.from_arrays(self.lengths, lim)
 
 
@@ -119,19 +130,19 @@ def _check_limits(limits: ArrayLike | None, n: int, name: str) -> NDArray[np.flo
 
 
 def check_planar_arm(
-    lengths: ArrayLike, artificial_limits: ArrayLike | None = None,
-    joint_limits: ArrayLike | None = None,
+    lengths: ArrayLike, *, physical_limits: ArrayLike | None = None,
+    artificial_limits: ArrayLike | None = None,
 ) -> PlanarArm:
     """Validate link lengths, C and A (radians) of a planar 3R or 4R arm.
 
-    ``joint_limits=None`` means every joint is unlimited; ``artificial_limits=None`` means
+    ``physical_limits=None`` means every joint is unlimited; ``artificial_limits=None`` means
     A = C (and then C must be finite, or a full turn is used for an unlimited joint).
 
     Examples
     --------
     >>> check_planar_arm([1, 1, 1]).artificial_limits[0].tolist()
     [-3.141592653589793, 3.141592653589793]
-    >>> check_planar_arm([1, 1], None)
+    >>> check_planar_arm([1, 1])
     Traceback (most recent call last):
     ...
     ValueError: links must give 3 or 4 link lengths (a planar 3R or 4R arm), got [1, 1]
@@ -145,8 +156,9 @@ def check_planar_arm(
         raise ValueError(
             f"links must be finite, non-negative and not all zero, got {short_repr(ln)}"
         )
+    check_length_scale(float(ln.sum()), "links (their sum)")
     n = ln.size
-    C = _check_limits(joint_limits, n, "joint_limits")
+    C = _check_limits(physical_limits, n, "physical_limits")
     if artificial_limits is None:
         A = C.copy()
         for i in range(n):
@@ -161,10 +173,35 @@ def check_planar_arm(
             continue
         if A[i, 0] < C[i, 0] - ATOL_FTW_ANGLE or A[i, 1] > C[i, 1] + ATOL_FTW_ANGLE:
             raise ValueError(
-                f"artificial_limits of joint {i} must lie inside its joint_limits "
+                f"artificial_limits of joint {i} must lie inside its physical_limits "
                 f"[{C[i, 0]:.6g}, {C[i, 1]:.6g}], got [{A[i, 0]:.6g}, {A[i, 1]:.6g}]"
             )
     return PlanarArm(ln, C, A)
+
+
+def check_length_scale(size: float, name: str) -> float:
+    """Refuse an arm whose size lies outside :data:`LENGTH_SCALE_RANGE`.
+
+    Areas scale as the square of the lengths and volumes as their cube, and the membership
+    tests divide by products of lengths, so an arm of size 1e-300 would give a silent 0 (or
+    a division by zero) and one of size 1e300 an overflow. Such an arm is given in an
+    unsuitable unit; the message says so.
+
+    Examples
+    --------
+    >>> check_length_scale(3.0, "links")
+    3.0
+    >>> check_length_scale(3e-300, "links")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: links must lie between 1e-100 and 1e+100 (...); give the lengths in ...
+    """
+    lo, hi = LENGTH_SCALE_RANGE
+    if not lo <= size <= hi:
+        raise ValueError(f"{name} must lie between {lo:g} and {hi:g} (areas and volumes scale "
+                         "as its square and cube, which would under- or overflow); give the "
+                         f"lengths in another unit, got {size:.6g}")
+    return size
 
 
 def lock_angles(lo: float, hi: float, samples: int) -> NDArray[np.float64]:
@@ -220,7 +257,7 @@ def _tolerant_plan(arm: PlanarArm, i: int, lock_samples: int, lock_method: str):
         lams = lock_angles(lo, hi, lock_samples)
         return "sampled", lams, f"{lams.size} sampled lock angles, each W_i(lambda) exact", \
             "outer"
-    C = arm.joint_limits
+    C = arm.physical_limits
     chain_c = arm.chain("C")
     healthy_full = all(is_full(*C[j]) for j in range(arm.n) if j != i)
     if i == 0:
@@ -371,8 +408,8 @@ def _direction(mem: _Membership) -> str:
 
 
 def planar_membership(
-    lengths: ArrayLike, artificial_limits: ArrayLike | None, points: ArrayLike,
-    joint_limits: ArrayLike | None = None, *, lock_samples: int = 720,
+    lengths: ArrayLike, points: ArrayLike, *, physical_limits: ArrayLike | None = None,
+    artificial_limits: ArrayLike | None = None, lock_samples: int = 720,
     lock_method: str = "auto", backend: str = "auto",
 ) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
     """Whether each point is in W(A) and in each T_i(A).
@@ -380,9 +417,9 @@ def planar_membership(
     Parameters
     ----------
     lengths : array_like, shape (n,)
-    artificial_limits, joint_limits : array_like, shape (n, 2), or None
-        Radians (see :func:`check_planar_arm`).
     points : array_like, shape (k, 2)
+    physical_limits, artificial_limits : array_like, shape (n, 2), or None
+        C and A, radians (see :func:`check_planar_arm`).
     lock_samples : int
     lock_method : {"auto", "sampled"}
     backend : {"auto", "numba", "numpy"}
@@ -394,11 +431,12 @@ def planar_membership(
 
     Examples
     --------
-    >>> w, t = planar_membership([1, 1, 1], None, [[0.5, 0.0], [2.5, 0.0]])
+    >>> w, t = planar_membership([1, 1, 1], [[0.5, 0.0], [2.5, 0.0]])
     >>> w.tolist(), t[0].tolist()
     ([True, True], [True, False])
     """
-    arm = check_planar_arm(lengths, artificial_limits, joint_limits)
+    arm = check_planar_arm(lengths, physical_limits=physical_limits,
+                           artificial_limits=artificial_limits)
     pts = np.asarray(points, float).reshape(-1, 2)
     mem = _membership(arm, pts, lock_samples, lock_method=lock_method, backend=backend)
     return mem.W, mem.T
@@ -406,10 +444,10 @@ def planar_membership(
 
 def planar_ftw(
     lengths: ArrayLike,
-    artificial_limits: ArrayLike | None = None,
-    joint_limits: ArrayLike | None = None,
     probabilities: ArrayLike | None = None,
     *,
+    physical_limits: ArrayLike | None = None,
+    artificial_limits: ArrayLike | None = None,
     resolution: int = 256,
     lock_samples: int = 720,
     lock_method: str = "auto",
@@ -422,13 +460,13 @@ def planar_ftw(
     ----------
     lengths : array_like, shape (n,)
         Link lengths, n = 3 or 4 (zeros allowed).
-    artificial_limits : array_like, shape (n, 2), optional
-        A, radians. Default: A = C.
-    joint_limits : array_like, shape (n, 2), optional
-        C, radians; ``-inf``/``inf`` or a width of 2 pi for an unlimited joint. Default:
-        every joint unlimited.
     probabilities : array_like, shape (n,), optional
         Joint failure probabilities (default equal); the weights are eq. (4).
+    physical_limits : array_like, shape (n, 2), optional
+        C, radians; ``-inf``/``inf`` or a width of 2 pi for an unlimited joint. Default:
+        every joint unlimited.
+    artificial_limits : array_like, shape (n, 2), optional
+        A, radians. Default: A = C.
     resolution : int
         Grid cells along each axis of the square ``[-sum l, sum l]^2``.
     lock_samples : int
@@ -451,7 +489,10 @@ def planar_ftw(
         is the larger of the largest change of any reported area when the grid is halved
         (``resolution // 2`` cells a side) and ``sqrt(B)`` cells, B the boundary cells of
         the largest set (two standard deviations of B independent cell errors below one
-        cell each). It is an estimate, not a bound (``docs/workspace.md`` has the table).
+        cell each). It is an estimate, not a bound (``docs/workspace.md`` has the table),
+        except for a set that lies in an annulus thinner than a cell's diagonal
+        (:func:`thin_sets`): its error is bounded by the annulus, the direction is then
+        ``"two-sided"`` and ``warnings`` says to raise the resolution.
 
     Examples
     --------
@@ -459,7 +500,7 @@ def planar_ftw(
     r = 1, so the FTW has no area.
 
     >>> r = planar_ftw([1, 1, 1], resolution=64)
-    >>> r.tolerant_area[1:].tolist(), r.ftw_area
+    >>> r.tolerant_measure[1:].tolist(), r.ftw_measure
     ([0.0, 0.0], 0.0)
     """
     if isinstance(resolution, bool) or not isinstance(resolution, (int, np.integer)) \
@@ -468,42 +509,135 @@ def planar_ftw(
     if isinstance(lock_samples, bool) or not isinstance(lock_samples, (int, np.integer)) \
             or lock_samples < 2:
         raise ValueError(f"lock_samples must be an integer >= 2, got {lock_samples!r}")
-    arm = check_planar_arm(lengths, artificial_limits, joint_limits)
+    arm = check_planar_arm(lengths, physical_limits=physical_limits,
+                           artificial_limits=artificial_limits)
     w = weights_from_probabilities(probabilities_or_equal(probabilities, arm.n))
     grid = WorkspaceGrid.covering_disc(arm.reach, int(resolution))
     pts = grid.centers().reshape(-1, 2)
     mem = _membership(arm, pts, int(lock_samples), progress, lock_method, backend)
-    shape = grid.shape
-    W = mem.W.reshape(shape)
-    T = mem.T.reshape((arm.n, *shape))
-    Th = mem.T_half.reshape((arm.n, *shape))
+    W = mem.W.reshape(grid.shape)
+    T = mem.T.reshape((arm.n, *grid.shape))
+    budget = _planar_budget(arm, mem, grid, int(lock_samples), lock_method, backend)
+    warnings = ()
+    direction = _direction(mem)
+    if budget.thin_set_error > max(budget.grid_error_halved, budget.grid_error_statistical):
+        names = ", ".join(t.name for t in budget.thin_sets if t.error > 0)
+        warnings = (f"{names} thinner than a grid cell ({grid.cell_size:.3g}): the counted "
+                    f"measures may be off by up to {budget.thin_set_error:.4g}; raise the "
+                    "resolution",)
+        direction = "two-sided"
+    return FailureTolerantWorkspace.from_masks(
+        grid, W, T, w, physical_limits=arm.physical_limits,
+        artificial_limits=arm.artificial_limits,
+        lock_samples=int(lock_samples) if any(d != "exact" for d in mem.t_directions) else 0,
+        estimate_direction=direction, method="planar", error_estimate=budget.total,
+        link_lengths=arm.lengths, budget=budget, warnings=warnings)
+
+
+def _planar_budget(arm: PlanarArm, mem: _Membership, grid: WorkspaceGrid, lock_samples: int,
+                   lock_method: str, backend: str) -> PlanarErrorBudget:
+    """The terms of a planar result's error estimate (:class:`PlanarErrorBudget`)."""
+    W = mem.W.reshape(grid.shape)
+    T = mem.T.reshape((arm.n, *grid.shape))
+    Th = mem.T_half.reshape((arm.n, *grid.shape))
     cm = grid.cell_measure
     sampling = max(float((W & (Th[i] & ~T[i])).sum()) * cm for i in range(arm.n))
     sampling = max(sampling, float((W & Th.all(axis=0) & ~T.all(axis=0)).sum()) * cm)
-    halved = _halved_grid_change(arm, mem, cm, int(resolution), int(lock_samples),
-                                 lock_method, backend)
+    halved = _halved_grid_change(arm, mem, cm, max(grid.shape), lock_samples, lock_method,
+                                 backend)
     counted = [W, W & T.all(axis=0)] + [W & T[i] for i in range(arm.n)]
     # each boundary cell miscounts by less than one cell, independently: two standard
     # deviations of the sum are at most sqrt(cells) cells
     statistical = float(np.sqrt(max(boundary_cells(m) for m in counted))) * cm
-    grid_term = max(halved, statistical)
-    error = grid_term + sampling
-    return FailureTolerantWorkspace.from_masks(
-        grid, W, T, w, arm.artificial_limits, arm.joint_limits,
-        lock_samples=int(lock_samples) if any(d != "exact" for d in mem.t_directions) else 0,
-        estimate_direction=_direction(mem),
-        method="planar",
-        error_estimate=error,
-        extra={
-            "links": arm.lengths.tolist(),
-            "pre_failure_method": mem.w_method,
-            "tolerant_methods": mem.t_methods,
-            "sampling_error": sampling,
-            "grid_error": grid_term,
-            "grid_error_halved": halved,
-            "grid_error_statistical": statistical,
-        },
+    thin = thin_sets(arm, counted, grid, lock_samples)
+    thin_error = max((t.error for t in thin), default=0.0)
+    return PlanarErrorBudget(
+        pre_failure_method=mem.w_method,
+        tolerant_methods=tuple(mem.t_methods),
+        sampling_error=sampling,
+        grid_error=max(halved, statistical, thin_error),
+        grid_error_halved=halved,
+        grid_error_statistical=statistical,
+        thin_set_error=thin_error,
+        thin_sets=thin,
     )
+
+
+def _radial_band(chain: Chain, samples: int) -> tuple[float, float]:
+    """An annulus about the base holding the reach of ``chain``: :func:`radial_range`,
+    exact for up to two links or full distal ranges, else widened by what its sampling of
+    the distal joints can miss (between two samples of a joint, the links after it move the
+    tip by at most their length times half the gap, ``pi / (samples - 1)``)."""
+    c = simplify(chain)
+    rl, rh = radial_range(c, samples)
+    if c.k <= 2 or all(is_full(*lim) for lim in c.limits[1:]):
+        return rl, rh
+    slack = float(sum(c.lengths[2:])) * np.pi / (samples - 1)
+    return max(0.0, rl - slack), rh + slack
+
+
+def _tolerant_band(arm: PlanarArm, i: int, samples: int) -> tuple[float, float]:
+    """An annulus about the base holding T_i(A) (the intersection of the annuli of W_i at
+    a few lock angles, the extremes of the merged link among them)."""
+    lo, hi = arm.artificial_limits[i]
+    if i == 0:  # W_1(lambda) is centred at the tip of link 1, at distance l_1 from the base
+        rl, rh = _radial_band(simplify(after_first_joint(arm.chain("C"))), samples)
+        return max(0.0, rl - arm.lengths[0]), rh + arm.lengths[0]
+    lams = np.unique(np.concatenate([lock_angles(lo, hi, 5), _critical_angles(lo, hi)]))
+    bands = np.array([_radial_band(lock_joint(arm.chain("C"), i, float(t)), samples)
+                      for t in lams])
+    return float(bands[:, 0].max()), float(bands[:, 1].min())
+
+
+def thin_sets(arm: PlanarArm, counted: list[NDArray[np.bool_]], grid: WorkspaceGrid,
+              samples: int = 720) -> tuple[ThinSet, ...]:
+    """The reported sets that lie in an annulus about the base thinner than a cell's
+    diagonal, where counting cell centres says little about their area.
+
+    Each reported set lies in a closed-form annulus: W(A) in that of the arm with the
+    ranges A, W(A) ∩ T_i(A) also in that of W_i at each lock angle, FTW(A) in all of them.
+    When the annulus is thinner than a cell's diagonal the cell centres can miss the set
+    entirely (or count it several times over), so the true area is only known to lie in
+    [0, annulus area]: the set's error is ``max(counted, annulus - counted)``.
+
+    Parameters
+    ----------
+    arm : PlanarArm
+    counted : list of ndarray of bool
+        W(A), FTW(A), then each W(A) ∩ T_i(A), on ``grid``.
+    grid : WorkspaceGrid
+    samples : int
+        Samples of the last joint where a radial range is sampled.
+
+    Returns
+    -------
+    tuple of ThinSet
+
+    Examples
+    --------
+    >>> arm = check_planar_arm([1000, 1, 1])
+    >>> g = WorkspaceGrid.covering_disc(arm.reach, 16)
+    >>> empty = [np.zeros(g.shape, bool)] * 5
+    >>> t = thin_sets(arm, empty, g)[0]
+    >>> t.name, round(t.inner_radius, 2), round(t.outer_radius, 2), round(t.error, -1)
+    ('W', 998.0, 1002.0, 25130.0)
+    """
+    w_band = _radial_band(simplify(arm.chain("A")), samples)
+    t_bands = [_tolerant_band(arm, i, samples) for i in range(arm.n)]
+    every = [w_band, *t_bands]
+    bands = [w_band, (max(b[0] for b in every), min(b[1] for b in every))]
+    bands += [(max(w_band[0], b[0]), min(w_band[1], b[1])) for b in t_bands]
+    names = ["W", "FTW"] + [f"W ∩ T_{i + 1}" for i in range(arm.n)]
+    diagonal = grid.cell_size * np.sqrt(2.0)
+    out = []
+    for name, (a, b), mask in zip(names, bands, counted, strict=True):
+        if b - a >= diagonal:
+            continue
+        bound = float(np.pi * (b * b - a * a)) if b > a else 0.0
+        got = float(mask.sum()) * grid.cell_measure
+        out.append(ThinSet(name, float(a), float(max(a, b)), bound, got,
+                           max(got, bound - got)))
+    return tuple(out)
 
 
 def _areas(W: NDArray[np.bool_], T: NDArray[np.bool_], cm: float) -> NDArray[np.float64]:
@@ -515,9 +649,8 @@ def _areas(W: NDArray[np.bool_], T: NDArray[np.bool_], cm: float) -> NDArray[np.
 def _halved_grid_change(arm: PlanarArm, mem: _Membership, cm: float, resolution: int,
                         lock_samples: int, lock_method: str, backend: str) -> float:
     """Largest change of the areas between this grid and the one with half the cells."""
-    if resolution < 4:
-        return float("nan")
-    coarse = WorkspaceGrid.covering_disc(arm.reach, resolution // 2)
+    # a 2- or 3-cell grid halves to one cell (still a finite estimate)
+    coarse = WorkspaceGrid.covering_disc(arm.reach, max(1, resolution // 2))
     cmem = _membership(arm, coarse.centers().reshape(-1, 2), lock_samples,
                        lock_method=lock_method, backend=backend)
     fine = _areas(mem.W, mem.T, cm)
@@ -526,11 +659,11 @@ def _halved_grid_change(arm: PlanarArm, mem: _Membership, cm: float, resolution:
 
 def planar_tasks(
     lengths: ArrayLike,
-    artificial_limits: ArrayLike | None,
     points: ArrayLike,
-    joint_limits: ArrayLike | None = None,
     probabilities: ArrayLike | None = None,
     *,
+    physical_limits: ArrayLike | None = None,
+    artificial_limits: ArrayLike | None = None,
     lock_samples: int = 720,
     lock_method: str = "auto",
     backend: str = "auto",
@@ -540,12 +673,13 @@ def planar_tasks(
 
     Examples
     --------
-    >>> ev = planar_tasks([1, 1, 1], np.radians([[-60, 60], [-90, 90], [-90, 90]]),
-    ...                   [[2.0, 0.0], [2.2, 0.5], [2.9, 0.0]])
+    >>> ev = planar_tasks([1, 1, 1], [[2.0, 0.0], [2.2, 0.5], [2.9, 0.0]],
+    ...                   artificial_limits=np.radians([[-60, 60], [-90, 90], [-90, 90]]))
     >>> ev.guaranteed.tolist(), ev.rho.round(3).tolist(), ev.task_probability
     ([True, False, False], [1.0, 0.667, 0.0], 0.0)
     """
-    arm = check_planar_arm(lengths, artificial_limits, joint_limits)
+    arm = check_planar_arm(lengths, physical_limits=physical_limits,
+                           artificial_limits=artificial_limits)
     pts = np.asarray(points, float)
     if pts.ndim != 2 or pts.shape[1] != 2 or pts.shape[0] == 0 or not np.all(np.isfinite(pts)):
         raise ValueError(f"task points must be a (k, 2) array of finite x, y, got "

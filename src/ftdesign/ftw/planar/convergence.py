@@ -7,7 +7,7 @@ route on the same grid. ``docs/workspace.md`` shows both tables and the report c
 
 Examples
 --------
->>> rows = area_convergence([1, 1, 1], None, [16, 32])
+>>> rows = area_convergence([1, 1, 1], [16, 32])
 >>> [r["resolution"] for r in rows]
 [16, 32]
 """
@@ -21,26 +21,27 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .planar import planar_ftw
+from .workspace import planar_ftw
 
 __all__ = ["area_convergence", "lock_convergence"]
 
 
 def _areas(r) -> dict[str, Any]:
-    return {"pre_failure_area": r.pre_failure_area, "tolerant_area": r.tolerant_area.tolist(),
-            "ftw_area": r.ftw_area, "expected_tolerant_area": r.expected_tolerant_area}
+    return {"pre_failure_area": r.pre_failure_measure,
+            "tolerant_area": r.tolerant_measure.tolist(), "ftw_area": r.ftw_measure,
+            "expected_tolerant_area": r.expected_tolerant_measure}
 
 
 def area_convergence(
-    lengths: ArrayLike, artificial_limits: ArrayLike | None, resolutions: Sequence[int], *,
-    joint_limits: ArrayLike | None = None, probabilities: ArrayLike | None = None,
+    lengths: ArrayLike, resolutions: Sequence[int], probabilities: ArrayLike | None = None, *,
+    physical_limits: ArrayLike | None = None, artificial_limits: ArrayLike | None = None,
     exact: dict[str, Any] | None = None, **kw: Any,
 ) -> list[dict[str, Any]]:
     """Areas of one design at each grid resolution.
 
     Parameters
     ----------
-    lengths, artificial_limits, joint_limits, probabilities
+    lengths, probabilities, physical_limits, artificial_limits
         As for :func:`~ftdesign.ftw.planar_ftw`.
     resolutions : sequence of int
     exact : dict, optional
@@ -58,8 +59,8 @@ def area_convergence(
     rows = []
     for res in resolutions:
         t0 = time.perf_counter()
-        r = planar_ftw(lengths, artificial_limits, joint_limits, probabilities,
-                       resolution=int(res), **kw)
+        r = planar_ftw(lengths, probabilities, physical_limits=physical_limits,
+                       artificial_limits=artificial_limits, resolution=int(res), **kw)
         row = {"resolution": int(res), **_areas(r), "error_estimate": r.error_estimate,
                "seconds": time.perf_counter() - t0}
         if exact is not None:
@@ -74,8 +75,9 @@ def area_convergence(
 
 
 def lock_convergence(
-    lengths: ArrayLike, artificial_limits: ArrayLike | None, lock_samples: Sequence[int], *,
-    resolution: int = 128, joint_limits: ArrayLike | None = None, **kw: Any,
+    lengths: ArrayLike, lock_samples: Sequence[int], *,
+    physical_limits: ArrayLike | None = None, artificial_limits: ArrayLike | None = None,
+    resolution: int = 128, **kw: Any,
 ) -> list[dict[str, Any]]:
     """The sampled route (every T_i from sampled lock angles) against the exact route.
 
@@ -86,13 +88,14 @@ def lock_convergence(
         T_i hold beyond the exact ones, summed over i), ``missing_cells`` (exact points the
         sampled sets lack: 0 for an outer estimate) and ``ftw_error``.
     """
-    exact = planar_ftw(lengths, artificial_limits, joint_limits, resolution=resolution, **kw)
+    limits = {"physical_limits": physical_limits, "artificial_limits": artificial_limits}
+    exact = planar_ftw(lengths, **limits, resolution=resolution, **kw)
     rows = []
     for m in lock_samples:
-        s = planar_ftw(lengths, artificial_limits, joint_limits, resolution=resolution,
-                       lock_samples=int(m), lock_method="sampled", **kw)
+        s = planar_ftw(lengths, **limits, resolution=resolution, lock_samples=int(m),
+                       lock_method="sampled", **kw)
         rows.append({"lock_samples": int(m), **_areas(s),
                      "extra_cells": int((s.tolerant & ~exact.tolerant).sum()),
                      "missing_cells": int((exact.tolerant & ~s.tolerant).sum()),
-                     "ftw_error": s.ftw_area - exact.ftw_area})
+                     "ftw_error": s.ftw_measure - exact.ftw_measure})
     return rows

@@ -1,7 +1,7 @@
 """Membership over many points and many chains, by numpy or by the compiled loops.
 
 Each function takes ``backend`` (``"numpy"`` or ``"numba"``, already resolved by
-:func:`ftdesign.sweep.kernel.resolve_backend`) and gives the same answer either way (see
+:func:`ftdesign._compiled.resolve_backend`) and gives the same answer either way (see
 :mod:`ftdesign.ftw._compiled`).
 """
 
@@ -62,7 +62,7 @@ def reach_points(chain: Chain, pts: NDArray[np.float64], backend: str) -> NDArra
     """Exact membership in the reach of a chain of at most three links."""
     if backend == "numpy":
         return reach_member(chain, pts)
-    from . import _compiled
+    from ..._compiled import ftw_planar as _compiled
 
     x, y = _xy(pts)
     rec, circ, nc = pack_chain(chain)
@@ -77,7 +77,7 @@ def erode_points(
     """Erosion of the reach of the two-link chain ``sub`` by the rotations [lo, hi]."""
     if backend == "numpy":
         return arc_test(np.asarray(pts, float).reshape(-1, 2), sub, lo, hi, "erode")
-    from . import _compiled
+    from ..._compiled import ftw_planar as _compiled
 
     if sub.k != 2 or min(sub.lengths) <= 0 or sub.heading != 0.0:
         raise ValueError(f"erosion needs a two-link chain of positive lengths, got {sub}")
@@ -133,7 +133,7 @@ def and_over(
             sub = acc[todo]
             acc[todo] = sub & m
         return acc & acc_half, acc_half
-    from . import _compiled
+    from ..._compiled import ftw_planar as _compiled
 
     x, y = _xy(p)
     recs, circs, ncs = _packed(chains)
@@ -168,7 +168,7 @@ def or_over(chains: Sequence[Chain], pts: NDArray[np.float64], backend: str) -> 
                 break
             out[todo] = reach_member(c, p[todo])
         return out
-    from . import _compiled
+    from ..._compiled import ftw_planar as _compiled
 
     x, y = _xy(p)
     recs, circs, ncs = _packed(chains)

@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ..tolerances import ATOL_FTW_ANGLE, ATOL_FTW_LENGTH
+from ...tolerances import ATOL_FTW_ANGLE, ATOL_FTW_LENGTH
 
 TWO_PI = 2.0 * np.pi
 

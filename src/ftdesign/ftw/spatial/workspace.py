@@ -54,12 +54,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import ndimage
 
-from ..kinematics.chain import KinematicChain
-from ..probabilities import probabilities_or_equal, weights_from_probabilities
-from ..progress import ProgressCallback, no_progress
-from ..sweep.executor import make_executor
-from ..tolerances import RTOL_IK_MEMBERSHIP
-from ._spatial_arm import (
+from ...executor import make_executor
+from ...kinematics.chain import KinematicChain
+from ...probabilities import probabilities_or_equal, weights_from_probabilities
+from ...progress import ProgressCallback, no_progress
+from ...tolerances import RTOL_IK_MEMBERSHIP
+from ..budget import SpatialErrorBudget, SpatialRun, VoxelCounts
+from ..grid import WorkspaceGrid, boundary_cells, grid_error_estimate
+from ..result import FailureTolerantWorkspace
+from ._arm import (
     DEFAULT_LOCK_SAMPLES,
     DEFAULT_RESOLUTION,
     SpatialArm,
@@ -67,28 +70,13 @@ from ._spatial_arm import (
     joint_speeds,
     lock_values,
     moving_joints,
-    reachable_box,
     spatial_grid,
 )
-from ._spatial_ik import reachable
-from ._spatial_kinematics import ScrewChain
-from ._spatial_marking import STARTS, SetPlan, UnitResult, choose_split, mark_unit
-from ._spatial_reference import spatial_reference, spatial_tasks
-from .result import FailureTolerantWorkspace, boundary_cells, grid_error_estimate
+from ._ik import reachable
+from ._kinematics import ScrewChain
+from ._marking import STARTS, SetPlan, UnitResult, choose_split, mark_unit
 
-__all__ = [
-    "DEFAULT_LOCK_SAMPLES",
-    "DEFAULT_RESOLUTION",
-    "IK_CHUNK",
-    "POINTS_PER_VOXEL",
-    "SpatialArm",
-    "check_spatial_arm",
-    "reachable_box",
-    "spatial_grid",
-    "spatial_reference",
-    "spatial_tasks",
-    "spatial_workspace",
-]
+__all__ = ["IK_CHUNK", "POINTS_PER_VOXEL", "spatial_workspace"]
 
 #: Marked points per lock angle, per voxel of the grid.
 POINTS_PER_VOXEL = 16
@@ -172,7 +160,7 @@ def _refine(ex: Executor | None, arm: SpatialArm, grid, plans: list[SetPlan],
         free = np.ones(n, bool)
         if plan.locked >= 0:
             free[plan.locked] = False
-        bounds = np.asarray(arm.artificial_limits if plan.locked < 0 else arm.joint_limits)
+        bounds = np.asarray(arm.artificial_limits if plan.locked < 0 else arm.physical_limits)
         state[plan.locked] = {
             "res": np.full(st["cells"].size, -1, np.int8), "free": free, "bounds": bounds,
             "first": np.r_[True, st["cells"][1:] != st["cells"][:-1]] if st["cells"].size
@@ -248,14 +236,14 @@ def _ik_unit(sc: ScrewChain, targets: NDArray, starts: NDArray, free: NDArray,
 def spatial_workspace(
     chain: KinematicChain,
     probabilities: ArrayLike | None = None,
-    artificial_limits: ArrayLike | None = None,
+    *,
     physical_limits: ArrayLike | None = None,
+    artificial_limits: ArrayLike | None = None,
     resolution: int = DEFAULT_RESOLUTION,
     lock_samples: int = DEFAULT_LOCK_SAMPLES,
     seed: int = 0,
     progress: ProgressCallback | None = None,
     scheduler: str | None = None,
-    *,
     points: int | None = None,
     workers: int = 1,
     lock_chunk: int | None = None,
@@ -269,8 +257,8 @@ def spatial_workspace(
         Revolute and prismatic joints; the task is the end-effector point (3-D).
     probabilities : array_like, shape (n,), optional
         Joint failure probabilities (default equal); weights ``w_i = p_i / sum p``.
-    artificial_limits, physical_limits : array_like, shape (n, 2), optional
-        A and C in radians, see :func:`check_spatial_arm`.
+    physical_limits, artificial_limits : array_like, shape (n, 2), optional
+        C and A in radians (metres for prismatic joints), see :func:`check_spatial_arm`.
     resolution : int
         Voxels along the longest edge of the grid box (the box of W(C), estimated from
         forward kinematics and padded by one voxel).
@@ -300,7 +288,9 @@ def spatial_workspace(
     Returns
     -------
     FailureTolerantWorkspace
-        3-D masks ``(nx, ny, nz)``; ``extra`` holds the error terms, counts and timings.
+        3-D masks ``(nx, ny, nz)``; ``budget`` (:class:`~ftdesign.ftw.budget.SpatialErrorBudget`)
+        holds the error terms, ``run`` (:class:`~ftdesign.ftw.budget.SpatialRun`) the
+        counts and timings.
 
     Examples
     --------
@@ -309,41 +299,24 @@ def spatial_workspace(
     >>> arm = DHRobot((DHLink(0.0, np.pi / 2, 0.0), DHLink(0.5, 0.0, 0.0),
     ...                DHLink(0.5, 0.0, 0.0), DHLink(0.5, 0.0, 0.0)))
     >>> r = spatial_workspace(dh_chain(arm), resolution=8, lock_samples=3, points=4096)
-    >>> r.grid.dim, r.tolerant.shape[0], bool(r.ftw_area <= r.pre_failure_area)
+    >>> r.grid.dim, r.tolerant.shape[0], bool(r.ftw_measure <= r.pre_failure_measure)
     (3, 4, True)
     """
     t0 = time.perf_counter()
     progress = progress or no_progress
-    arm = check_spatial_arm(chain, artificial_limits, physical_limits, seed=seed)
-    n = arm.n
-    p = probabilities_or_equal(probabilities, n)
-    w = weights_from_probabilities(p, n)
+    arm = check_spatial_arm(chain, physical_limits=physical_limits,
+                            artificial_limits=artificial_limits, seed=seed)
+    w = weights_from_probabilities(probabilities_or_equal(probabilities, arm.n), arm.n)
     if isinstance(lock_samples, bool) or int(lock_samples) != lock_samples or lock_samples < 2:
         raise ValueError(f"lock_samples must be an integer of at least 2, got {lock_samples!r}")
-    lock_samples = int(lock_samples)
-    sc = arm.screw
     grid = spatial_grid(arm, resolution, seed)
     n_points = int(points) if points is not None else POINTS_PER_VOXEL * grid.n_cells
     if n_points < 1:
         raise ValueError(f"points must be positive, got {points!r}")
-    distal_samples = min(n_points, DISTAL_SAMPLES)
-    C = np.asarray(arm.sampling_limits)
-    A = np.asarray(arm.artificial_limits)
     moving = moving_joints(arm, seed)
-
-    plans = [SetPlan(-1, np.zeros(1), 0, A, n_points, distal_samples, seed)]
-    plans += [SetPlan(i, lock_values(arm, i, lock_samples, moving), 0, C, n_points,
-                      distal_samples, seed) for i in range(n)]
-    plans = [_with_split(sc, grid, plan, moving, n_points) for plan in plans]
-    chunk = lock_samples if lock_chunk is None else max(1, int(lock_chunk))
-    jobs = []
-    for plan in plans:
-        K = plan.lock_values.size
-        for a in range(0, K, chunk):
-            jobs.append((sc, grid, plan, np.arange(a, min(K, a + chunk))))
-
+    plans = _plans(arm, grid, int(lock_samples), n_points, moving, seed)
     done = [0]
-    total = [len(jobs)]
+    total = [0]
 
     def tick() -> None:
         done[0] += 1
@@ -351,11 +324,8 @@ def spatial_workspace(
 
     timings: dict[str, float] = {}
     with make_executor(workers=None if scheduler else workers, scheduler=scheduler) as ex:
-        t1 = time.perf_counter()
-        units = _run(ex, mark_unit, jobs, tick)
-        timings["forward_kinematics_s"] = time.perf_counter() - t1
-        sets = {plan.locked: _combine(u for u in units if u.locked == plan.locked)
-                for plan in plans}
+        sets = _mark(ex, arm, grid, plans, int(lock_samples) if lock_chunk is None
+                     else max(1, int(lock_chunk)), tick, total, timings)
         t1 = time.perf_counter()
         if refine:
             masks, masks_even, evaluated = _refine(ex, arm, grid, plans, sets, tick, total)
@@ -364,28 +334,93 @@ def spatial_workspace(
             masks_even = {p.locked: sets[p.locked]["hit_even"] for p in plans}
             evaluated = 0
         timings["inverse_kinematics_s"] = time.perf_counter() - t1
-
-    decided = {p.locked: int(np.unique(sets[p.locked]["cells"]).size) for p in plans}
+    W = masks[-1].reshape(grid.shape)
+    T = np.stack([masks[i].reshape(grid.shape) for i in range(arm.n)])
+    budget = _budget(arm, grid, plans, masks, masks_even, W, T, seed)
+    timings["total_s"] = time.perf_counter() - t0
+    run = SpatialRun(
+        ik_decided_voxels=VoxelCounts(
+            _decided(sets[-1]), 0, tuple(_decided(sets[i]) for i in range(arm.n))),
+        ik_problems=evaluated,
+        ik_pairs=int(sum(sets[k]["cells"].size for k in sets)),
+        ik_tolerance=RTOL_IK_MEMBERSHIP * grid.cell_size,
+        forward_kinematics_points=int(sum(sets[k]["points"] for k in sets)),
+        points_outside_grid=int(sum(sets[k]["outside"] for k in sets)),
+        lock_angles=tuple(int(plans[i + 1].lock_values.size) for i in range(arm.n)),
+        idle_joints=tuple(int(i) + 1 for i in np.flatnonzero(~moving)),
+        timings={k: round(v, 3) for k, v in timings.items()},
+        seed=int(seed),
+        starts_per_voxel=STARTS,
+    )
     shape = grid.shape
-    W = masks[-1].reshape(shape)
-    T = np.stack([masks[i].reshape(shape) for i in range(n)])
+    method = (f"voxel grid {shape[0]}x{shape[1]}x{shape[2]}, batched forward kinematics "
+              f"({n_points} points per lock angle), "
+              + ("boundary voxels refined by inverse kinematics at their centres"
+                 if refine else "no refinement"))
+    return FailureTolerantWorkspace.from_masks(
+        grid, W, T, w, physical_limits=arm.physical_limits,
+        artificial_limits=arm.artificial_limits, lock_samples=int(lock_samples),
+        estimate_direction="two-sided", method=method, error_estimate=budget.total,
+        budget=budget, run=run)
 
+
+def _plans(arm: SpatialArm, grid: WorkspaceGrid, lock_samples: int, n_points: int,
+           moving: NDArray[np.bool_], seed: int) -> list[SetPlan]:
+    """The sets to mark: W(A) (``locked = -1``, every joint in A), then each T_i (joint i
+    at its lock angles, the others in C), each with its proximal/distal split."""
+    distal_samples = min(n_points, DISTAL_SAMPLES)
+    C = np.asarray(arm.sampling_limits)
+    A = np.asarray(arm.artificial_limits)
+    plans = [SetPlan(-1, np.zeros(1), 0, A, n_points, distal_samples, seed)]
+    plans += [SetPlan(i, lock_values(arm, i, lock_samples, moving), 0, C, n_points,
+                      distal_samples, seed) for i in range(arm.n)]
+    return [_with_split(arm.screw, grid, plan, moving, n_points) for plan in plans]
+
+
+def _mark(ex: Executor | None, arm: SpatialArm, grid: WorkspaceGrid, plans: list[SetPlan],
+          chunk: int, tick: Callable[[], None], total: list[int],
+          timings: dict[str, float]) -> dict[int, dict[str, Any]]:
+    """Forward-kinematics marking of every plan, ``chunk`` lock angles per unit of work,
+    combined per set (:func:`_combine`)."""
+    jobs = []
+    for plan in plans:
+        K = plan.lock_values.size
+        for a in range(0, K, chunk):
+            jobs.append((arm.screw, grid, plan, np.arange(a, min(K, a + chunk))))
+    total[0] += len(jobs)
+    t1 = time.perf_counter()
+    units = _run(ex, mark_unit, jobs, tick)
+    timings["forward_kinematics_s"] = time.perf_counter() - t1
+    return {plan.locked: _combine(u for u in units if u.locked == plan.locked)
+            for plan in plans}
+
+
+def _decided(st: dict[str, Any]) -> int:
+    """Voxels of one set that inverse kinematics decided."""
+    return int(np.unique(st["cells"]).size)
+
+
+def _budget(arm: SpatialArm, grid: WorkspaceGrid, plans: list[SetPlan],
+            masks: dict[int, NDArray], masks_even: dict[int, NDArray], W: NDArray[np.bool_],
+            T: NDArray[np.bool_], seed: int) -> SpatialErrorBudget:
+    """The error terms: the grid estimate, the halving estimate of the lock sampling, and
+    the pessimistic bound (boundary voxels and the lock-sampling layer)."""
+    n = arm.n
+    shape = grid.shape
+    cm = grid.cell_measure
     # lock-sampling term: what the lock angles of odd index remove, inside W(A), from T_i
     # decided on the even ones alone
     Wf = W.reshape(-1)
     removed = np.stack([Wf & masks_even[i] & ~masks[i] for i in range(n)])
-    lam_voxels = [int(v) for v in removed.sum(axis=1)]
+    lam_voxels = tuple(int(v) for v in removed.sum(axis=1))
     lam_ftw = int(removed.any(axis=0).sum())
-    cm = grid.cell_measure
     ftw = W & T.all(axis=0)
     counted = [W, ftw] + [W & T[i] for i in range(n)]
-    grid_err = grid_error_estimate(counted, cm)
-    lam_err = max([lam_ftw] + lam_voxels) * cm
     # first-order lock-sampling bound: between two lock angles delta apart the point moves
     # at most speed * delta / 2, so (for sets that do not tear) the voxels deeper than that
     # in the sampled T_i stay in the true T_i; only the layer above them is in doubt
     speeds = joint_speeds(arm, seed)
-    steps = [_lock_step(arm, plans[i + 1].lock_values, i) for i in range(n)]
+    steps = tuple(_lock_step(arm, plans[i + 1].lock_values, i) for i in range(n))
     layer = np.zeros((n, *shape), bool)
     for i in range(n):
         depth = speeds[i] * steps[i] / 2
@@ -393,44 +428,20 @@ def spatial_workspace(
             # a centre lies about (distance to the nearest outside centre - h/2) inside
             inner = (ndimage.distance_transform_edt(T[i]) - 0.5) * grid.cell_size > depth
             layer[i] = W & T[i] & ~inner
-    lam_bound = [int(v) for v in layer.reshape(n, -1).sum(axis=1)]
+    lam_bound = tuple(int(v) for v in layer.reshape(n, -1).sum(axis=1))
     lam_bound_ftw = int((layer & ftw[None]).any(axis=0).sum())
-    bound_voxels = {
-        "pre_failure": boundary_cells(W),
-        "ftw": boundary_cells(ftw) + lam_bound_ftw,
-        "tolerant": [boundary_cells(W & T[i]) + lam_bound[i] for i in range(n)],
-    }
-    worst = max([bound_voxels["pre_failure"], bound_voxels["ftw"]] + bound_voxels["tolerant"])
-    timings["total_s"] = time.perf_counter() - t0
-    extra = {
-        "grid_error": grid_err,
-        "lock_sampling_error": lam_err,
-        "lock_sampling_voxels": lam_voxels,
-        "lock_sampling_voxels_ftw": lam_ftw,
-        "lock_step": steps,
-        "lock_speed": [float(v) for v in speeds],
-        "lock_sampling_bound_voxels": lam_bound,
-        "lock_sampling_bound": max([lam_bound_ftw] + lam_bound) * cm,
-        "error_bound_voxels": bound_voxels,
-        "volume_error_bound": worst * cm,
-        "ik_decided_voxels": {"pre_failure": decided[-1],
-                              "tolerant": [decided[i] for i in range(n)]},
-        "ik_problems": evaluated,
-        "ik_pairs": int(sum(sets[k]["cells"].size for k in sets)),
-        "ik_tolerance": RTOL_IK_MEMBERSHIP * grid.cell_size,
-        "forward_kinematics_points": int(sum(sets[k]["points"] for k in sets)),
-        "points_outside_grid": int(sum(sets[k]["outside"] for k in sets)),
-        "lock_angles": [int(plans[i + 1].lock_values.size) for i in range(n)],
-        "idle_joints": [int(i) + 1 for i in np.flatnonzero(~moving)],
-        "timings": {k: round(v, 3) for k, v in timings.items()},
-        "seed": int(seed),
-        "starts_per_voxel": STARTS,
-    }
-    method = (f"voxel grid {shape[0]}x{shape[1]}x{shape[2]}, batched forward kinematics "
-              f"({n_points} points per lock angle), "
-              + ("boundary voxels refined by inverse kinematics at their centres"
-                 if refine else "no refinement"))
-    return FailureTolerantWorkspace.from_masks(
-        grid, W, T, w, A, arm.joint_limits, lock_samples=lock_samples,
-        estimate_direction="two-sided", method=method,
-        error_estimate=grid_err + lam_err, extra=extra)
+    bound_voxels = VoxelCounts(
+        boundary_cells(W), boundary_cells(ftw) + lam_bound_ftw,
+        tuple(boundary_cells(W & T[i]) + lam_bound[i] for i in range(n)))
+    return SpatialErrorBudget(
+        grid_error=grid_error_estimate(counted, cm),
+        lock_sampling_error=max((lam_ftw, *lam_voxels)) * cm,
+        lock_sampling_voxels=lam_voxels,
+        lock_sampling_voxels_ftw=lam_ftw,
+        lock_step=steps,
+        lock_speed=tuple(float(v) for v in speeds),
+        lock_sampling_bound_voxels=lam_bound,
+        lock_sampling_bound=max((lam_bound_ftw, *lam_bound)) * cm,
+        error_bound_voxels=bound_voxels,
+        volume_error_bound=bound_voxels.largest() * cm,
+    )

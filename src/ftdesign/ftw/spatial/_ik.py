@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from ._spatial_kinematics import ScrewChain
+from ._kinematics import ScrewChain
 
 __all__ = ["IK_ITERATIONS", "reachable"]
 

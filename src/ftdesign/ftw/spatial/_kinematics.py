@@ -26,9 +26,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._compiled import resolve_backend
-from ..kinematics.chain import KinematicChain
-from ..tolerances import ATOL_SCREW_FORM
+from ..._compiled import resolve_backend
+from ...kinematics.chain import KinematicChain
+from ...tolerances import ATOL_SCREW_FORM
 
 __all__ = ["POSITION_CHUNK", "ScrewChain", "screw_chain"]
 
@@ -119,7 +119,7 @@ class ScrewChain:
         lead = q.shape[:-1]
         qf = q.reshape(-1, idx.size)
         if resolve_backend("auto", batch=qf.shape[0]) == "numba":
-            from .._compiled.screw import screw_positions
+            from ..._compiled.screw import screw_positions
 
             one = self.tip if start is None else np.asarray(start, float)
             return screw_positions(qf, idx, self.directions, self.points, self.revolute,
@@ -153,7 +153,7 @@ class ScrewChain:
         idx = np.asarray(joints, int)
         k = q.shape[0]
         if resolve_backend("auto", batch=k) == "numba":
-            from .._compiled.screw import screw_motions
+            from ..._compiled.screw import screw_motions
 
             return screw_motions(q, idx, self.directions, self.points, self.revolute)
         R = np.broadcast_to(np.eye(3), (k, 3, 3)).copy()

@@ -14,8 +14,8 @@ check the fast path in the tests and the benchmarks.
 
 Examples
 --------
->>> W, T = reference_membership([1, 1, 1], np.radians([[-60, 60], [-90, 90], [-90, 90]]),
-...                             None, [[2.0, 0.0]], lock_samples=90, samples=90)
+>>> W, T = reference_membership([1, 1, 1], [[2.0, 0.0]], lock_samples=90, samples=90,
+...                             artificial_limits=np.radians([[-60, 60], [-90, 90], [-90, 90]]))
 >>> bool(W[0]), T[:, 0].tolist()
 (True, [True, True, True])
 """
@@ -25,8 +25,9 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..probabilities import probabilities_or_equal, weights_from_probabilities
-from .result import FailureTolerantWorkspace, WorkspaceGrid
+from ...probabilities import probabilities_or_equal, weights_from_probabilities
+from ..grid import WorkspaceGrid
+from ..result import FailureTolerantWorkspace
 
 __all__ = ["reference_ftw", "reference_membership"]
 
@@ -100,8 +101,8 @@ def _reachable(x, y, lengths, limits, heading, samples):
 
 
 def reference_membership(
-    lengths: ArrayLike, artificial_limits: ArrayLike | None, joint_limits: ArrayLike | None,
-    points: ArrayLike, *, lock_samples: int = 720, samples: int = 720,
+    lengths: ArrayLike, points: ArrayLike, *, physical_limits: ArrayLike | None = None,
+    artificial_limits: ArrayLike | None = None, lock_samples: int = 720, samples: int = 720,
 ) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
     """Membership of ``points`` (shape (k, 2)) in W(A) and in each T_i(A), by the
     straightforward per-point, per-lock-angle check. Limits in radians (``None``: unlimited
@@ -109,7 +110,7 @@ def reference_membership(
     ln = [float(v) for v in np.asarray(lengths, float).reshape(-1)]
     n = len(ln)
     full = np.tile([-np.pi, np.pi], (n, 1))
-    C = full if joint_limits is None else np.asarray(joint_limits, float).reshape(n, 2)
+    C = full if physical_limits is None else np.asarray(physical_limits, float).reshape(n, 2)
     C = np.where(np.isfinite(C), C, full)
     A = C if artificial_limits is None else np.asarray(artificial_limits, float).reshape(n, 2)
     p = np.asarray(points, float).reshape(-1, 2)
@@ -144,24 +145,26 @@ def reference_membership(
 
 
 def reference_ftw(
-    lengths: ArrayLike, artificial_limits: ArrayLike | None = None,
-    joint_limits: ArrayLike | None = None, probabilities: ArrayLike | None = None, *,
+    lengths: ArrayLike, probabilities: ArrayLike | None = None, *,
+    physical_limits: ArrayLike | None = None, artificial_limits: ArrayLike | None = None,
     resolution: int = 64, lock_samples: int = 720, samples: int = 720,
 ) -> FailureTolerantWorkspace:
     """:func:`reference_membership` on the grid of :func:`ftdesign.ftw.planar_ftw`."""
     ln = np.asarray(lengths, float).reshape(-1)
     n = ln.size
     grid = WorkspaceGrid.covering_disc(float(ln.sum()), int(resolution))
-    W, T = reference_membership(ln, artificial_limits, joint_limits,
-                                grid.centers().reshape(-1, 2), lock_samples=lock_samples,
-                                samples=samples)
+    W, T = reference_membership(ln, grid.centers().reshape(-1, 2),
+                                physical_limits=physical_limits,
+                                artificial_limits=artificial_limits,
+                                lock_samples=lock_samples, samples=samples)
     w = weights_from_probabilities(probabilities_or_equal(probabilities, n))
     full = np.tile([-np.inf, np.inf], (n, 1))
-    C = full if joint_limits is None else np.asarray(joint_limits, float).reshape(n, 2)
+    C = full if physical_limits is None else np.asarray(physical_limits, float).reshape(n, 2)
     A = np.tile([-np.pi, np.pi], (n, 1)) if artificial_limits is None else np.asarray(
         artificial_limits, float).reshape(n, 2)
     return FailureTolerantWorkspace.from_masks(
-        grid, W.reshape(grid.shape), T.reshape((n, *grid.shape)), w, A, C,
-        lock_samples=lock_samples, estimate_direction="two-sided",
+        grid, W.reshape(grid.shape), T.reshape((n, *grid.shape)), w, physical_limits=C,
+        artificial_limits=A, lock_samples=lock_samples, link_lengths=ln,
+        estimate_direction="two-sided",
         method="reference: per point, per lock angle, inverse kinematics",
     )

@@ -12,11 +12,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.stats import qmc
 
-from ..checks import check_joint_limits, short_repr
-from ..kinematics.chain import KinematicChain
-from ._spatial_kinematics import ScrewChain, screw_chain
-from .planar import lock_angles
-from .result import WorkspaceGrid
+from ...checks import check_joint_limits, short_repr
+from ...kinematics.chain import KinematicChain
+from ..planar.workspace import check_length_scale, lock_angles
+from ..result import WorkspaceGrid
+from ._kinematics import ScrewChain, screw_chain
 
 __all__ = [
     "DEFAULT_LOCK_SAMPLES",
@@ -59,7 +59,7 @@ class SpatialArm:
     chain : KinematicChain
     screw : ScrewChain
         Its screw form (verified against the chain's forward kinematics).
-    joint_limits : ndarray, shape (n, 2)
+    physical_limits : ndarray, shape (n, 2)
         C, radians (metres for prismatic joints); ``-inf`` / ``inf`` where unlimited.
     artificial_limits : ndarray, shape (n, 2)
         A, finite, inside C.
@@ -69,7 +69,7 @@ class SpatialArm:
 
     chain: KinematicChain
     screw: ScrewChain
-    joint_limits: NDArray[np.float64]
+    physical_limits: NDArray[np.float64]
     artificial_limits: NDArray[np.float64]
     sampling_limits: NDArray[np.float64]
 
@@ -84,18 +84,18 @@ def _limits(value: ArrayLike | None, n: int, name: str) -> NDArray[np.float64] |
     return None if value is None else check_joint_limits(value, n, name)
 
 
-def check_spatial_arm(chain: KinematicChain, artificial_limits: ArrayLike | None = None,
-                      physical_limits: ArrayLike | None = None, *, seed: int = 0) -> SpatialArm:
+def check_spatial_arm(chain: KinematicChain, *, physical_limits: ArrayLike | None = None,
+                      artificial_limits: ArrayLike | None = None, seed: int = 0) -> SpatialArm:
     """Validate a chain and its limits for :func:`spatial_workspace`.
 
     Parameters
     ----------
     chain : KinematicChain
-    artificial_limits : array_like, shape (n, 2), optional
-        A in radians (metres for prismatic joints). Default: A = C, with a full turn
-        ``[-pi, pi]`` for an unlimited revolute joint.
     physical_limits : array_like, shape (n, 2), optional
-        C. Default: the chain's own limits (``chain.lower``, ``chain.upper``).
+        C in radians (metres for prismatic joints). Default: the chain's own limits
+        (``chain.lower``, ``chain.upper``).
+    artificial_limits : array_like, shape (n, 2), optional
+        A. Default: A = C, with a full turn ``[-pi, pi]`` for an unlimited revolute joint.
     seed : int
         Seed of the configurations that verify the screw form.
 
@@ -116,6 +116,9 @@ def check_spatial_arm(chain: KinematicChain, artificial_limits: ArrayLike | None
                         f"got {type(chain).__name__}")
     n = chain.n
     sc = screw_chain(chain, seed=seed)
+    size = float(sc.reach_radii()[sc.revolute].max(initial=0.0))
+    if size > 0:
+        check_length_scale(size, f"{chain.name or 'the chain'}'s reach")
     C = _limits(physical_limits, n, "physical_limits")
     if C is None:
         C = np.stack([np.asarray(chain.lower, float), np.asarray(chain.upper, float)], axis=1)

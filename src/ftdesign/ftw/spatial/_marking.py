@@ -26,8 +26,8 @@ from numpy.typing import NDArray
 from scipy import ndimage
 from scipy.stats import qmc
 
-from ._spatial_kinematics import ScrewChain
-from .result import WorkspaceGrid
+from ..result import WorkspaceGrid
+from ._kinematics import ScrewChain
 
 __all__ = [
     "DEDUPE_FRACTION",
