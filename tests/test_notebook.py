@@ -64,6 +64,9 @@ def test_notebook_runs_without_error_cells(executed):
     # the last cell: the MJCF read back through pinocchio has the designed Jacobian
     last = nb.cells[-1].outputs[-1]["data"]["text/plain"]
     assert float(last.removeprefix("np.float64(").rstrip(")")) < 1e-9
+    isotropic = next(c for c in nb.cells if c.cell_type == "code"
+                     and "ft.isotropic_design(" in c.source)
+    assert "<b>isotropic design</b>" in _html_output(isotropic)
 
 
 def _html_output(cell):
