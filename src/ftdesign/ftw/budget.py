@@ -110,9 +110,16 @@ class PlanarErrorBudget:
         """The error estimate: ``grid_error + sampling_error``."""
         return self.grid_error + self.sampling_error
 
+    @property
+    def thin_sets_matter(self) -> bool:
+        """Whether a thin set raised the grid term (else the estimate is the one the grid
+        alone gives, and the document keeps its keys)."""
+        return self.thin_set_error > 0 and self.thin_set_error >= max(
+            self.grid_error_halved, self.grid_error_statistical)
+
     def to_dict(self) -> dict[str, Any]:
         doc = _as_dict(self)
-        if not self.thin_sets:  # the document of a resolved grid keeps its version-1 keys
+        if not self.thin_sets_matter:
             del doc["thin_set_error"], doc["thin_sets"]
         return doc
 

@@ -520,7 +520,7 @@ def planar_ftw(
     budget = _planar_budget(arm, mem, grid, int(lock_samples), lock_method, backend)
     warnings = ()
     direction = _direction(mem)
-    if budget.thin_set_error > max(budget.grid_error_halved, budget.grid_error_statistical):
+    if budget.thin_sets_matter:
         names = ", ".join(t.name for t in budget.thin_sets if t.error > 0)
         warnings = (f"{names} thinner than a grid cell ({grid.cell_size:.3g}): the counted "
                     f"measures may be off by up to {budget.thin_set_error:.4g}; raise the "
