@@ -156,10 +156,7 @@ def column_norms(a, out):  # pragma: no cover - compiled
         k1 = k + uintp(1)
         k2 = k + uintp(2)
         k3 = k + uintp(3)
-        s0 = 0.0
-        s1 = 0.0
-        s2 = 0.0
-        s3 = 0.0
+        s0 = s1 = s2 = s3 = 0.0
         inside = True
         for i in range(um):
             x0 = abs(a[k, i])
@@ -238,10 +235,7 @@ def qrfac(a, ipvt, rdiag, acnorm, wa):  # pragma: no cover - compiled
             k1 = k + one
             k2 = k + uintp(2)
             k3 = k + uintp(3)
-            s0 = 0.0
-            s1 = 0.0
-            s2 = 0.0
-            s3 = 0.0
+            s0 = s1 = s2 = s3 = 0.0
             for i in range(j, um):
                 aji = a[j, i]
                 s0 += aji * a[k, i]

@@ -220,6 +220,19 @@ def one_link_reach(ms: ManifoldSamples, points: ArrayLike, limits: ArrayLike) ->
             <= width + ATOL_JOINT_LIMIT)
 
 
+def _masked_components(prep: _Prepared, ms: ManifoldSamples, pts: NDArray, r2: NDArray,
+                       sl: slice, cases: FailureCases, limits: NDArray | None):
+    """Each case's component (times 2) on the block (branch, point, sample) of the points
+    ``pts`` (squared radii ``r2``) and the samples ``sl``, one case at a time; ``-inf``
+    where the sample does not reach the point or leaves the joint limits."""
+    sig, feasible = _block_values(prep, r2, sl)
+    mask = feasible[None]
+    if limits is not None:
+        mask = mask & _limits_mask(ms, pts, sl, limits)
+    for comp in _components(sig, cases):
+        yield np.where(mask, comp, -np.inf)
+
+
 def _prepared(ms: ManifoldSamples) -> _Prepared:
     """The per-sample constants of ``ms``, computed once and cached on it."""
     prep = getattr(ms, "_prepared_cache", None)
@@ -233,6 +246,7 @@ def point_maxima(
     ms: ManifoldSamples,
     points: ArrayLike,
     cases: FailureCases,
+    *,
     limits: ArrayLike | None = None,
     backend: str = "auto",
 ) -> NDArray[np.float64]:
@@ -309,13 +323,8 @@ def point_maxima(
         j1 = int(np.searchsorted(neg_rho, -rho_lo, side="right"))
         if j1 <= j0:
             continue
-        sl = slice(j0, j1)
-        sig, feasible = _block_values(prep, r2[k0:k1], sl)
-        mask = feasible[None]
-        if lim is not None:
-            mask = mask & _limits_mask(ms, pts[k0:k1], sl, lim)
-        for c, comp in enumerate(_components(sig, cases)):
-            vals = np.where(mask, comp, -np.inf)
+        block = _masked_components(prep, ms, pts[k0:k1], r2[k0:k1], slice(j0, j1), cases, lim)
+        for c, vals in enumerate(block):
             out[c, k0:k1] = 0.5 * vals.max(axis=(0, 2))
     return out
 
@@ -324,6 +333,7 @@ def sample_values(
     ms: ManifoldSamples,
     point: ArrayLike,
     cases: FailureCases,
+    *,
     limits: ArrayLike | None = None,
 ) -> NDArray[np.float64]:
     """Every case's component at every (branch, sample) reaching one point.
@@ -345,16 +355,12 @@ def sample_values(
     (4, 2, 18)
     """
     pts = np.asarray(point, dtype=float).reshape(1, 2)
-    return points_sample_values(ms, pts, cases, limits)[:, 0]
+    return points_sample_values(ms, pts, cases, limits=limits)[:, 0]
 
 
-def points_sample_values(
-    ms: ManifoldSamples,
-    points: ArrayLike,
-    cases: FailureCases,
-    limits: ArrayLike | None = None,
-    backend: str = "auto",
-) -> NDArray[np.float64]:
+def points_sample_values(ms: ManifoldSamples, points: ArrayLike, cases: FailureCases, *,
+                         limits: ArrayLike | None = None,
+                         backend: str = "auto") -> NDArray[np.float64]:
     """:func:`sample_values` of several points at once (elementwise the same numbers).
 
     Parameters
@@ -383,12 +389,8 @@ def points_sample_values(
         sample_values_loop(r2, prep.la, prep.rho2, prep.inv_rho2, mode, mult, fixed, trQ,
                            detQ, e1, e2, e3, np.ascontiguousarray(cases.weights), single, out)
         return out
-    sl = slice(0, J)
-    sig, feasible = _block_values(prep, r2, sl)
-    mask = feasible[None]
-    if limits is not None:
-        mask = mask & _limits_mask(ms, pts, sl, np.asarray(limits, dtype=float))
+    lim = None if limits is None else np.asarray(limits, dtype=float)
     out = np.empty((C, 2, P, J))
-    for c, comp in enumerate(_components(sig, cases)):
-        out[c] = 0.5 * np.broadcast_to(np.where(mask, comp, -np.inf), (2, P, J))
+    for c, vals in enumerate(_masked_components(prep, ms, pts, r2, slice(0, J), cases, lim)):
+        out[c] = 0.5 * np.broadcast_to(vals, (2, P, J))
     return out.transpose(0, 2, 1, 3)
