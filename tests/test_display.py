@@ -61,3 +61,35 @@ def test_the_registry_imports_the_builders_when_nobody_did():
          "assert repr(d).startswith('IsotropicDesign(m=2, n=3'), repr(d)\n"
          "assert 'ftdesign.viewer.notebook' in sys.modules\n"
          "assert '<table>' in d._repr_html_()\n")
+
+
+def test_multiple_failure_design_shows_its_sets_worst_first():
+    import ftdesign as ft
+
+    d = ft.design_multiple_failures(2, [1, 1, 1, 1], failures=2, starts=2, seed=0)
+    text = repr(d)
+    assert text.startswith("MultiFailureDesign(m=2, n=4, failures=2,") and "\n" not in text
+    assert f"weighted={d.weighted:.4g}" in text and f"worst={d.worst:.4g}" in text
+    html = d._repr_html_()
+    assert "failure sets, worst first" in html and html.count("<tr>") == 1 + 6  # C(4, 2)
+    first = html.split("<td>")[3].split("</td>")[0]  # sigma_min of the first row
+    assert first == f"{d.post_failure_sigma_min.min():.4g}"
+
+
+def test_optimal_revolute_jacobian_shows_its_weights():
+    """The builders read only the record's attributes; the class is decorated."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from ftdesign.spatial7r import OptimalRevoluteJacobian
+
+    record = SimpleNamespace(weights_target=np.full(7, 1 / 7), weights=np.full(7, 1 / 7),
+                             exact=True, residual=3e-16, distance=0.0, starts=4)
+    assert display.text_for(record, "optimal_revolute_jacobian") == (
+        "OptimalRevoluteJacobian(n=7, exact=True, residual=3e-16, distance=0, starts=4)")
+    html = display.html_for(record, "optimal_revolute_jacobian")
+    assert "exact for the requested weights" in html and html.count("<td>0.1429</td>") == 14
+    # the class's repr is the registry's, not the dataclass's field-by-field one
+    assert "text_for" in OptimalRevoluteJacobian.__repr__.__code__.co_names
+    assert "html_for" in OptimalRevoluteJacobian._repr_html_.__code__.co_names

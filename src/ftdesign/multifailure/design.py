@@ -25,6 +25,7 @@ from ..checks import (
     check_probabilities,
     check_sigma,
 )
+from ..display import displayed
 from ..limits import MAX_STARTS
 from ..measures import (
     fault_tolerance,
@@ -63,6 +64,7 @@ MAXITER_STAGE = 1000
 BATCH = 64
 
 
+@displayed("multifailure_design")
 @dataclass(frozen=True)
 class MultiFailureDesign:
     """An isotropic Jacobian designed for ``k`` simultaneous joint failures.

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..display import displayed
 from ..measures import post_failure_sigma_min
 from ..progress import ProgressCallback, no_progress
 from ..tolerances import ATOL_DISTANCE_REACHED
@@ -39,13 +40,15 @@ from .solver import (
     solve_angles,
 )
 
-__all__ = ["OptimalRevoluteJacobian", "optimal_revolute_jacobian", "ATOL_DISTANCE_REACHED"]
+__all__ = ["OptimalRevoluteJacobian", "optimal_revolute_jacobian", "solve_dict",
+           "ATOL_DISTANCE_REACHED"]
 
 #: When no start of the nearest search ends exact, it is rerun once with this many times
 #: the starts (and another seed) before giving up.
 NEAREST_RETRY_FACTOR = 4
 
 
+@displayed("optimal_revolute_jacobian")
 @dataclass(frozen=True)
 class OptimalRevoluteJacobian:
     """Result of :func:`optimal_revolute_jacobian`.
@@ -103,34 +106,40 @@ class OptimalRevoluteJacobian:
         """``"exact solve"`` or ``"nearest realizable weights"``."""
         return "exact solve" if self.exact else "nearest realizable weights"
 
-    def to_dict(self, order: ArrayLike | None = None) -> dict:
-        """The solve's keys of a design document; joints numbered from 1.
+    def to_dict(self) -> dict:
+        """The solve's keys of a design document (:func:`solve_dict` in joint order)."""
+        return solve_dict(self)
 
-        ``weights`` (the requested weights, normalized), ``weights_realized`` (the weights
-        the Jacobian is exact for; equal to ``weights`` when ``exact``), ``exact``,
-        ``method``, ``residual``, ``target_residual``, ``distance``, ``starts`` and
-        ``atol_exact``. The Jacobian and its measures are the keys of the realized robot
-        and of its design record.
 
-        Parameters
-        ----------
-        order : array_like of int, shape (n,), optional
-            0-based joint order of a family member (new joint ``k`` is joint ``order[k]``,
-            as in :func:`ftdesign.realize.apply_signs_and_order`); the per-joint lists
-            follow it.
-        """
-        idx = np.arange(self.weights.size) if order is None else np.asarray(order, dtype=int)
-        return {
-            "weights": self.weights_target[idx].tolist(),
-            "weights_realized": self.weights[idx].tolist(),
-            "exact": bool(self.exact),
-            "method": self.method,
-            "residual": float(self.residual),
-            "target_residual": float(self.target_residual),
-            "distance": float(self.distance),
-            "starts": int(self.starts),
-            "atol_exact": ATOL_EXACT_7R,
-        }
+def solve_dict(result: OptimalRevoluteJacobian, *, order: ArrayLike | None = None) -> dict:
+    """The solve's keys of a design document; joints numbered from 1.
+
+    ``weights`` (the requested weights, normalized), ``weights_realized`` (the weights
+    the Jacobian is exact for; equal to ``weights`` when ``exact``), ``exact``,
+    ``method``, ``residual``, ``target_residual``, ``distance``, ``starts`` and
+    ``atol_exact``. The Jacobian and its measures are the keys of the realized robot
+    and of its design record.
+
+    Parameters
+    ----------
+    result : OptimalRevoluteJacobian
+    order : array_like of int, shape (n,), optional
+        0-based joint order of a family member (new joint ``k`` is joint ``order[k]``,
+        as in :func:`ftdesign.realize.apply_signs_and_order`); the per-joint lists
+        follow it.
+    """
+    idx = np.arange(result.weights.size) if order is None else np.asarray(order, dtype=int)
+    return {
+        "weights": result.weights_target[idx].tolist(),
+        "weights_realized": result.weights[idx].tolist(),
+        "exact": bool(result.exact),
+        "method": result.method,
+        "residual": float(result.residual),
+        "target_residual": float(result.target_residual),
+        "distance": float(result.distance),
+        "starts": int(result.starts),
+        "atol_exact": ATOL_EXACT_7R,
+    }
 
 
 def optimal_revolute_jacobian(
@@ -148,8 +157,10 @@ def optimal_revolute_jacobian(
     Parameters
     ----------
     weights : array_like, shape (n,)
-        Failure weights of the ``n >= 7`` joints, any non-negative scale (failure
-        probabilities are fine too), normalized to sum to one (eq. 4).
+        Failure weights of the ``n >= 7`` joints: any non-negative scale, normalized to
+        sum to one here. Joint failure probabilities ``p`` give the weights ``p / sum p``
+        of eq. (4), so ``p`` itself may be passed; the record's ``weights_target`` are
+        always the normalized weights, never probabilities.
     seed : int
         Seed of all random starts (deterministic).
     starts : int

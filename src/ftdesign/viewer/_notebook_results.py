@@ -14,6 +14,10 @@
   limits and links, the spread over the starts and the workspace they give.
 - :func:`family_study_html` -- :class:`~ftdesign.family.FamilyStudy`: the ranking table with
   the recommended member marked.
+- :func:`multifailure_html` -- :class:`~ftdesign.multifailure.MultiFailureDesign`: both
+  objectives, the bound, and the failure sets worst first.
+- :func:`revolute_html` -- :class:`~ftdesign.spatial7r.OptimalRevoluteJacobian`: requested and
+  realized weights.
 """
 
 from __future__ import annotations
@@ -30,6 +34,7 @@ from numpy.typing import NDArray
 from ._html import CSS, histogram_svg, num, table
 
 __all__ = ["family_study_html", "ftw_html", "isotropic_html", "limit_optimization_html",
+           "multifailure_html", "revolute_html",
            "png_data_uri", "reliability_image", "sweep_html", "task_evaluation_html"]
 
 #: Rows shown of a long table (best designs, task points, family members).
@@ -205,6 +210,33 @@ def family_study_html(s: Any) -> str:
     return _page(head, ranking)
 
 
+def multifailure_html(d: Any) -> str:
+    """HTML of a :class:`~ftdesign.multifailure.MultiFailureDesign`."""
+    m, n = d.jacobian.shape
+    order = np.argsort(d.post_failure_sigma_min, kind="stable")  # the worst sets first
+    rows = [["+".join(str(int(j) + 1) for j in d.failure_sets[i]), num(d.set_weights[i]),
+             num(d.post_failure_sigma_min[i])] for i in order[:ROWS_SHOWN]]
+    sets = table(f"failure sets, worst first{_more(len(order))}",
+                 ["joints", "weight", "&sigma;<sub>min</sub> after"], rows)
+    head = (f"<b>design for {d.failures} simultaneous failures</b>: {m} &times; {n} "
+            f"isotropic Jacobian, &sigma; = {num(d.sigma)}; weighted F = {num(d.weighted)}, "
+            f"worst case {num(d.worst)}, bound of the {html.escape(d.objective_kind)} "
+            f"objective {num(d.upper_bound)} ({html.escape(d.method)})")
+    return _page(head, sets)
+
+
+def revolute_html(r: Any) -> str:
+    """HTML of a :class:`~ftdesign.spatial7r.OptimalRevoluteJacobian`."""
+    rows = [[str(i), num(t), num(w)] for i, (t, w) in enumerate(
+        zip(r.weights_target, r.weights, strict=True), start=1)]
+    weights = table("weights (eq. 4)", ["joint", "requested", "realized"], rows)
+    what = ("exact for the requested weights" if r.exact else
+            f"nearest realizable weights, at distance {num(r.distance)}")
+    head = (f"<b>optimal {len(r.weights)}R revolute Jacobian</b>: {what} (isotropy defect "
+            f"{r.residual:.2g}, {r.starts} starts)")
+    return _page(head, weights)
+
+
 #: Kind -> HTML builder.
 HTML_BUILDERS = {
     "isotropic_design": isotropic_html,
@@ -213,4 +245,6 @@ HTML_BUILDERS = {
     "task_evaluation": task_evaluation_html,
     "limit_optimization": limit_optimization_html,
     "family_study": family_study_html,
+    "multifailure_design": multifailure_html,
+    "optimal_revolute_jacobian": revolute_html,
 }

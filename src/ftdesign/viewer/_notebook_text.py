@@ -103,6 +103,18 @@ def family_text(s: Any) -> str:
             f"ftw_area={_g(rec.ftw_area)}, seconds={s.seconds:.3g})")
 
 
+def multifailure_text(d: Any) -> str:
+    m, n = d.jacobian.shape
+    return (f"MultiFailureDesign(m={m}, n={n}, failures={d.failures}, "
+            f"objective={d.objective_kind!r}, weighted={_g(d.weighted)}, worst={_g(d.worst)}, "
+            f"upper_bound={_g(d.upper_bound)}, method={d.method!r})")
+
+
+def revolute_text(r: Any) -> str:
+    return (f"OptimalRevoluteJacobian(n={len(r.weights)}, exact={r.exact}, "
+            f"residual={r.residual:.2g}, distance={_g(r.distance)}, starts={r.starts})")
+
+
 #: Kind -> text builder (the kinds of :mod:`ftdesign.viewer.notebook`).
 TEXT_BUILDERS = {
     "isotropic_design": isotropic_text,
@@ -114,4 +126,6 @@ TEXT_BUILDERS = {
     "task_evaluation": task_evaluation_text,
     "limit_optimization": limit_optimization_text,
     "family_study": family_text,
+    "multifailure_design": multifailure_text,
+    "optimal_revolute_jacobian": revolute_text,
 }
