@@ -13,8 +13,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-pytest.importorskip("numba")
-pytest.importorskip("pinocchio")
+pytest.importorskip("numba", reason="needs pip install ftdesign[fast]")
+pytest.importorskip("pinocchio", reason="needs pip install ftdesign[urdf]")
 
 from ftdesign._compiled import AUTO_MIN_BATCH  # noqa: E402
 from ftdesign.interop import load_urdf  # noqa: E402
@@ -75,7 +75,7 @@ def _check_against_pinocchio(chain, q):
 
 def test_panda_kinematics_equal_pinocchio():
     from ftdesign.analysis import sample_configurations
-    from ftdesign.interop.examples import example_urdf
+    from tests._extras import example_urdf
 
     chain = load_urdf(str(example_urdf("panda")), "panda_hand_tcp")
     assert chain._serial is not None
@@ -192,7 +192,7 @@ def test_workers_and_dask_give_identical_results():
     one = [a for _, a in analyze_in_chunks(chain, q, task="full", chunk=AUTO_MIN_BATCH)]
     two = [a for _, a in analyze_in_chunks(chain, q, task="full", chunk=AUTO_MIN_BATCH,
                                            workers=2)]
-    distributed = pytest.importorskip("distributed")
+    distributed = pytest.importorskip("distributed", reason="needs pip install ftdesign[dask]")
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
                                   dashboard_address=None) as cluster:
         dask = [a for _, a in analyze_in_chunks(chain, q, task="full", chunk=AUTO_MIN_BATCH,
@@ -229,7 +229,7 @@ def _cli(capsys, *args):
 
 
 def _panda_args(samples):
-    from ftdesign.interop.examples import example_urdf
+    from tests._extras import example_urdf
 
     return ("analyze", "--urdf", example_urdf("panda"), "--ee", "panda_hand_tcp",
             "--samples", samples, "--threshold", 0.02)

@@ -15,18 +15,16 @@ from numpy.testing import assert_allclose, assert_array_equal
 from ftdesign.analysis import analyze_configurations, sample_configurations, summarize
 from ftdesign.analysis.optimize import optimize_at_pose
 from ftdesign.interop import load_urdf
-from ftdesign.interop.examples import example_urdf
 from ftdesign.measures import analyze_jacobian, fault_tolerance, worst_case
 from ftdesign.plotting.analysis import analysis_figures
 
-PANDA = str(example_urdf("panda"))
 EE = "panda_hand_tcp"
 P = np.array([0.05, 0.1, 0.02, 0.2, 0.08, 0.04, 0.12])
 
 
 @pytest.fixture(scope="module")
-def panda():
-    return load_urdf(PANDA, EE)
+def panda(panda_urdf):
+    return load_urdf(panda_urdf, EE)
 
 
 @pytest.fixture(scope="module")

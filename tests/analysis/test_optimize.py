@@ -15,8 +15,8 @@ from ftdesign.analysis import analyze_configurations, sample_configurations
 from ftdesign.analysis.optimize import ATOL_POSE, optimize_at_pose, pose_error, pose_target
 from ftdesign.interop import load_urdf
 from ftdesign.interop.dh import dh_chain
-from ftdesign.interop.examples import example_urdf
 from ftdesign.kinematics import DHLink, DHRobot
+from tests._extras import example_urdf
 
 L_FIG6 = np.array([0.30, 0.30, 0.40])
 

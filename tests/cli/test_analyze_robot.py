@@ -12,10 +12,10 @@ from numpy.testing import assert_allclose
 from ftdesign.analysis import analyze_configurations
 from ftdesign.cli.main import main
 from ftdesign.interop import load_urdf
-from ftdesign.interop.examples import example_urdf
 from ftdesign.kinematics import DHLink, DHRobot
+from tests._extras import example_urdf, has, reason
 
-PANDA = str(example_urdf("panda"))
+PANDA = "{panda}"  # example-robot-data's file, looked up when a test runs
 EE = "panda_hand_tcp"
 
 
@@ -42,8 +42,8 @@ def planar_dh(tmp_path_factory):
     return path
 
 
-def test_urdf_json_document(capsys):
-    doc = run_json(capsys, "analyze", "--urdf", PANDA, "--ee", EE, "--samples", 25,
+def test_urdf_json_document(capsys, panda_urdf):
+    doc = run_json(capsys, "analyze", "--urdf", panda_urdf, "--ee", EE, "--samples", 25,
                    "--seed", 3, "--threshold", 0.01, "--top", 4)
     assert set(doc) >= {"probabilities", "weights", "summary", "samples", "robot", "task"}
     assert len(doc["samples"]) == 25
@@ -56,7 +56,7 @@ def test_urdf_json_document(capsys):
     assert doc["task"] == {"name": "full", "rows": ["x", "y", "z", "rx", "ry", "rz"],
                            "length_scale": 1.0, "m": 6, "redundancy": 1}
     # the samples agree with the library, in input order
-    chain = load_urdf(PANDA, EE)
+    chain = load_urdf(panda_urdf, EE)
     q = np.array([s["q"] for s in doc["samples"]])
     a = analyze_configurations(chain, q, task="full")
     assert_allclose([s["fault_tolerance"] for s in doc["samples"]], a.analysis.fault_tolerance,
@@ -70,34 +70,34 @@ def test_urdf_json_document(capsys):
         np.mean(a.analysis.worst_case >= 0.01))
 
 
-def test_configurations_file_keeps_input_order(tmp_path, capsys):
-    chain = load_urdf(PANDA, EE)
+def test_configurations_file_keeps_input_order(tmp_path, capsys, panda_urdf):
+    chain = load_urdf(panda_urdf, EE)
     q = np.random.default_rng(1).uniform(chain.lower, chain.upper, (6, 7))
     np.save(tmp_path / "q.npy", q)
     np.savetxt(tmp_path / "q.csv", q, delimiter=",")
     for f in ("q.npy", "q.csv"):
-        doc = run_json(capsys, "analyze", "--urdf", PANDA, "--ee", EE, "--task", "position",
+        doc = run_json(capsys, "analyze", "--urdf", panda_urdf, "--ee", EE, "--task", "position",
                        "--configurations", tmp_path / f)
         assert_allclose([s["q"] for s in doc["samples"]], q, atol=1e-15)
         a = analyze_configurations(chain, q, task="position")
         assert_allclose([s["worst_case"] for s in doc["samples"]], a.analysis.worst_case, atol=1e-12)
         assert doc["configurations"]["kind"] == "file"
-    doc = run_json(capsys, "analyze", "--urdf", PANDA, "--ee", EE, "--task", "position",
+    doc = run_json(capsys, "analyze", "--urdf", panda_urdf, "--ee", EE, "--task", "position",
                    "--configurations", tmp_path / "q.csv", "--plot", tmp_path / "figs")
     assert [p.rsplit("/", 1)[-1] for p in doc["figures"]] == [
         "measure_histogram.png", "workspace_map.png", "post_failure_sigma_min.png",
         "along_configurations.png"]
 
 
-def test_reliability_options(capsys):
+def test_reliability_options(capsys, panda_urdf):
     mtbf = [1000, 2000, 1500, 800, 3000, 3000, 2500]
-    doc = run_json(capsys, "analyze", "--urdf", PANDA, "--ee", EE, "--samples", 3,
+    doc = run_json(capsys, "analyze", "--urdf", panda_urdf, "--ee", EE, "--samples", 3,
                    "--mtbf", *mtbf, "--mission-time", 500)
     p = 1 - np.exp(-500 / np.array(mtbf, dtype=float))
     assert_allclose(doc["probabilities"], p, rtol=1e-14)
     assert_allclose(doc["weights"], p / p.sum(), rtol=1e-14)
     assert doc["probability_source"]["kind"] == "mtbf"
-    doc = run_json(capsys, "analyze", "--urdf", PANDA, "--ee", EE, "--samples", 3,
+    doc = run_json(capsys, "analyze", "--urdf", panda_urdf, "--ee", EE, "--samples", 3,
                    "--failure-rates", *(1 / np.array(mtbf, dtype=float)),
                    "--mission-time", 500)
     assert_allclose(doc["probabilities"], p, rtol=1e-12)
@@ -177,7 +177,7 @@ FLOATING = """<robot name="flying"><link name="b"/><link name="l1"/><link name="
     (["--urdf", PANDA, "--ee", EE, "--task", "position", "--failures", "2",
       "--probabilities", "0", "0", "0", "0", "0", "0", "0.1"],
      "at least 2 joints with a non-zero failure probability"),
-    (["--urdf", str(example_urdf("ur5")), "--ee", "tool0"],
+    (["--urdf", "{ur5}", "--ee", "tool0"],
      r"task 'full' has 6 rows .* but ur5 has 6 joints"),
     (["--urdf", PANDA, "--ee", EE, "--task-mask", "x,w"], "task must be 'position'"),
     (["--urdf", PANDA, "--ee", EE, "--threshold", "-1"], "--threshold must be a non-negative"),
@@ -194,7 +194,12 @@ def test_user_errors_exit_2_one_line(tmp_path, capsys, args, match):
                          '<parent link="a"/><child link="b"/></joint></robot>', "bad.urdf")
     _urdf_file(tmp_path, FLOATING, "flying.urdf")
     (tmp_path / "q.csv").write_text("0.1,0.2\n0.3,0.4\n")
-    code, out, err = run(capsys, "analyze", *(a.replace("{tmp}", str(tmp_path)) for a in args))
+    if "--urdf" in args and not has("pinocchio"):
+        pytest.skip(reason("pinocchio"))
+    robots = {"{panda}": "panda", "{ur5}": "ur5"}
+    args = [example_urdf(robots[a]) if a in robots else a.replace("{tmp}", str(tmp_path))
+            for a in args]
+    code, out, err = run(capsys, "analyze", *args)
     assert code == 2
     assert out == ""
     lines = err.strip().splitlines()

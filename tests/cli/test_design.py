@@ -27,7 +27,7 @@ def run_json(capsys, *args):
 def rtb_task_jacobian(doc):
     """The issue's contract, verbatim: DHRobot([RevoluteDH(...)], base=SE3(base),
     tool=SE3(tool)).jacob0(q) restricted to the task rows."""
-    rtb = pytest.importorskip("roboticstoolbox")
+    rtb = pytest.importorskip("roboticstoolbox", reason="needs pip install ftdesign[rtb]")
     from spatialmath import SE3
 
     robot = rtb.DHRobot(

@@ -81,8 +81,8 @@ def test_worst_objective_and_seed_are_reported(capsys):
 
 def test_positioning_5r_two_failures_end_to_end(tmp_path):
     """n = 5 positioning robot, two failures: designed, realized, verified on the robot."""
-    import pinocchio as pin
-    import roboticstoolbox as rtb
+    pin = pytest.importorskip("pinocchio", reason="needs pip install ftdesign[urdf]")
+    rtb = pytest.importorskip("roboticstoolbox", reason="needs pip install ftdesign[rtb]")
 
     p = (0.05, 0.1, 0.15, 0.2, 0.1)
     urdf, plot = tmp_path / "r.urdf", tmp_path / "r.png"

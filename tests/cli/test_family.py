@@ -14,8 +14,8 @@ from ftdesign.family.characterize import characterize_member
 from ftdesign.realize import realize_planar
 from ftdesign.schemas import validate
 
-pytest.importorskip("pinocchio")
-jsonschema = pytest.importorskip("jsonschema")
+pytest.importorskip("pinocchio", reason="needs pip install ftdesign[urdf]")
+jsonschema = pytest.importorskip("jsonschema", reason="needs pip install ftdesign[test]")
 
 
 @pytest.fixture(scope="module")

@@ -114,6 +114,7 @@ def test_cli_errors_exit_2(capsys, extra, match):
 
 
 def test_unreachable_scheduler_exit_2(capsys):
+    pytest.importorskip("distributed", reason="needs pip install ftdesign[dask]")
     argv = [a for a in SMALL if a not in ("--workers", "1")]
     assert main(argv + ["--scheduler", "tcp://127.0.0.1:9"]) == 2
     assert "cannot reach the dask scheduler" in capsys.readouterr().err
@@ -193,32 +194,61 @@ def test_dask_local_cluster(capsys):
     assert doc["parameters"]["scheduler"].startswith("tcp://")
 
 
+#: Run in a child process: the ftdesign CLI whose checkpoint holds (blocks) right after
+#: writing its HOLD-th chunk, so that a test can kill it at a known point, whatever the
+#: load of the machine: it cannot finish, nor write another chunk, before the kill.
+HOLD_AFTER_CHUNKS = """
+import sys, threading
+from ftdesign.cli.main import main
+from ftdesign.sweep.checkpoint import Checkpoint
+
+hold, save, saved = int(sys.argv.pop(1)), Checkpoint.save, []
+
+def save_then_hold(self, *args, **kwargs):
+    save(self, *args, **kwargs)
+    saved.append(args)
+    if len(saved) == hold:
+        threading.Event().wait()  # until SIGKILL
+
+Checkpoint.save = save_then_hold
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+def wait_for_chunks(folder: Path, count: int, proc: subprocess.Popen,
+                    timeout: float = 120.0) -> None:
+    """Return once ``folder`` holds ``count`` checkpoint chunks (the condition), polling."""
+    deadline = time.monotonic() + timeout
+    while len(list(folder.glob("chunk-*.npz"))) < count:
+        assert proc.poll() is None, "the sweep ended before it could be killed"
+        assert time.monotonic() < deadline, f"fewer than {count} chunks after {timeout} s"
+        time.sleep(0.02)
+
+
 def test_kill_and_resume(tmp_path):
-    """SIGKILL a sweep after a few checkpointed chunks, resume it, compare exactly."""
+    """SIGKILL a sweep once it holds exactly 3 checkpointed chunks, resume it, compare
+    exactly."""
     cp = tmp_path / "cp"
     args = ["sweep", "--step", "0.1", "--points", "2000", "--manifold-samples", "180",
             "--backend", "numpy", "--workers", "1", "--chunk-size", "2",
             "--checkpoint", str(cp)]
     env = dict(os.environ, PYTHONUNBUFFERED="1")
-    proc = subprocess.Popen([sys.executable, "-m", "ftdesign.cli.main", *args,
+    proc = subprocess.Popen([sys.executable, "-c", HOLD_AFTER_CHUNKS, "3", *args,
                              "--out", str(tmp_path / "killed.json")],
                             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.monotonic() + 60
     try:
-        while len(list(cp.glob("chunk-*.npz"))) < 3:
-            assert proc.poll() is None, "the sweep ended before it could be killed"
-            assert time.monotonic() < deadline
-            time.sleep(0.02)
+        wait_for_chunks(cp, 3, proc)
         proc.send_signal(signal.SIGKILL)
         proc.wait(10)
     finally:
         if proc.poll() is None:
             proc.kill()
+            proc.wait(10)
     assert proc.returncode == -signal.SIGKILL
     assert not (tmp_path / "killed.json").exists()
     kept = sorted(cp.glob("chunk-*.npz"))
     total = 33  # 66 designs in chunks of 2
-    assert 3 <= len(kept) < total
+    assert len(kept) == 3
     before = {p.name: p.read_bytes() for p in kept}
     assert main(args + ["--out", str(tmp_path / "resumed.json")]) == 0
     assert len(list(cp.glob("chunk-*.npz"))) == total
@@ -244,8 +274,6 @@ def test_four_joints(capsys, tmp_path):
 
 
 def test_cli_oversized_grid_exit_2(capsys):
-    from ftdesign.cli.main import main
-
     assert main(["sweep", "--joints", "7"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "use a coarser step or fewer joints" in err[0]

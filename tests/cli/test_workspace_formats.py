@@ -12,7 +12,7 @@ import pytest
 from ftdesign.cli.main import main
 from ftdesign.schemas import validate
 
-pytest.importorskip("pinocchio")
+pytest.importorskip("pinocchio", reason="needs pip install ftdesign[urdf]")
 
 #: A coarse grid keeps each spatial run near a second.
 RESOLUTION = 8
@@ -128,8 +128,8 @@ def comparable(doc):
 
 
 def test_mjcf_and_xacro_give_the_urdf_document(capsys, arm_files):
-    pytest.importorskip("mujoco")
-    pytest.importorskip("xacro")
+    pytest.importorskip("mujoco", reason="needs pip install ftdesign[mjcf]")
+    pytest.importorskip("xacro", reason="needs pip install ftdesign[xacro]")
     ref = workspace_json(capsys, "--urdf", arm_files["urdf"], "--ee", "tip")
     assert ref["robot"] == "spatial" and ref["dimension"] == 3 and ref["joints"] == [1, 2, 3, 4]
     assert ref["pre_failure_area"] > 0 and ref["expected_tolerant_area"] > 0
@@ -144,7 +144,7 @@ def test_mjcf_and_xacro_give_the_urdf_document(capsys, arm_files):
 
 
 def test_the_xacro_argument_reaches_the_workspace(capsys, arm_files):
-    pytest.importorskip("xacro")
+    pytest.importorskip("xacro", reason="needs pip install ftdesign[xacro]")
     default = workspace_json(capsys, "--xacro", arm_files["xacro"], "--ee", "tip")
     longer = workspace_json(capsys, "--xacro", arm_files["xacro"], "--ee", "tip",
                             "--xacro-arg", "upper:=0.4")
@@ -163,9 +163,9 @@ def test_the_xacro_argument_reaches_the_workspace(capsys, arm_files):
 ])
 def test_user_errors_are_one_line(capsys, arm_files, args, message):
     if "{mjcf}" in args:
-        pytest.importorskip("mujoco")
+        pytest.importorskip("mujoco", reason="needs pip install ftdesign[mjcf]")
     if "{xacro}" in args:
-        pytest.importorskip("xacro")
+        pytest.importorskip("xacro", reason="needs pip install ftdesign[xacro]")
     args = [str(a).format(**arm_files) for a in args]
     code, out, err = run(capsys, "workspace", *args, "--resolution", RESOLUTION)
     assert code == 2, err

@@ -26,7 +26,7 @@ from ftdesign.interop.collision import (
 from ftdesign.kinematics import DHLink, DHRobot, joint_transforms
 from ftdesign.realize import realize_positioning
 
-pytest.importorskip("pinocchio")
+pytest.importorskip("pinocchio", reason="needs pip install ftdesign[urdf]")
 
 
 def _point_segment(p, a, b):

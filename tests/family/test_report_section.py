@@ -11,7 +11,7 @@ import pytest
 from ftdesign.report.core import ReportContext
 from ftdesign.report.sections import s6_family
 
-pytest.importorskip("pinocchio")
+pytest.importorskip("pinocchio", reason="needs pip install ftdesign[urdf]")
 
 ROOT = Path(__file__).resolve().parents[2]
 

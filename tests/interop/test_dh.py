@@ -103,7 +103,7 @@ def test_dh_chain_errors():
 def test_roboticstoolbox_chain_matches_dh_path():
     """A roboticstoolbox DHRobot built from the same standard-DH table: its own jacob0
     against ftdesign.kinematics, through the analysis."""
-    import roboticstoolbox as rtb
+    rtb = pytest.importorskip("roboticstoolbox", reason="needs pip install ftdesign[rtb]")
 
     r = rtb.DHRobot([rtb.RevoluteDH(a=lk.a, alpha=lk.alpha, d=lk.d, offset=lk.offset,
                                     qlim=[-lim, lim]) for lk, lim in zip(ROBOT.links, LIMITS,

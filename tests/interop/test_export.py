@@ -41,7 +41,7 @@ def random_robot(rng, n):
 
 
 def pinocchio_jacobian(text: str, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    pin = pytest.importorskip("pinocchio")
+    pin = pytest.importorskip("pinocchio", reason="needs pip install ftdesign[urdf]")
     model = pin.buildModelFromXML(text)
     data = model.createData()
     assert model.nq == len(q) * 2 or model.nq == len(q)
@@ -69,7 +69,7 @@ def test_urdf_matches_pinocchio(n, seed):
 
 @pytest.mark.parametrize("kind", ["planar", "positioning", "spatial"])
 def test_design_urdf_file_loads_in_pinocchio_and_yourdfpy(kind, tmp_path):
-    yourdfpy = pytest.importorskip("yourdfpy")
+    yourdfpy = pytest.importorskip("yourdfpy", reason="needs pip install ftdesign[test]")
     if kind == "planar":
         d = realize_planar(isotropic_jacobian(2, [0.2, 0.3, 0.5]))
     elif kind == "positioning":
@@ -113,6 +113,7 @@ def test_rpy_round_trip_including_gimbal_lock():
 
 
 def test_to_rtb_matches():
+    pytest.importorskip("roboticstoolbox", reason="needs pip install ftdesign[rtb]")
     rng = np.random.default_rng(7)
     r = random_robot(rng, 5)
     q = rng.normal(size=5)

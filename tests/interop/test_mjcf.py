@@ -16,8 +16,8 @@ import pytest
 from ftdesign.interop import load_mjcf, mjcf_string, quaternion_from_rotation, write_mjcf
 from ftdesign.kinematics import DHLink, DHRobot, geometric_jacobian
 
-mujoco = pytest.importorskip("mujoco")
-pytest.importorskip("pinocchio")
+mujoco = pytest.importorskip("mujoco", reason="needs pip install ftdesign[mjcf]")
+pytest.importorskip("pinocchio", reason="needs pip install ftdesign[urdf]")
 
 #: Agreement required between ftdesign's chain and MuJoCo (the acceptance tolerance).
 ATOL = 1e-9

@@ -17,8 +17,11 @@ from scipy.spatial.transform import Rotation
 
 from ftdesign.analysis import analyze_configurations, sample_configurations
 from ftdesign.interop import load_urdf
-from ftdesign.interop.examples import EXAMPLE_ROBOTS, example_urdf
+from ftdesign.interop.examples import EXAMPLE_ROBOTS
 from ftdesign.kinematics import DHLink, DHRobot, forward_kinematics, geometric_jacobian
+from tests._extras import example_urdf
+
+pytest.importorskip("pinocchio", reason="needs pip install ftdesign[urdf]")
 
 #: The issue's acceptance tolerance between the URDF and DH paths.
 ATOL_URDF_DH = 1e-9
@@ -193,7 +196,7 @@ def test_panda_measure_matches_direct_pinocchio():
     """example-robot-data's Panda: F, worst case and every post-failure sigma_min against a
     direct pinocchio computation on the unreduced model (fingers included) and an SVD of
     each reduced Jacobian."""
-    import pinocchio as pin
+    pin = pytest.importorskip("pinocchio", reason="needs pip install ftdesign[urdf]")
 
     path = example_urdf("panda")
     chain = load_urdf(path, "panda_hand_tcp")
@@ -223,7 +226,7 @@ def test_panda_measure_matches_direct_pinocchio():
 
 def test_panda_urdf_matches_roboticstoolbox_modified_dh():
     """The URDF Panda's flange (panda_link8) against roboticstoolbox's modified-DH Panda."""
-    import roboticstoolbox as rtb
+    rtb = pytest.importorskip("roboticstoolbox", reason="needs pip install ftdesign[rtb]")
     from spatialmath import SE3
 
     from ftdesign.interop.rtb import rtb_chain

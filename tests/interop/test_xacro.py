@@ -9,8 +9,8 @@ import pytest
 from ftdesign.interop import load_urdf
 from ftdesign.interop.xacro import expand_xacro, load_xacro, parse_xacro_args
 
-pytest.importorskip("xacro")
-pytest.importorskip("pinocchio")
+pytest.importorskip("xacro", reason="needs pip install ftdesign[xacro]")
+pytest.importorskip("pinocchio", reason="needs pip install ftdesign[urdf]")
 
 MACROS = """<?xml version="1.0"?>
 <robot xmlns:xacro="http://www.ros.org/wiki/xacro">

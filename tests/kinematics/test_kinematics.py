@@ -163,7 +163,7 @@ def test_base_rotation_rotates_jacobian(n, seed):
 @settings(max_examples=12, deadline=None)
 @given(n=st.integers(1, 7), seed=st.integers(0, 2**32 - 1))
 def test_matches_roboticstoolbox(n, seed):
-    rtb = pytest.importorskip("roboticstoolbox")
+    rtb = pytest.importorskip("roboticstoolbox", reason="needs pip install ftdesign[rtb]")
     from spatialmath import SE3
 
     rng = np.random.default_rng(seed)

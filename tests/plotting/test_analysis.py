@@ -10,7 +10,6 @@ from numpy.testing import assert_allclose
 from ftdesign.analysis import analyze_configurations, optimize_at_pose, sample_configurations
 from ftdesign.interop import load_urdf
 from ftdesign.interop.dh import dh_chain
-from ftdesign.interop.examples import example_urdf
 from ftdesign.kinematics import DHLink, DHRobot, task_space
 from ftdesign.plotting.analysis import (
     analysis_figures,
@@ -21,6 +20,7 @@ from ftdesign.plotting.analysis import (
     plot_workspace_map,
 )
 from ftdesign.report.figure_lint import lint_figure
+from tests._extras import example_urdf
 
 
 @pytest.fixture(scope="module")

@@ -48,7 +48,7 @@ def probabilities(n: int):
 
 def rtb_jacobian(design: RobotDesign) -> np.ndarray:
     """The issue's contract: build the roboticstoolbox robot from the JSON fields."""
-    rtb = pytest.importorskip("roboticstoolbox")
+    rtb = pytest.importorskip("roboticstoolbox", reason="needs pip install ftdesign[rtb]")
     from spatialmath import SE3
 
     doc = design.to_dict()

@@ -210,7 +210,7 @@ def test_regauge_puts_gauge_joint_on_z():
 # --- independent oracle: roboticstoolbox --------------------------------------------------
 
 def test_realized_robot_matches_rtb(easy):
-    pytest.importorskip("roboticstoolbox")
+    pytest.importorskip("roboticstoolbox", reason="needs pip install ftdesign[rtb]")
     from ftdesign.interop import to_rtb
     from ftdesign.realize import realize_spatial
 
@@ -221,7 +221,7 @@ def test_realized_robot_matches_rtb(easy):
 
 
 def test_realized_robot_matches_pinocchio_via_urdf(easy):
-    pin = pytest.importorskip("pinocchio")
+    pin = pytest.importorskip("pinocchio", reason="needs pip install ftdesign[urdf]")
     from ftdesign.interop import urdf_string
     from ftdesign.realize import realize_spatial
 

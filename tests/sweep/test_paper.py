@@ -158,7 +158,7 @@ def test_planar_jacobian_finite_differences(lengths, theta):
 
 
 def test_planar_jacobian_against_roboticstoolbox():
-    rtb = pytest.importorskip("roboticstoolbox")
+    rtb = pytest.importorskip("roboticstoolbox", reason="needs pip install ftdesign[rtb]")
     lengths = [0.3, 0.3, 0.4]
     robot = rtb.DHRobot([rtb.RevoluteDH(a=a) for a in lengths])
     rng = np.random.default_rng(0)

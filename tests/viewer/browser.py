@@ -135,7 +135,7 @@ class Browser:
 def browser():
     if os.environ.get("FTDESIGN_SKIP_BROWSER") == "1":
         pytest.skip("FTDESIGN_SKIP_BROWSER=1: browser rendering explicitly skipped")
-    pytest.importorskip("websockets")
+    pytest.importorskip("websockets", reason="needs pip install ftdesign[test]")
     b = Browser()
     try:
         yield b

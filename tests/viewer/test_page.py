@@ -26,7 +26,7 @@ def design():
 
 
 def urdf_arm():
-    pytest.importorskip("pinocchio")
+    pytest.importorskip("pinocchio", reason="needs pip install ftdesign[urdf]")
     text = """<robot name="mixed"><link name="b"/><link name="l1"/><link name="l2"/>
     <link name="l3"/><link name="tip"/>
     <joint name="j1" type="revolute"><parent link="b"/><child link="l1"/>

@@ -9,6 +9,7 @@ cases, so a new command cannot skip the table.
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import os
 import stat
@@ -188,6 +189,8 @@ def _argv(case: list[str], d: Path) -> list[str]:
 @pytest.mark.parametrize("case, needle", CASES, ids=[" ".join(c[:4]) + f" #{i}"
                                                      for i, (c, _) in enumerate(CASES)])
 def test_hostile_input(files, capsys, case, needle):
+    if "--urdf" in case and "--ee" in case and importlib.util.find_spec("pinocchio") is None:
+        needle = "pip install 'ftdesign[urdf]'"  # a base install: one line naming the extra
     before = snapshot(files)
     code, out, err = run(capsys, _argv(case, files))
     assert_one_line_error(code, err, needle.replace("{d}", str(files)))

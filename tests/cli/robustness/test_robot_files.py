@@ -94,7 +94,7 @@ def test_entity_declarations_are_refused(tmp_path, capsys):
 # --- DH tables ---------------------------------------------------------------------------
 
 def _panda():
-    rtb = pytest.importorskip("roboticstoolbox")
+    rtb = pytest.importorskip("roboticstoolbox", reason="needs pip install ftdesign[rtb]")
     return rtb.models.DH.Panda()
 
 

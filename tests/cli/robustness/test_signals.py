@@ -15,10 +15,13 @@ import sys
 import time
 from pathlib import Path
 
-import psutil
 import pytest
 
+from tests._extras import reason
+
 from ._helpers import run
+
+psutil = pytest.importorskip("psutil", reason=reason("psutil"))
 
 SWEEP = ["sweep", "--step", "0.05", "--points", "3000", "--manifold-samples", "360",
          "--backend", "numpy", "--chunk-size", "1"]
@@ -30,14 +33,22 @@ def _start(argv: list[str], cwd: Path) -> subprocess.Popen:
                             env=dict(os.environ, PYTHONUNBUFFERED="1"), start_new_session=True)
 
 
+#: Seconds the workers get to be gone after their parent died. They go at once (the kernel
+#: kills them); on a loaded machine init may take seconds to reap them, and a worker still
+#: starting exits when its start-up finds the parent gone. Waiting ends as soon as all are.
+EXIT_TIMEOUT_S = 30.0
+
+
 def _wait_for_children(proc: subprocess.Popen, count: int, timeout: float = 60):
+    """Wait until ``proc`` has ``count`` worker processes of its own (direct children: a
+    worker's short-lived helper, e.g. the ldconfig that ctypes runs, is not one), then
+    return all its descendants, helpers included."""
     parent = psutil.Process(proc.pid)
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         assert proc.poll() is None, proc.stderr.read().decode()
-        kids = parent.children(recursive=True)
-        if len(kids) >= count:
-            return kids
+        if len(parent.children()) >= count:
+            return parent.children(recursive=True)
         time.sleep(0.05)
     raise AssertionError(f"fewer than {count} worker processes after {timeout} s")
 
@@ -77,7 +88,7 @@ def test_workers_exit_with_their_parent(tmp_path, sig, command):
         kids = _wait_for_children(proc, 2)
         proc.send_signal(sig)
         proc.wait(60)
-        survivors = _survivors(kids, 5.0)
+        survivors = _survivors(kids, EXIT_TIMEOUT_S)
         assert not survivors, f"{len(survivors)} worker(s) outlived their parent: " \
                               f"{[p.pid for p in survivors]}"
     finally:
