@@ -12,6 +12,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .exceptions import JointLimitsError
 from .tolerances import ATOL_HOMOGENEOUS_ROW, ATOL_REVOLUTE, ATOL_ROTATION
 
 __all__ = [
@@ -353,23 +354,6 @@ def check_joint_angles(
             f"{name} must have {n} joint values in its last axis, got shape {arr.shape}"
         )
     return arr
-
-
-class JointLimitsError(ValueError):
-    """A joint range refused by :func:`check_joint_limits` (or by a check of A inside C).
-
-    Attributes
-    ----------
-    name : str
-        The argument checked.
-    joint : int or None
-        The first joint (0-based) at fault, None when the whole argument is (its size).
-    """
-
-    def __init__(self, message: str, name: str, joint: int | None = None):
-        super().__init__(message)
-        self.name = name
-        self.joint = joint
 
 
 def check_joint_limits(limits: ArrayLike, n: int, name: str = "joint_limits"

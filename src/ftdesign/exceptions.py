@@ -33,6 +33,7 @@ __all__ = [
     "FtdesignError",
     "RealizationError",
     "CheckpointError",
+    "JointLimitsError",
     "NearestSearchFailed",
     "OutputError",
     "ConvergenceWarning",
@@ -51,6 +52,24 @@ class RealizationError(FtdesignError, ValueError):
 
 class CheckpointError(FtdesignError, ValueError):
     """A checkpoint file that cannot be trusted; the message names it and the fix."""
+
+
+class JointLimitsError(FtdesignError, ValueError):
+    """A joint range refused by :func:`ftdesign.checks.check_joint_limits` (or by a check
+    of A inside C).
+
+    Attributes
+    ----------
+    name : str
+        The argument checked.
+    joint : int or None
+        The first joint (0-based) at fault, None when the whole argument is (its size).
+    """
+
+    def __init__(self, message: str, name: str, joint: int | None = None):
+        super().__init__(message)
+        self.name = name
+        self.joint = joint
 
 
 class NearestSearchFailed(FtdesignError, RuntimeError):

@@ -18,7 +18,7 @@ from ..checks import check_probabilities
 from ..interop import write_urdf
 from ..multifailure import MultiFailureDesign
 from ..realize import apply_signs_and_order, realize_spatial
-from ..spatial7r.design import optimal_revolute_jacobian
+from ..spatial7r.design import optimal_revolute_jacobian, solve_dict
 from ..spatial7r.nearest import DEFAULT_NEAREST_STARTS, NearestSearchFailed
 from ..spatial7r.parameterization import spatial_sigma
 from ..spatial7r.solver import DEFAULT_STARTS
@@ -55,7 +55,7 @@ def run(opts: DesignOptions) -> dict[str, Any]:
     try:
         with progress_bar("7R solve") as bar:
             result = optimal_revolute_jacobian(
-                p, seed=opts.seed, starts=starts,
+                p, seed=opts.seed, starts=starts,  # weights proportional to p: eq. (4)
                 nearest_starts=max(1, min(DEFAULT_NEAREST_STARTS, starts)), progress=bar,
             )
     except NearestSearchFailed as exc:
@@ -72,5 +72,5 @@ def run(opts: DesignOptions) -> dict[str, Any]:
         files["plot"] = str(save_plot(robot, p_robot, opts.plot))
     files.update(design_model_files(robot, opts.mjcf, opts.html,
                                     f"ftdesign {opts.robot} {robot.n}R design"))
-    return document("design", robot.to_dict(), design.to_dict(), result.to_dict(order),
+    return document("design", robot.to_dict(), design.to_dict(), solve_dict(result, order=order),
                     family(opts, n), files)

@@ -12,11 +12,13 @@ import importlib
 import signal
 import sys
 import threading
+import warnings
 from collections.abc import Iterator, MutableMapping
 from typing import Any
 
 import click
 
+from ..exceptions import ConvergenceWarning
 from ._common import UsageFailure, one_line
 
 #: name -> (module in this package, command attribute, summary). The summary is the first
@@ -53,6 +55,10 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
         "Failure-tolerant workspace: the points an arm reaches before a failure (W(A)) "
         "and, whichever joint locks wherever it is, after it (T_i(A)); their intersection "
         "FTW(A); the reliability map rho(x) = sum_i w_i [x in T_i(A)] and its integral R(A)."),
+    "task": (
+        "task", "task",
+        "Probability of finishing a path after one joint locks, and the trajectory that "
+        "maximizes it."),
     "family": (
         "family", "family",
         "Characterize the optimal family of DESIGN.json (a 'ftdesign design --json' "
@@ -182,10 +188,22 @@ def main(argv: list[str] | None = None) -> int:
     if threading.current_thread() is threading.main_thread():
         previous = signal.signal(signal.SIGTERM, _on_sigterm)
     try:
-        return _main(argv)
+        with warnings.catch_warnings():
+            warnings.showwarning = _show_warning
+            return _main(argv)
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
+
+
+def _show_warning(message: Warning | str, category: type[Warning], filename: str,
+                  lineno: int, file: Any = None, line: str | None = None) -> None:
+    """A :class:`~ftdesign.exceptions.ConvergenceWarning` as one ``ftdesign: warning:``
+    line on stderr; other warnings as Python shows them."""
+    if issubclass(category, ConvergenceWarning):
+        click.echo(one_line(str(message), prefix="ftdesign: warning: "), err=True)
+        return
+    sys.stderr.write(warnings.formatwarning(message, category, filename, lineno, line))
 
 
 def _main(argv: list[str] | None) -> int:

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from ..exceptions import warn_not_converged
 from ..tolerances import RTOL_CURVATURE
 
 __all__ = [
@@ -186,6 +187,11 @@ def maximize_on_stiefel(
     -------
     StiefelResult
 
+    Warns
+    -----
+    ConvergenceWarning
+        If no start met ``gtol`` or ``ftol`` within ``maxiter`` iterations.
+
     Examples
     --------
     The largest eigenvector of a symmetric matrix maximizes ``x^T A x`` on the sphere:
@@ -276,6 +282,11 @@ def maximize_on_stiefel(
         converged[ia[small]] = True
         active[ia[small]] = False
     gnorm = np.sqrt(_inner(g, g))
+    if B and not np.any(converged):
+        warn_not_converged("maximize_on_stiefel", f"none of the {B} starts met gtol={gtol:g} "
+                           f"or ftol={ftol:g} within maxiter={maxiter} iterations (smallest "
+                           f"Riemannian gradient norm {float(np.min(gnorm)):.3g}); the last "
+                           f"iterates are returned")
     return StiefelResult(X=X, value=f, gradient_norm=gnorm, iterations=iters,
                          converged=converged)
 

@@ -32,7 +32,6 @@ from scipy.linalg import null_space
 from scipy.optimize import least_squares
 
 from ..exceptions import NearestSearchFailed
-from ..probabilities import probabilities_or_equal
 from ..progress import ProgressCallback
 from ..tolerances import ATOL_SAME_DISTANCE, FLOOR_V_SQUARED, NORM_BOUND_MARGIN, RCOND_PROJECTION
 from ._residual import (
@@ -219,7 +218,7 @@ def inside_norm_bound(w: NDArray[np.float64], r: int) -> NDArray[np.float64]:
     """Blend ``w`` with equal weights until every ``nu_i^2 <= 1 - 3/n - margin``."""
     n = w.size
     bound = 1.0 - 3.0 / n - NORM_BOUND_MARGIN
-    flat = probabilities_or_equal(None, n)
+    flat = np.full(n, 1.0 / n)  # equal weights
     for lam in np.linspace(0.0, 1.0, 201):
         trial = (1 - lam) * w + lam * flat
         if np.max(row_norms_from_weights(trial, r) ** 2) <= bound:

@@ -26,6 +26,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import leastsq
 
 from ..checks import check_count
+from ..exceptions import warn_not_converged
 from ..limits import MAX_JOINTS_7R
 from ..probabilities import normalized_weights
 from ..progress import ProgressCallback, no_progress
@@ -117,7 +118,8 @@ def check_spatial_weights(weights: ArrayLike, name: str = "weights") -> NDArray[
     Parameters
     ----------
     weights : array_like, shape (n,)
-        Non-negative, any scale (probabilities are fine too), not all zero.
+        Non-negative, any scale, not all zero (for probabilities ``p``:
+        :func:`ftdesign.probabilities.weights_from_probabilities`).
     name : str
         Argument name used in error messages.
 
@@ -288,8 +290,8 @@ def solve_revolute_isotropic(
     Parameters
     ----------
     weights : array_like, shape (n,)
-        Failure weights of the ``n >= 7`` joints, any non-negative scale (failure
-        probabilities are fine too); normalized to sum to one (eq. 4).
+        Failure weights of the ``n >= 7`` joints: any non-negative scale, normalized to
+        sum to one (for probabilities: ``weights_from_probabilities``, eq. 4).
     seed : int or numpy.random.Generator
         Seed of the random starts; the result is deterministic for a given seed.
     starts : int
@@ -308,6 +310,12 @@ def solve_revolute_isotropic(
     ------
     ValueError
         If the weights are invalid or fewer than 7, or ``starts < 1``.
+
+    Warns
+    -----
+    ConvergenceWarning
+        If no start converged to an exact design (weights outside the closed-form norm
+        bound return without a warning: no start is run).
 
     Examples
     --------
@@ -329,6 +337,11 @@ def solve_revolute_isotropic(
     problem = IsotropyProblem(n, gauge=int(np.argmax(s)))
     x0s = rng.uniform(-np.pi, np.pi, size=(starts, 3 * (n - 1)))
     run = multistart_exact(problem, x0s, s, progress)
+    if run.residual > ATOL_EXACT_7R:
+        warn_not_converged("solve_revolute_isotropic", f"no start of {run.done} reached an "
+                           f"exact design (smallest residual {run.residual:.3g} > "
+                           f"{ATOL_EXACT_7R:g}); the best least-squares point is returned "
+                           f"(nearest_realizable finds the nearest realizable weights)")
     J = columns_from_angles(problem.angles(run.x), s)
     return finish_solution(J, w, nu, run.done, run.best_start)
 
