@@ -11,6 +11,7 @@ in the same way as eq. (3) builds ``F`` from the post-failure ``sigma_min``.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -48,12 +49,13 @@ class VelocityAnalysis:
         ``r_S``: radius of the largest ball about the origin in each post-failure polytope.
     limiting_directions : ndarray, shape (..., s, m)
         Unit direction of each set in which ``r_S`` is reached.
-    speed_before_failure : ndarray, shape (...)
-        The guaranteed speed of the intact arm.
     fault_tolerance_velocity : ndarray, shape (...)
         ``F_v = sum_S w_S r_S``.
     worst_case_velocity : ndarray, shape (...)
         ``min_S r_S`` over all failure sets.
+
+    The guaranteed speed of the intact arm (:attr:`speed_before_failure`) is computed when
+    first read.
     """
 
     jacobian: NDArray[np.float64]
@@ -65,9 +67,16 @@ class VelocityAnalysis:
     set_weights: NDArray[np.float64]
     guaranteed_speed: NDArray[np.float64]
     limiting_directions: NDArray[np.float64]
-    speed_before_failure: NDArray[np.float64]
     fault_tolerance_velocity: NDArray[np.float64]
     worst_case_velocity: NDArray[np.float64]
+
+    @cached_property
+    def speed_before_failure(self) -> NDArray[np.float64]:
+        """The guaranteed speed of the intact arm, shape (...): an upper bound of every
+        ``r_S``."""
+        r, _ = speed_and_direction(self.jacobian, self.upper, self.lower,
+                                   sets=np.zeros((1, 0), dtype=np.intp))
+        return r[..., 0]
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -105,7 +114,6 @@ class VelocityAnalysis:
             failure_sets=self.failure_sets, set_weights=self.set_weights,
             guaranteed_speed=pick(self.guaranteed_speed),
             limiting_directions=pick(self.limiting_directions),
-            speed_before_failure=pick(self.speed_before_failure),
             fault_tolerance_velocity=pick(self.fault_tolerance_velocity),
             worst_case_velocity=pick(self.worst_case_velocity),
         )
@@ -176,19 +184,11 @@ def analyze_velocity(J: ArrayLike, upper: ArrayLike, lower: ArrayLike | None = N
     p = probabilities_or_equal(probabilities, n)
     w = failure_set_weights(p, n, k)
     sets = failure_sets(n, k)
-    r, u = _with_intact(J, hi, lo, sets)
+    r, u = speed_and_direction(J, hi, lo, sets=sets)
     return VelocityAnalysis(
         jacobian=J, lower=lo, upper=hi, probabilities=p, failures=k, failure_sets=sets,
-        set_weights=w, guaranteed_speed=r[..., 1:], limiting_directions=u[..., 1:, :],
-        speed_before_failure=r[..., 0],
-        fault_tolerance_velocity=np.einsum("...s,s->...", r[..., 1:], w),
-        worst_case_velocity=r[..., 1:].min(axis=-1),
+        set_weights=w, guaranteed_speed=r, limiting_directions=u,
+        fault_tolerance_velocity=np.einsum("...s,s->...", r, w),
+        worst_case_velocity=r.min(axis=-1),
     )
 
-
-def _with_intact(J: NDArray[np.float64], hi: NDArray[np.float64], lo: NDArray[np.float64],
-                 sets: NDArray[np.intp]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Speeds and directions of the intact arm (index 0) and of every failure set."""
-    r0, u0 = speed_and_direction(J, hi, lo, sets=np.zeros((1, 0), dtype=np.intp))
-    r, u = speed_and_direction(J, hi, lo, sets=sets)
-    return np.concatenate([r0, r], axis=-1), np.concatenate([u0, u], axis=-2)
