@@ -19,14 +19,21 @@ plan
     layered graph of self-motion samples).
 result
     :class:`TaskCompletion`, the record both return.
+mission
+    :func:`success_probability`: P(success) from constant failure rates.
+entry
+    :func:`task_completion`, the one entry point, taking an :class:`~ftdesign.arm.Arm`.
 """
 
+from .entry import DEFAULT_MAX_STEP_DEG, task_completion
+from .mission import success_probability
 from .path import TaskPath, check_path
 from .plan import check_tracking, evaluate_trajectory, plan_trajectory
 from .planar import REASONS, PlanarTracking, forward_points, recovery_trajectory
 from .result import TaskCompletion
 
 __all__ = [
+    "DEFAULT_MAX_STEP_DEG",
     "REASONS",
     "PlanarTracking",
     "TaskCompletion",
@@ -37,4 +44,6 @@ __all__ = [
     "forward_points",
     "plan_trajectory",
     "recovery_trajectory",
+    "success_probability",
+    "task_completion",
 ]

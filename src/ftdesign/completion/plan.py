@@ -86,7 +86,7 @@ def check_tracking(lengths: ArrayLike, *, physical_limits: ArrayLike | None = No
 
 
 def _recoverable(track: PlanarTracking, path: TaskPath, q: NDArray[np.float64],
-                 weights: NDArray[np.float64]):
+                 backend: str = "auto"):
     """S_i(k), first failed waypoints and reasons ``(K, n)`` along a trajectory."""
     K, n = q.shape
     S = np.ones((K, n), dtype=bool)
@@ -94,7 +94,7 @@ def _recoverable(track: PlanarTracking, path: TaskPath, q: NDArray[np.float64],
     why = np.zeros((K, n), dtype=np.int8)
     ks = np.arange(K - 1)
     for i in range(n):
-        st, ff = track_after_lock(track, path.waypoints, i, q[:-1], ks)
+        st, ff = track_after_lock(track, path.waypoints, i, q[:-1], ks, backend=backend)
         S[:-1, i] = st == 0
         first[:-1, i] = ff
         why[:-1, i] = st
@@ -108,7 +108,7 @@ def _probability(S: NDArray[np.bool_], path: TaskPath, weights: NDArray[np.float
 
 
 def evaluate_trajectory(track: PlanarTracking, path: TaskPath, trajectory: ArrayLike,
-                        weights: ArrayLike) -> TaskCompletion:
+                        weights: ArrayLike, *, backend: str = "auto") -> TaskCompletion:
     """P(complete) of a given trajectory, with S_i(k) and why each lost lock fails.
 
     Parameters
@@ -121,6 +121,8 @@ def evaluate_trajectory(track: PlanarTracking, path: TaskPath, trajectory: Array
         the pre-failure limits and step at most ``max_step``.
     weights : array_like, shape (n,)
         ``w_i``, normalized.
+    backend : {"auto", "numba", "numpy"}
+        Route of the post-lock searches (same decisions either way).
 
     Returns
     -------
@@ -152,7 +154,7 @@ def evaluate_trajectory(track: PlanarTracking, path: TaskPath, trajectory: Array
                              f"from row {k + 1} to {k + 2}, over the maximum step of "
                              f"{np.degrees(track.max_step):.4g} deg")
     w = np.asarray(weights, dtype=float)
-    S, first, why = _recoverable(track, path, rep, w)
+    S, first, why = _recoverable(track, path, rep, backend)
     return TaskCompletion("evaluate", _probability(S, path, w), _continuous(rep, limited),
                           S, first, why, w, path.segment_weights, track.max_step)
 
@@ -218,7 +220,7 @@ def _best_paths(track, samples, valid, reward, nbr, reverse=False):
 
 
 def plan_trajectory(track: PlanarTracking, path: TaskPath, weights: ArrayLike, *,
-                    progress: Progress = no_progress) -> TaskCompletion:
+                    progress: Progress = no_progress, backend: str = "auto") -> TaskCompletion:
     """The trajectory through the self-motion samples that maximizes P(complete).
 
     Parameters
@@ -228,6 +230,8 @@ def plan_trajectory(track: PlanarTracking, path: TaskPath, weights: ArrayLike, *
     weights : array_like, shape (n,)
     progress : callable, optional
         ``progress(done, total)`` over the joints' post-lock searches.
+    backend : {"auto", "numba", "numpy"}
+        Route of the post-lock searches (same decisions either way).
 
     Returns
     -------
@@ -262,7 +266,7 @@ def plan_trajectory(track: PlanarTracking, path: TaskPath, weights: ArrayLike, *
     todo = [i for i in range(n) if w[i] > 0]
     for done, i in enumerate(todo):
         progress(done, len(todo))
-        st, _ = track_after_lock(track, X, i, samples[kk, ss], kk)
+        st, _ = track_after_lock(track, X, i, samples[kk, ss], kk, backend=backend)
         reward[kk, ss] += w[i] * path.segment_weights[kk] * (st == 0)
     progress(len(todo), len(todo))
     V, parent = _best_paths(track, samples, alive, reward, nbr)
@@ -273,9 +277,9 @@ def plan_trajectory(track: PlanarTracking, path: TaskPath, weights: ArrayLike, *
         node = int(parent[k, node])
     rep = samples[np.arange(K), chosen]
     limited = (track.upper_pre - track.lower_pre) < TWO_PI
-    S, first, why = _recoverable(track, path, rep, w)
+    S, first, why = _recoverable(track, path, rep, backend)
     P = _probability(S, path, w)
     return TaskCompletion("plan", P, _continuous(rep, limited), S, first, why, w,
-                          path.segment_weights, track.max_step, samples=int(valid.shape[1]),
+                          path.segment_weights, track.max_step, samples=track.samples,
                           locked_samples=None if n == 3 else track.locked_samples,
                           settings={"plan_value": float(V[-1].max()) if K > 1 else 1.0})

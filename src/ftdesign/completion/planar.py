@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._compiled import resolve_backend
 from ..tolerances import ATOL_COMPLETION_COS, ATOL_COMPLETION_STEP
 
 __all__ = [
@@ -277,7 +278,8 @@ def _locked_configs(track: PlanarTracking, i: int, chain, target, tails):
 
 
 def track_after_lock(track: PlanarTracking, points: NDArray[np.float64], i: int,
-                     q0: ArrayLike, k: ArrayLike) -> tuple[NDArray[np.int8], NDArray[np.intp]]:
+                     q0: ArrayLike, k: ArrayLike, *, backend: str = "auto"
+                     ) -> tuple[NDArray[np.int8], NDArray[np.intp]]:
     """Whether the arm, at ``q0`` on waypoint ``k`` when joint ``i`` locks, can finish.
 
     The locked arm must reach waypoints ``k + 1 ... K - 1`` in order, inside C, with every
@@ -295,6 +297,9 @@ def track_after_lock(track: PlanarTracking, points: NDArray[np.float64], i: int,
         Held configurations when the joint locks (inside C).
     k : array_like, shape (B,)
         Their waypoints, each in ``0 .. K - 2``.
+    backend : {"auto", "numba", "numpy"}
+        The compiled search (``fast`` extra) or the batched numpy one; both decide alike
+        (``tests/completion/test_compiled.py``).
 
     Returns
     -------
@@ -311,6 +316,16 @@ def track_after_lock(track: PlanarTracking, points: NDArray[np.float64], i: int,
     if B == 0:
         return status, first
     tails = _locked_tails(track)
+    if resolve_backend(backend, batch=B) == "numba":
+        from .._compiled import completion as compiled
+
+        # interleave early and late locks, so that the threads' shares cost alike
+        order = np.argsort(np.arange(B) % 64, kind="stable")
+        st, ff = compiled.track_after_lock(
+            track.lengths, track.lower, track.upper, track.max_step, points, i, q0[order],
+            k[order], tails, ATOL_COMPLETION_COS, ATOL_COMPLETION_STEP)
+        status[order], first[order] = st, ff
+        return status, first
     P = 2 * tails.shape[0]
     chunk = max(1, _BATCH_BYTES // (8 * P * P * track.n + 1))
     order = np.argsort(k, kind="stable")

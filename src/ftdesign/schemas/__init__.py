@@ -34,12 +34,12 @@ SCHEMA_VERSION = 1
 
 #: The commands whose ``--json`` documents have a schema (one file each).
 COMMANDS = ("analyze", "design", "family", "feasibility-7r", "jacobian", "reproduce", "sweep",
-            "workspace")
+            "task", "workspace")
 
 
 #: Version of each command's document layout; an entry grows when a key of that document
 #: changes meaning or shape, or a key is added (``docs/json.md`` says what changed).
-VERSIONS = {command: SCHEMA_VERSION for command in COMMANDS} | {"reproduce": 2}
+VERSIONS = {command: SCHEMA_VERSION for command in COMMANDS} | {"reproduce": 2, "workspace": 2}
 
 
 def schema_id(command: str) -> str:

@@ -1,0 +1,177 @@
+"""Compiled post-lock search of planar arms (the ``fast`` extra) for ``ftdesign.completion``.
+
+One item is one lock: the arm at ``q0`` on waypoint ``k`` when joint ``i`` locks. The item
+walks the later waypoints, keeping the locked arm's configurations reachable so far (at
+most two per waypoint for a 3R arm, two per sample of the last link's angle for a 4R arm),
+and stops at the first waypoint none reaches. The arithmetic is that of the numpy route of
+:func:`ftdesign.completion.planar.track_after_lock` (the elbow cosine, held angles, wrapped
+steps), one item at a time; the serial and the ``parallel=True`` kernel share it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+from numpy.typing import NDArray
+
+from ._threads import kernel_threads
+
+__all__ = ["track_after_lock"]
+
+_TWO_PI = 2.0 * math.pi
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _held(q, lo, hi, limited, tol):  # pragma: no cover - compiled
+    base = lo if limited else -math.pi
+    rep = base + (q - base + tol) % _TWO_PI - tol
+    return rep, (not limited) or rep <= hi + tol
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _item(b, lengths, lower, upper, limited, max_step, bounded, points, i, q0, k, tails,
+          cos_tol, step_tol, status, first):  # pragma: no cover - compiled
+    n = lengths.shape[0]
+    m = n - 1
+    T = tails.shape[0]
+    P = 2 * T
+    c = q0[b, i]
+    free = np.empty(m, dtype=np.intp)
+    L = np.empty(m)
+    off = np.zeros(m)
+    j = 0
+    for f in range(n):
+        if f != i:
+            free[j] = f
+            L[j] = lengths[f]
+            j += 1
+    bx = 0.0
+    by = 0.0
+    beta = 0.0
+    if i == 0:
+        bx = lengths[0] * math.cos(c)
+        by = lengths[0] * math.sin(c)
+        beta = c
+    else:
+        vx = lengths[i - 1] + lengths[i] * math.cos(c)
+        vy = lengths[i] * math.sin(c)
+        delta = math.atan2(vy, vx)
+        L[i - 1] = math.hypot(vx, vy)
+        off[i - 1] = delta
+        if i < n - 1:
+            off[i] = c - delta
+    cb = math.cos(beta)
+    sb = math.sin(beta)
+    L0 = L[0]
+    L1 = L[1]
+    prev = np.empty((P, n))
+    cur = np.empty((P, n))
+    th = np.empty(m)
+    q = np.empty(n)
+    for f in range(n):
+        prev[0, f], _ = _held(q0[b, f], lower[f], upper[f], limited[f], step_tol)
+    n_prev = 1
+    K = points.shape[0]
+    for wp in range(k[b] + 1, K):
+        n_cur = 0
+        exists = False
+        inside_any = False
+        for t in range(T):
+            wx0 = points[wp, 0] - bx
+            wy0 = points[wp, 1] - by
+            for d in range(m - 2):
+                wx0 -= L[2 + d] * math.cos(tails[t, d])
+                wy0 -= L[2 + d] * math.sin(tails[t, d])
+            wx = cb * wx0 + sb * wy0
+            wy = -sb * wx0 + cb * wy0
+            cos_e = (wx * wx + wy * wy - L0 * L0 - L1 * L1) / (2.0 * L0 * L1)
+            if not (abs(cos_e) <= 1.0 + cos_tol):
+                continue
+            exists = True
+            elbow = math.acos(min(1.0, max(-1.0, cos_e)))
+            for sign in (1.0, -1.0):
+                e = sign * elbow
+                th[1] = e
+                th[0] = math.atan2(wy, wx) - math.atan2(L1 * math.sin(e), L0 + L1 * math.cos(e))
+                if m > 2:
+                    th[2] = tails[t, 0] - (beta + th[0] + e)
+                    for d in range(1, m - 2):
+                        th[2 + d] = tails[t, d] - tails[t, d - 1]
+                for mm in range(m):
+                    q[free[mm]] = th[mm] - off[mm]
+                q[i] = c
+                ok = True
+                for f in range(n):
+                    r, inside = _held(q[f], lower[f], upper[f], limited[f], step_tol)
+                    cur[n_cur, f] = r
+                    if not inside:
+                        ok = False
+                if not ok:
+                    continue
+                inside_any = True
+                linked = not bounded
+                if bounded:
+                    for p in range(n_prev):
+                        fine = True
+                        for f in range(n):
+                            dq = cur[n_cur, f] - prev[p, f]
+                            if not limited[f]:
+                                dq = (dq + math.pi) % _TWO_PI - math.pi
+                            if abs(dq) > max_step + step_tol:
+                                fine = False
+                                break
+                        if fine:
+                            linked = True
+                            break
+                if linked:
+                    n_cur += 1
+        if n_cur == 0:
+            status[b] = 1 if not exists else (2 if not inside_any else 3)
+            first[b] = wp
+            return
+        for p in range(n_cur):
+            for f in range(n):
+                prev[p, f] = cur[p, f]
+        n_prev = n_cur
+
+
+@njit(cache=True, nogil=True)
+def _serial(lengths, lower, upper, limited, max_step, bounded, points, i, q0, k, tails,
+            cos_tol, step_tol, status, first):  # pragma: no cover - compiled
+    for b in range(q0.shape[0]):
+        _item(b, lengths, lower, upper, limited, max_step, bounded, points, i, q0, k, tails,
+              cos_tol, step_tol, status, first)
+
+
+@njit(cache=True, nogil=True, parallel=True)
+def _parallel(lengths, lower, upper, limited, max_step, bounded, points, i, q0, k, tails,
+              cos_tol, step_tol, status, first):  # pragma: no cover - compiled
+    for b in prange(q0.shape[0]):
+        _item(b, lengths, lower, upper, limited, max_step, bounded, points, i, q0, k, tails,
+              cos_tol, step_tol, status, first)
+
+
+def track_after_lock(lengths: NDArray[np.float64], lower: NDArray[np.float64],
+                     upper: NDArray[np.float64], max_step: float, points: NDArray[np.float64],
+                     i: int, q0: NDArray[np.float64], k: NDArray[np.intp],
+                     tails: NDArray[np.float64], cos_tol: float, step_tol: float
+                     ) -> tuple[NDArray[np.int8], NDArray[np.intp]]:
+    """Status (0: finishes, 1: out of reach, 2: joint limit, 3: step) and first failed
+    waypoint (-1) of each lock ``(q0[b], k[b])`` of joint ``i``; see the module notes."""
+    B = q0.shape[0]
+    status = np.zeros(B, dtype=np.int8)
+    first = np.full(B, -1, dtype=np.intp)
+    limited = (upper - lower) < _TWO_PI
+    args = (np.ascontiguousarray(lengths, dtype=np.float64),
+            np.ascontiguousarray(lower, dtype=np.float64),
+            np.ascontiguousarray(upper, dtype=np.float64), limited, float(max_step),
+            bool(max_step < math.pi), np.ascontiguousarray(points, dtype=np.float64), int(i),
+            np.ascontiguousarray(q0, dtype=np.float64),
+            np.ascontiguousarray(k, dtype=np.intp),
+            np.ascontiguousarray(tails, dtype=np.float64), float(cos_tol), float(step_tol),
+            status, first)
+    with kernel_threads(B) as parallel:
+        (_parallel if parallel else _serial)(*args)
+    return status, first
