@@ -114,3 +114,18 @@ def test_check_joint_limits_accepts_flat_and_unlimited_pairs():
     out = checks.check_joint_limits([-1, 1, -np.inf, np.inf], 2)
     assert out.shape == (2, 2) and out.dtype == float
     assert out[1].tolist() == [-np.inf, np.inf]
+
+
+def test_check_joint_limits_asks_for_finite_ranges_explicitly():
+    """One checker of joint ranges: +-inf by default, finite (lo < hi) and at most a turn
+    wide only when the caller asks (the family study samples inside every range)."""
+    assert checks.check_joint_limits([-np.inf, np.inf], 1).tolist() == [[-np.inf, np.inf]]
+    with pytest.raises(ValueError, match="needs finite ranges"):
+        checks.check_joint_limits([-np.inf, np.inf], 1, finite=True)
+    with pytest.raises(ValueError, match="needs finite ranges"):
+        checks.check_joint_limits([0.5, 0.5], 1, finite=True)
+    with pytest.raises(ValueError, match="at most 6.28319 wide"):
+        checks.check_joint_limits([0.0, 7.0], 1, max_width=2 * np.pi)
+    # a full turn typed in degrees comes back a few ulps wide of 2 pi: accepted
+    full = np.radians([-180.0, 180.0]) * (1 + 1e-15)
+    assert checks.check_joint_limits(full, 1, finite=True, max_width=2 * np.pi).shape == (1, 2)

@@ -13,7 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .exceptions import JointLimitsError
-from .tolerances import ATOL_HOMOGENEOUS_ROW, ATOL_REVOLUTE, ATOL_ROTATION
+from .tolerances import ATOL_HOMOGENEOUS_ROW, ATOL_JOINT_RANGE, ATOL_REVOLUTE, ATOL_ROTATION
 
 __all__ = [
     "check_jacobian",
@@ -356,13 +356,15 @@ def check_joint_angles(
     return arr
 
 
-def check_joint_limits(limits: ArrayLike, n: int, name: str = "joint_limits"
+def check_joint_limits(limits: ArrayLike, n: int, name: str = "joint_limits", *,
+                       finite: bool = False, max_width: float | None = None,
                        ) -> NDArray[np.float64]:
     """Validate joint ranges, one ``[lo, hi]`` pair per joint, as an ``(n, 2)`` array.
 
     An end may be infinite (an unlimited joint is ``[-inf, inf]``); NaN is refused, and each
     pair must have ``lo <= hi``. Units are the caller's: radians for revolute joints, metres
-    for prismatic ones.
+    for prismatic ones. The one checker of joint ranges: a computation that needs finite
+    ranges asks for them with ``finite``.
 
     Parameters
     ----------
@@ -372,6 +374,12 @@ def check_joint_limits(limits: ArrayLike, n: int, name: str = "joint_limits"
         Number of joints.
     name : str
         Argument name for error messages.
+    finite : bool
+        Also refuse infinite ends and empty ranges (``lo < hi`` then): for computations
+        that sample inside every range.
+    max_width : float, optional
+        Largest ``hi - lo`` allowed, up to :data:`~ftdesign.tolerances.ATOL_JOINT_RANGE`
+        (for example 2 pi: a revolute range of more than one turn).
 
     Returns
     -------
@@ -399,6 +407,17 @@ def check_joint_limits(limits: ArrayLike, n: int, name: str = "joint_limits"
     if bad.size:
         raise JointLimitsError(f"{name} of joint {bad[0]} must have lo <= hi, got "
                                f"{arr[bad[0]]}", name, int(bad[0]))
+    if finite:
+        bad = np.flatnonzero(~np.isfinite(arr).all(axis=1) | (arr[:, 0] >= arr[:, 1]))
+        if bad.size:
+            raise JointLimitsError(f"{name} of joint {bad[0]} must be a finite range with "
+                                   f"lo < hi (this computation needs finite ranges), got "
+                                   f"{arr[bad[0]]}", name, int(bad[0]))
+    if max_width is not None:
+        bad = np.flatnonzero(arr[:, 1] - arr[:, 0] > max_width + ATOL_JOINT_RANGE)
+        if bad.size:
+            raise JointLimitsError(f"{name} of joint {bad[0]} must be at most {max_width:.6g} "
+                                   f"wide, got {arr[bad[0]]}", name, int(bad[0]))
     return arr
 
 

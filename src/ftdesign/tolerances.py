@@ -270,6 +270,12 @@ RTOL_IK_MEMBERSHIP = 1e-3
 
 # --- Planar failure-tolerant workspace (ftdesign.ftw) ------------------------------------
 
+#: A joint range may exceed its largest width (a full turn, 2 pi, for the family study's
+#: revolute joints) by this much, in radians or metres: a range typed as 360 degrees comes
+#: back from the conversion to radians a few ulps wide of 2 pi
+#: (:func:`ftdesign.checks.check_joint_limits` with ``max_width``).
+ATOL_JOINT_RANGE = 1e-12
+
 #: Angles (radians) within this of a joint-range end count as inside the range; arcs shorter
 #: than this are ignored (they are the coincident ends of two boundary circles).
 ATOL_FTW_ANGLE = 1e-12

@@ -151,7 +151,7 @@ def test_settings_checks():
         FamilySettings.preset("huge")
     with pytest.raises(ValueError, match="link_radius"):
         FamilySettings(link_radius=-1.0)
-    with pytest.raises(ValueError, match="lo < hi"):
+    with pytest.raises(ValueError, match="lo <= hi"):
         FamilySettings(joint_limits=((1.0, 0.0), (0.0, 1.0), (0.0, 1.0)))
     with pytest.raises(ValueError, match="at least one"):
         rank_family([])

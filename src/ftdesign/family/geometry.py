@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..checks import short_repr
+from ..checks import check_joint_limits
 from ..interop.collision import skeleton_length
 from ..kinematics import DHLink, DHRobot
 from ..realize import RobotDesign, verified_design
@@ -81,33 +81,25 @@ def check_joint_ranges(limits: ArrayLike | None, n: int,
                        name: str = "joint_limits") -> NDArray[np.float64] | None:
     """Physical joint ranges C as an (n, 2) array in radians, or None (unlimited).
 
-    Each range must have ``lo < hi <= lo + 2 pi`` and finite ends.
+    The family study samples inside every range, so it asks the one checker of joint ranges
+    (:func:`~ftdesign.checks.check_joint_limits`) for finite ranges of at most one turn:
+    ``lo < hi <= lo + 2 pi``.
 
     Examples
     --------
     >>> check_joint_ranges(np.radians([[-90, 90]] * 3), 3).shape
     (3, 2)
-    >>> check_joint_ranges([[0, 1]], 3)
-    Traceback (most recent call last):
-    ...
-    ValueError: joint_limits must give one [lo, hi] pair per joint (3 pairs), got [[0, 1]]
+    >>> check_joint_ranges(None, 3) is None
+    True
+    >>> try:
+    ...     check_joint_ranges([[0, 1], [0, 7], [0, 1]], 3)
+    ... except ValueError as e:
+    ...     print(e)
+    joint_limits of joint 1 must be at most 6.28319 wide, got [0. 7.]
     """
     if limits is None:
         return None
-    arr = np.asarray(limits, dtype=float)
-    if arr.size != 2 * n:
-        raise ValueError(f"{name} must give one [lo, hi] pair per joint ({n} pairs), got "
-                         f"{short_repr(np.asarray(limits).tolist())}")
-    arr = arr.reshape(n, 2)
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be finite, got {short_repr(arr)}")
-    bad = np.flatnonzero(~((arr[:, 0] < arr[:, 1]) & (arr[:, 1] - arr[:, 0] <= 2 * np.pi
-                                                       + 1e-12)))
-    if bad.size:
-        lo, hi = np.degrees(arr[bad[0]])
-        raise ValueError(f"{name} of joint {bad[0] + 1} must have lo < hi <= lo + 360 deg, "
-                         f"got [{lo:.6g}, {hi:.6g}] deg")
-    return arr
+    return check_joint_limits(limits, n, name, finite=True, max_width=2 * np.pi)
 
 
 def joint_box(limits: NDArray[np.float64] | None, n: int) -> NDArray[np.float64]:

@@ -26,6 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ...probabilities import probabilities_or_equal, weights_from_probabilities
+from ...tolerances import ATOL_FTW_ANGLE
 from ..grid import WorkspaceGrid
 from ..result import FailureTolerantWorkspace
 
@@ -35,7 +36,7 @@ _TOL = 1e-9
 
 
 def _within(angle: NDArray[np.float64], lo: float, hi: float) -> NDArray[np.bool_]:
-    if hi - lo >= 2 * np.pi - 1e-12:
+    if hi - lo >= 2 * np.pi - ATOL_FTW_ANGLE:
         return np.ones(np.shape(angle), bool)
     # bring the angle to the branch [lo, lo + 2 pi)
     a = lo + np.mod(angle - lo, 2 * np.pi)
@@ -83,7 +84,7 @@ def _reachable(x, y, lengths, limits, heading, samples):
     if len(lengths) == 2:
         return _ik_two_links(x, y, lengths[0], lengths[1], heading, limits[0], limits[1])
     lo, hi = limits[-1]
-    if hi - lo >= 2 * np.pi - 1e-12:
+    if hi - lo >= 2 * np.pi - ATOL_FTW_ANGLE:
         ts = np.linspace(-np.pi, np.pi, samples, endpoint=False)
     else:
         ts = np.linspace(lo, hi, samples)
@@ -94,7 +95,7 @@ def _reachable(x, y, lengths, limits, heading, samples):
         L = np.hypot(a + b * np.cos(t), b * np.sin(t))
         g = np.arctan2(b * np.sin(t), a + b * np.cos(t))
         lim = list(limits[:-1])
-        if lim[-1][1] - lim[-1][0] < 2 * np.pi - 1e-12:
+        if lim[-1][1] - lim[-1][0] < 2 * np.pi - ATOL_FTW_ANGLE:
             lim[-1] = (lim[-1][0] + g, lim[-1][1] + g)
         found |= _reachable(x, y, lengths[:-2] + [L], lim, heading, samples)
     return found
@@ -120,7 +121,7 @@ def reference_membership(
     for i in range(n):
         lo, hi = A[i]
         lams = (np.linspace(-np.pi, np.pi, lock_samples, endpoint=False)
-                if hi - lo >= 2 * np.pi - 1e-12 else np.linspace(lo, hi, lock_samples))
+                if hi - lo >= 2 * np.pi - ATOL_FTW_ANGLE else np.linspace(lo, hi, lock_samples))
         for lam in lams:
             if i == 0:
                 # the rest starts at the tip of link 1, heading lam
@@ -133,11 +134,11 @@ def reference_membership(
             lengths_i = ln[: i - 1] + [L] + ln[i + 1:]
             lim = [tuple(v) for v in C[: i - 1]]
             prev = C[i - 1]
-            lim.append(tuple(prev) if prev[1] - prev[0] >= 2 * np.pi - 1e-12
+            lim.append(tuple(prev) if prev[1] - prev[0] >= 2 * np.pi - ATOL_FTW_ANGLE
                        else (prev[0] + g, prev[1] + g))
             if i + 1 < n:
                 nxt = C[i + 1]
-                lim.append(tuple(nxt) if nxt[1] - nxt[0] >= 2 * np.pi - 1e-12
+                lim.append(tuple(nxt) if nxt[1] - nxt[0] >= 2 * np.pi - ATOL_FTW_ANGLE
                            else (nxt[0] + lam - g, nxt[1] + lam - g))
                 lim += [tuple(v) for v in C[i + 2:]]
             T[i] &= _reachable(x, y, lengths_i, lim, 0.0, samples)

@@ -14,6 +14,7 @@ from scipy.stats import qmc
 
 from ...checks import check_joint_limits, short_repr
 from ...kinematics.chain import KinematicChain
+from ...tolerances import ATOL_FTW_ANGLE
 from ..planar.workspace import check_length_scale, lock_angles
 from ..result import WorkspaceGrid
 from ._kinematics import ScrewChain, screw_chain
@@ -138,7 +139,7 @@ def check_spatial_arm(chain: KinematicChain, *, physical_limits: ArrayLike | Non
     elif not np.all(np.isfinite(A)):
         raise ValueError(f"artificial_limits must be finite, got {short_repr(A)}")
     for i in range(n):
-        if A[i, 0] < C[i, 0] - 1e-12 or A[i, 1] > C[i, 1] + 1e-12:
+        if A[i, 0] < C[i, 0] - ATOL_FTW_ANGLE or A[i, 1] > C[i, 1] + ATOL_FTW_ANGLE:
             raise ValueError(
                 f"artificial_limits of joint {i} must lie inside its physical limits "
                 f"[{C[i, 0]:.6g}, {C[i, 1]:.6g}], got [{A[i, 0]:.6g}, {A[i, 1]:.6g}]")

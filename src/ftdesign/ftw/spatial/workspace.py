@@ -58,7 +58,7 @@ from ...executor import make_executor
 from ...kinematics.chain import KinematicChain
 from ...probabilities import probabilities_or_equal, weights_from_probabilities
 from ...progress import ProgressCallback, no_progress
-from ...tolerances import RTOL_IK_MEMBERSHIP
+from ...tolerances import ATOL_FTW_ANGLE, RTOL_IK_MEMBERSHIP
 from ..budget import SpatialErrorBudget, SpatialRun, VoxelCounts
 from ..grid import WorkspaceGrid, boundary_cells, grid_error_estimate
 from ..result import FailureTolerantWorkspace
@@ -223,7 +223,7 @@ def _lock_step(arm: SpatialArm, lams: NDArray[np.float64], i: int) -> float:
         return 0.0
     gaps = np.diff(lams)
     lo, hi = arm.artificial_limits[i]
-    if arm.screw.revolute[i] and hi - lo >= 2 * np.pi - 1e-12:
+    if arm.screw.revolute[i] and hi - lo >= 2 * np.pi - ATOL_FTW_ANGLE:
         gaps = np.append(gaps, lams[0] + 2 * np.pi - lams[-1])
     return float(gaps.max())
 
