@@ -41,6 +41,7 @@ nav:
   - Robots from Jacobians: robots.md
   - Spatial 7R robots: 7r.md
   - Multiple failures: multiple-failures.md
+  - Velocity capability: velocity.md
   - Section IV sweep: sweep.md
   - Optimal families: family.md
   - Analyze your robot: analyze-your-robot.md
