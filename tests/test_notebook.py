@@ -77,7 +77,7 @@ def _html_output(cell):
 
 
 def test_design_output_renders(executed, tmp_path):
-    from tests.report.test_quick import screenshot
+    from tests.cli.test_reproduce_quick import screenshot
 
     nb, _ = executed
     cell = next(c for c in nb.cells if c.cell_type == "code"

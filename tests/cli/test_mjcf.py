@@ -5,14 +5,18 @@ The test model and its fixture are tests/interop/test_mjcf.py's.
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
 from tests.interop import test_mjcf as model
+from tests.interop import test_mjcf_scenes as scenes
 
 mujoco = model.mujoco
 ATOL, CHAIN, TWO_LINK = model.ATOL, model.CHAIN, model.TWO_LINK
 arm_file = model.arm_file  # the fixture
+SCENE, SCENE_CHAIN, _gripper_with = scenes.SCENE, scenes.SCENE_CHAIN, scenes._gripper_with
 
 
 def test_cli_design_mjcf_matches_the_designed_jacobian(tmp_path, capsys):
@@ -69,3 +73,18 @@ def test_cli_analyze_mjcf_user_errors(arm_file, tmp_path, capsys, args, match):
         code = main(["analyze", "--mjcf", str(arm_file), *args])
     err = capsys.readouterr().err
     assert code == 2 and match in err and err.count("\n") == 1, err
+
+
+def test_cli_analyzes_the_scene_and_refuses_a_coupled_chain(tmp_path, capsys):
+    from ftdesign.cli.main import main
+
+    assert main(["analyze", "--mjcf", str(SCENE), "--ee", "tcp", "--task", "position",
+                 "--samples", "20", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert [j["name"] for j in doc["robot"]["joints"]] == list(SCENE_CHAIN)
+    bad = _gripper_with('<tendon><fixed name="t"><joint joint="joint2" coef="1"/></fixed>'
+                        '</tendon>', tmp_path)
+    assert main(["analyze", "--mjcf", str(bad), "--ee", "tcp", "--task", "position",
+                 "--samples", "5"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "fixed 't' on 'joint2'" in err, err

@@ -1,7 +1,7 @@
 """``ftdesign reproduce``: options, section filters, progress, JSON and exit codes.
 
 Fake sections (from ``test_report_build``) keep these tests fast and let them fail on
-purpose; the real quick run is in ``test_report_quick.py``.
+purpose; the real quick run is in ``test_reproduce_quick.py``.
 """
 
 from __future__ import annotations

@@ -15,7 +15,6 @@ Menagerie's arms:
 
 from __future__ import annotations
 
-import json
 import time
 from pathlib import Path
 
@@ -138,21 +137,6 @@ def test_constraints_on_the_chain_are_refused_by_name(tmp_path, section, words):
     # the same model is fine to a frame that the coupled joint does not move
     if "wrist" in section:
         assert load_mjcf(path, "link5").n == 5
-
-
-def test_cli_analyzes_the_scene_and_refuses_a_coupled_chain(tmp_path, capsys):
-    from ftdesign.cli.main import main
-
-    assert main(["analyze", "--mjcf", str(SCENE), "--ee", "tcp", "--task", "position",
-                 "--samples", "20", "--json"]) == 0
-    doc = json.loads(capsys.readouterr().out)
-    assert [j["name"] for j in doc["robot"]["joints"]] == list(SCENE_CHAIN)
-    bad = _gripper_with('<tendon><fixed name="t"><joint joint="joint2" coef="1"/></fixed>'
-                        '</tendon>', tmp_path)
-    assert main(["analyze", "--mjcf", str(bad), "--ee", "tcp", "--task", "position",
-                 "--samples", "5"]) == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "fixed 't' on 'joint2'" in err, err
 
 
 # --- hostile files: entities are never expanded, in the model or in an included file ---------

@@ -1,7 +1,7 @@
 """The report framework: building, coverage of the paper, rendering and figure checks.
 
 These tests use small fake sections (no science) so that they are fast and can fail on
-purpose; the real sections are run in ``test_report_quick.py``.
+purpose; the real sections are run in ``tests/cli/test_reproduce_quick.py``.
 """
 
 from __future__ import annotations

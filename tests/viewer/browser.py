@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.report.test_quick import chromium_binary
+from tests.cli.test_reproduce_quick import chromium_binary
 
 #: Seconds to wait for Chromium to start and for the page to get ready.
 START_TIMEOUT_S = 60
