@@ -38,8 +38,9 @@ from ._options import OutputPath, VariadicOption, floats, ints
 @click.option("--plot", "plot_dir", type=OutputPath(folder=True),
               help="Write the Pareto plot, the top members and each member's FTW here (PNG).")
 @click.option("--html", "html_file", type=OutputPath(),
-              help="Write an interactive 3-D page: the recommended member at its design "
-                   "configuration, with W(A) of its best-R limits as a cloud coloured by rho.")
+              help="Write an interactive 3-D page of the members (a selector switches "
+                   "between them; it opens on the recommended one), each at its design "
+                   "configuration with W(A) of its best-R limits as a cloud coloured by rho.")
 @click.option("--json", "as_json", is_flag=True, help="Print the JSON document on stdout.")
 def family(design_file: str, link_radius: float, total_length: float, joint_limits,
            probabilities, members, preset: str, seed: int, workers: int | None,
@@ -127,13 +128,20 @@ def _plots(study, plot_dir: str) -> list[str]:
 
 
 def _page(study, path: str) -> str:
-    """Write the --html page of the recommended member."""
-    from ..viewer import write_workspace_html
+    """Write the --html page: every member in rank order, opening on the recommended one."""
+    from ..viewer import write_workspaces_html
 
-    m = study.recommended
-    return str(write_workspace_html(
-        path, m.design, m.expected.workspace,
-        title=f"recommended member {m.label}: failure-tolerant workspace (best R)"))
+    rows = sorted(study.ranking.rows, key=lambda r: r.rank)
+    arms, titles = [], []
+    for r in rows:
+        m = study.measures[r.member]
+        best = r.member == study.ranking.recommended
+        arms.append((f"{r.rank}. {m.label}" + (" (recommended)" if best else ""), m.design,
+                     m.expected.workspace))
+        titles.append(f"{'recommended member' if best else f'member ranked {r.rank}'} "
+                      f"{m.label}: failure-tolerant workspace (best R)")
+    initial = next(k for k, r in enumerate(rows) if r.member == study.ranking.recommended)
+    return str(write_workspaces_html(path, arms, initial=initial, titles=titles))
 
 
 def _summary(study, doc: dict) -> None:

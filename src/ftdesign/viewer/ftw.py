@@ -7,11 +7,14 @@ the failure-tolerant workspace FTW(A) is the part of the cloud where every T_i h
 fixed colour scale rho = 0 (dark) to rho = 1 (yellow), so that when every weight is
 positive the yellow points are FTW(A); :func:`planar_arm` is the planar arm that
 :func:`~ftdesign.ftw.planar.planar_ftw` measures, as a chain the page can draw.
+:func:`write_workspaces_html` puts several arms with their workspaces on one page (the
+members of a family), with a selector between them.
 """
 
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -20,17 +23,23 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..kinematics import DHLink, DHRobot
 from ..kinematics.chain import KinematicChain
-from .page import write_html
-from .scene import as_chain
+from .page import write_html, write_members_html
+from .scene import Scene, as_chain, scene_from
 
 if TYPE_CHECKING:  # the ftw package is imported only when a workspace is drawn
     from ..ftw import FailureTolerantWorkspace
 
-__all__ = ["MAX_CLOUD_POINTS", "planar_arm", "workspace_cloud", "write_workspace_html"]
+__all__ = ["MAX_CLOUD_POINTS", "MAX_PAGE_POINTS", "planar_arm", "workspace_cloud",
+           "workspace_scene", "write_workspace_html", "write_workspaces_html"]
 
 #: Most cells a page's cloud holds; beyond it a regular sub-lattice of the grid is shown
 #: (the page stays small, and the browser colours the cloud in one pass).
 MAX_CLOUD_POINTS = 20_000
+
+#: Most cells the clouds of a several-arm page hold together (each arm gets an equal share,
+#: at most :data:`MAX_CLOUD_POINTS` and at least :data:`MIN_SHARE_POINTS`).
+MAX_PAGE_POINTS = 60_000
+MIN_SHARE_POINTS = 2_000
 
 
 def workspace_cloud(result: FailureTolerantWorkspace, max_points: int = MAX_CLOUD_POINTS
@@ -116,15 +125,13 @@ def planar_arm(links: ArrayLike, joint_limits: ArrayLike | None = None) -> Kinem
     return dh_chain(robot, C[:, 0], C[:, 1])
 
 
-def write_workspace_html(path: str | os.PathLike[str], robot: object,
-                         result: FailureTolerantWorkspace, q: ArrayLike | None = None, *,
-                         title: str | None = None, max_points: int = MAX_CLOUD_POINTS) -> Path:
-    """Write the 3-D page of an arm with its failure-tolerant workspace as a cloud.
+def workspace_scene(robot: object, result: FailureTolerantWorkspace,
+                    q: ArrayLike | None = None, *, title: str | None = None,
+                    max_points: int = MAX_CLOUD_POINTS) -> Scene:
+    """The 3-D scene of an arm with its failure-tolerant workspace as a cloud.
 
     Parameters
     ----------
-    path : path-like
-        The HTML file (written atomically).
     robot : RobotDesign, DHRobot or KinematicChain
         The arm, in the frame of ``result`` (for a planar workspace, :func:`planar_arm`).
     result : FailureTolerantWorkspace
@@ -137,7 +144,8 @@ def write_workspace_html(path: str | os.PathLike[str], robot: object,
 
     Returns
     -------
-    Path
+    Scene
+        The cloud is W(A) coloured by rho on the fixed scale 0 to 1.
     """
     chain, design_q, _ = as_chain(robot)
     if chain.n != result.n:
@@ -151,5 +159,65 @@ def write_workspace_html(path: str | os.PathLike[str], robot: object,
         label += f", every {stride}-th cell along each axis"
     name = title if title is not None else (
         f"{getattr(chain, 'name', '') or 'arm'}: failure-tolerant workspace")
-    return write_html(path, robot, q, title=name, points=points, point_values=rho,
+    return scene_from(robot, q, title=name, points=points, point_values=rho,
                       points_label=label, point_range=(0.0, 1.0))
+
+
+def write_workspace_html(path: str | os.PathLike[str], robot: object,
+                         result: FailureTolerantWorkspace, q: ArrayLike | None = None, *,
+                         title: str | None = None, max_points: int = MAX_CLOUD_POINTS) -> Path:
+    """Write the 3-D page of an arm with its failure-tolerant workspace as a cloud.
+
+    Parameters
+    ----------
+    path : path-like
+        The HTML file (written atomically).
+    robot, result, q, title, max_points
+        See :func:`workspace_scene`.
+
+    Returns
+    -------
+    Path
+    """
+    return write_html(path, workspace_scene(robot, result, q, title=title,
+                                            max_points=max_points))
+
+
+def write_workspaces_html(path: str | os.PathLike[str],
+                          arms: Sequence[tuple[str, object, FailureTolerantWorkspace]], *,
+                          initial: int = 0, titles: Sequence[str] | None = None,
+                          max_points: int | None = None) -> Path:
+    """Write one 3-D page of several arms, each with its failure-tolerant workspace.
+
+    The page opens on arm ``initial``; a selector in its panel shows any other (its robot,
+    sliders and cloud), for example every member of a family.
+
+    Parameters
+    ----------
+    path : path-like
+        The HTML file (written atomically).
+    arms : sequence of (str, robot, FailureTolerantWorkspace)
+        The selector's label, the arm (see :func:`workspace_scene`) and its workspace.
+    initial : int
+        0-based index of the arm shown first.
+    titles : sequence of str, optional
+        Each arm's title (default: the arm's name).
+    max_points : int, optional
+        Most cloud points per arm. Default: an equal share of :data:`MAX_PAGE_POINTS`,
+        between :data:`MIN_SHARE_POINTS` and :data:`MAX_CLOUD_POINTS`.
+
+    Returns
+    -------
+    Path
+    """
+    arms = list(arms)
+    if not arms:
+        raise ValueError("write_workspaces_html needs at least one arm")
+    if titles is not None and len(titles) != len(arms):
+        raise ValueError(f"titles must have one entry per arm ({len(arms)}), got {len(titles)}")
+    if max_points is None:
+        max_points = min(MAX_CLOUD_POINTS, max(MIN_SHARE_POINTS, MAX_PAGE_POINTS // len(arms)))
+    members = [(label, workspace_scene(robot, result, title=None if titles is None
+                                       else titles[k], max_points=max_points))
+               for k, (label, robot, result) in enumerate(arms)]
+    return write_members_html(path, members, initial=initial)

@@ -30,23 +30,10 @@ function viridis(t) {  // a few stops of matplotlib's viridis, linearly interpol
 
 function fmt(x, digits = 4) { return (Math.abs(x) < 5e-13 ? 0 : x).toFixed(digits); }
 
-async function main() {
-  const THREE = await loadThree();
-  const S = JSON.parse(document.getElementById("ftdesign-scene").textContent);
+// One robot of the page, built into `root` (a group of the three.js scene) with its
+// sliders in the panel; `render` redraws. Returns what the page needs to switch robots.
+function buildRobot(THREE, root, S, render) {
   const n = S.joints.length, size = S.size;
-  const canvas = document.getElementById("view");
-  const renderer = new THREE.WebGLRenderer({ canvas, antialias: true,
-                                             preserveDrawingBuffer: true });
-  renderer.setPixelRatio(window.devicePixelRatio || 1);
-  const scene = new THREE.Scene();
-  scene.background = new THREE.Color(0xf4f5f7);
-  const camera = new THREE.PerspectiveCamera(40, 1, size * 1e-3, size * 200);
-  camera.up.set(0, 0, 1);
-  scene.add(new THREE.HemisphereLight(0xffffff, 0x8090a0, 2.2));
-  const sun = new THREE.DirectionalLight(0xffffff, 1.6);
-  sun.position.set(1, -2, 3);
-  scene.add(sun);
-
   const V = (a) => new THREE.Vector3(a[0], a[1], a[2]);
   const base = V(S.base);
   const centre = V(S.points[0]).add(V(S.home.map((r) => r[3]))).multiplyScalar(0.5);
@@ -55,10 +42,10 @@ async function main() {
   const grid = new THREE.GridHelper(size * 3, 12, 0x9aa4b0, 0xd0d5dc);
   grid.rotation.x = Math.PI / 2;
   grid.position.set(base.x, base.y, base.z);
-  scene.add(grid);
+  root.add(grid);
   const worldAxes = new THREE.AxesHelper(size * 0.25);
   worldAxes.position.copy(base);
-  scene.add(worldAxes);
+  root.add(worldAxes);
 
   const r = size * 0.018;
   const linkMat = new THREE.MeshStandardMaterial({ color: 0x4a5568, roughness: 0.5 });
@@ -68,7 +55,7 @@ async function main() {
   const unitSph = new THREE.SphereGeometry(1, 20, 14);
 
   const ghost = new THREE.Group();  // the design configuration, faint, stays put
-  scene.add(ghost);
+  root.add(ghost);
   function segment(mat, parent) {
     const m = new THREE.Mesh(unitCyl, mat);
     parent.add(m);
@@ -86,23 +73,23 @@ async function main() {
   const K = S.points.length;
   const links = [], ghosts = [];
   for (let k = 0; k + 1 < K; k++) {
-    links.push(segment(linkMat, scene));
+    links.push(segment(linkMat, root));
     ghosts.push(segment(ghostMat, ghost));
   }
   const ee = new THREE.Mesh(unitSph, new THREE.MeshStandardMaterial({ color: 0xd62728 }));
   ee.scale.setScalar(r * 2.2);
-  scene.add(ee);
+  root.add(ee);
   const eeGhost = new THREE.Mesh(unitSph, new THREE.MeshStandardMaterial({
     color: 0xd62728, transparent: true, opacity: 0.3, depthWrite: false }));
   eeGhost.scale.setScalar(r * 2.2);
   ghost.add(eeGhost);
   const baseBox = new THREE.Mesh(new THREE.BoxGeometry(r * 8, r * 8, r * 2), linkMat);
   baseBox.position.copy(base);
-  scene.add(baseBox);
+  root.add(baseBox);
 
   // joint axes: a housing cylinder and an arrow along the axis, one colour per joint
   const axes = new THREE.Group();
-  scene.add(axes);
+  root.add(axes);
   const housings = [], arrows = [];
   for (let i = 0; i < n; i++) {
     const color = JOINT_COLORS[i % JOINT_COLORS.length];
@@ -117,6 +104,10 @@ async function main() {
 
   // optional point cloud (for example the failure-tolerant workspace)
   let cloud = null;
+  const range = document.getElementById("cloud-range");
+  range.textContent = "";
+  document.getElementById("cloud-name").textContent = S.cloud.length
+    ? `${S.cloud_label || "point cloud"} (${S.cloud.length} points)` : "point cloud";
   if (S.cloud.length) {
     const pos = new Float32Array(S.cloud.flat());
     const geo = new THREE.BufferGeometry();
@@ -136,13 +127,13 @@ async function main() {
       });
       geo.setAttribute("color", new THREE.BufferAttribute(col, 3));
       material = new THREE.PointsMaterial({ size: size * 0.02, vertexColors: true });
-      document.getElementById("cloud-range").textContent =
+      range.textContent =
         `${S.cloud_label || "value"}: ${fmt(lo, 3)} (dark) to ${fmt(hi, 3)} (yellow)`;
     } else {
       material = new THREE.PointsMaterial({ size: size * 0.02, color: 0x2ca02c });
     }
     cloud = new THREE.Points(geo, material);
-    scene.add(cloud);
+    root.add(cloud);
   }
 
   // kinematics: G_i = exp([S_1] dq_1) ... exp([S_i] dq_i)
@@ -203,16 +194,17 @@ async function main() {
     render();
   }
 
-  // sliders, one per joint
+  // sliders, one per joint (the panel holds those of the robot shown)
   const panel = document.getElementById("joints");
+  panel.replaceChildren();
   const sliders = [];
   S.joints.forEach((j, i) => {
     const row = document.createElement("div");
     row.className = "joint";
     const label = document.createElement("label");
     const swatch = `#${JOINT_COLORS[i % JOINT_COLORS.length].toString(16).padStart(6, "0")}`;
-    label.innerHTML = `<span class="swatch" style="background:${swatch}"></span>` +
-      `${i + 1}. ${j.name}`;
+    label.innerHTML = `<span class="swatch" style="background:${swatch}"></span>`;
+    label.appendChild(document.createTextNode(`${i + 1}. ${j.name}`));
     const value = document.createElement("span");
     value.className = "value";
     const input = document.createElement("input");
@@ -236,21 +228,53 @@ async function main() {
     sliders.push(input);
     show();
   });
-  document.getElementById("reset").addEventListener("click", () => {
+  document.getElementById("reset").onclick = () => {
     sliders.forEach((s, i) => { s.value = S.joints[i].q0; s.dispatchEvent(new Event("input")); });
-  });
-  const toggle = (id, object) => {
+  };
+  const toggle = (id, object) => {  // the boxes stay as the user set them across robots
     const box = document.getElementById(id);
-    if (!object) { box.parentElement.style.display = "none"; return; }
-    box.addEventListener("change", () => { object.visible = box.checked; render(); });
+    box.parentElement.style.display = object ? "" : "none";
+    box.onchange = object ? () => { object.visible = box.checked; render(); } : null;
+    if (object) object.visible = box.checked;
   };
   toggle("show-axes", axes);
   toggle("show-design", ghost);
   toggle("show-cloud", cloud);
 
+  function dispose() {  // free the GPU buffers of everything built here
+    root.traverse((o) => {
+      if (o.geometry) o.geometry.dispose();
+      const m = o.material;
+      if (m) (Array.isArray(m) ? m : [m]).forEach((x) => x.dispose());
+    });
+    root.clear();
+  }
+  return { centre, size, update: () => update(S.joints.map((j) => j.q0)), dispose };
+}
+
+async function main() {
+  const THREE = await loadThree();
+  const first = JSON.parse(document.getElementById("ftdesign-scene").textContent);
+  const listing = document.getElementById("ftdesign-members");
+  const members = listing ? JSON.parse(listing.textContent) : null;
+  const canvas = document.getElementById("view");
+  const renderer = new THREE.WebGLRenderer({ canvas, antialias: true,
+                                             preserveDrawingBuffer: true });
+  renderer.setPixelRatio(window.devicePixelRatio || 1);
+  const scene = new THREE.Scene();
+  scene.background = new THREE.Color(0xf4f5f7);
+  const camera = new THREE.PerspectiveCamera(40, 1, 1e-3, 1e3);
+  camera.up.set(0, 0, 1);
+  scene.add(new THREE.HemisphereLight(0xffffff, 0x8090a0, 2.2));
+  const sun = new THREE.DirectionalLight(0xffffff, 1.6);
+  sun.position.set(1, -2, 3);
+  scene.add(sun);
+  const root = new THREE.Group();  // the robot shown
+  scene.add(root);
+
   // camera: drag to orbit, wheel to zoom, shift-drag to pan
-  let azimuth = -0.9, elevation = 0.45, distance = size * 2.6;
-  const target = centre.clone();
+  let azimuth = -0.9, elevation = 0.45, distance = 1;
+  const target = new THREE.Vector3();
   function placeCamera() {
     camera.position.set(target.x + distance * Math.cos(elevation) * Math.cos(azimuth),
                         target.y + distance * Math.cos(elevation) * Math.sin(azimuth),
@@ -296,9 +320,31 @@ async function main() {
     render();
   }
   window.addEventListener("resize", resize);
-  placeCamera();
+
+  let robot = null;
+  function show(S, index) {  // build the robot of scene S (member `index`) and frame it
+    if (robot) robot.dispose();
+    robot = buildRobot(THREE, root, S, render);
+    document.getElementById("title").textContent = S.title;
+    camera.near = robot.size * 1e-3;
+    camera.far = robot.size * 200;
+    camera.updateProjectionMatrix();
+    target.copy(robot.centre);
+    distance = robot.size * 2.6;
+    placeCamera();
+    robot.update();
+    if (index !== null) document.body.dataset.member = String(index);
+  }
   resize();
-  update(S.joints.map((j) => j.q0));
+  show(first, members ? members.initial : null);
+  if (members) {
+    const scenes = members.members.map((m, k) => (k === members.initial ? first : m.scene));
+    const select = document.getElementById("member");
+    select.addEventListener("change", () => {
+      const k = Number(select.value);
+      show(scenes[k], k);
+    });
+  }
   document.body.dataset.ready = "1";
 }
 
