@@ -82,9 +82,35 @@ def test_cli_analyzes_the_scene_and_refuses_a_coupled_chain(tmp_path, capsys):
                  "--samples", "20", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert [j["name"] for j in doc["robot"]["joints"]] == list(SCENE_CHAIN)
+    # the gripper's connect constraint and spatial tendon are off the chain: listed, ignored
+    assert doc["robot"]["ignored_constraints"] == [
+        {"kind": "equality", "type": "connect", "name": "finger_link",
+         "joints": ["finger_a", "finger_b"]},
+        {"kind": "tendon", "type": "spatial", "name": "finger_cable",
+         "joints": ["finger_a", "finger_b"]}]
+    _valid(doc)
     bad = _gripper_with('<tendon><fixed name="t"><joint joint="joint2" coef="1"/></fixed>'
                         '</tendon>', tmp_path)
     assert main(["analyze", "--mjcf", str(bad), "--ee", "tcp", "--task", "position",
                  "--samples", "5"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "fixed 't' on 'joint2'" in err, err
+
+
+def _valid(doc):
+    pytest.importorskip("jsonschema", reason="needs pip install ftdesign[test]")
+    from ftdesign.schemas import validate
+
+    validate(doc)
+
+
+@pytest.mark.slow
+def test_cli_workspace_lists_the_ignored_constraints(capsys):
+    from ftdesign.cli.main import main
+
+    assert main(["workspace", "--mjcf", str(scenes.GRIPPER_ARM), "--ee", "link4",
+                 "--resolution", "4", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert [(c["kind"], c["name"]) for c in doc["ignored_constraints"]] == [
+        ("equality", "fingers_together"), ("tendon", "split")]
+    _valid(doc)
