@@ -2,7 +2,7 @@
 
 Each function takes ``backend`` (``"numpy"`` or ``"numba"``, already resolved by
 :func:`ftdesign._compiled.resolve_backend`) and gives the same answer either way (see
-:mod:`ftdesign.ftw._compiled`).
+:mod:`ftdesign._compiled.ftw_planar`).
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ _MAX_CIRCLES = 6
 
 
 def pack_chain(chain: Chain) -> tuple[NDArray[np.float64], NDArray[np.float64], int]:
-    """A chain of at most three links as the 14 numbers of :mod:`ftdesign.ftw._compiled`,
+    """A chain of at most three links as the 14 numbers of :mod:`ftdesign._compiled.ftw_planar`,
     the boundary circles of its links 2-3 (three links) and their count."""
     c = simplify(chain)
     if c.k > 3:
