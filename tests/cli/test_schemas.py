@@ -36,7 +36,7 @@ def run_json(capsys, *args):
 
 def check(doc, command):
     """Validate ``doc`` and the meaning of the common keys."""
-    version = {"reproduce": 2}.get(command, 1)  # docs/json.md says what changed
+    version = {"design": 2, "reproduce": 2}.get(command, 1)  # docs/json.md says what changed
     assert doc["schema"] == schema_id(command) == f"ftdesign/{command}/{version}"
     jsonschema.Draft202012Validator(load_schema(command)).validate(doc)
     validate(doc)  # the package helper agrees
@@ -102,8 +102,8 @@ def test_top_level_keys_are_closed():
 def test_bad_names_and_missing_schema_key():
     with pytest.raises(ValueError, match="command must be one of"):
         schema_id("plan")
-    with pytest.raises(ValueError, match="writes version 1"):
-        load_schema("ftdesign/design/2")
+    with pytest.raises(ValueError, match="this ftdesign writes .*ftdesign/design/2"):
+        load_schema("ftdesign/design/3")
     with pytest.raises(ValueError, match="'schema' key"):
         validate({"robot": "planar"})
 
@@ -257,4 +257,4 @@ def test_docs_json_example_runs(capsys):
     code = "\n".join(re.findall(r"```python\n(.*?)```", text, re.S))
     scope: dict = {"__name__": "__docs__"}
     exec(compile(code, "docs/json.md", "exec"), scope)
-    assert scope["doc"]["schema"] == "ftdesign/design/1" and scope["schema"]["$defs"]
+    assert scope["doc"]["schema"] == "ftdesign/design/2" and scope["schema"]["$defs"]

@@ -3,7 +3,7 @@
 Parsing and dispatch only. ``--robot spatial`` goes to ``_design_spatial``, ``--failures K``
 with ``K > 1`` to ``_design_multi``, everything else to ``_design_single``; each runner
 takes :class:`~ftdesign.cli._design_options.DesignOptions`, writes ``--urdf`` / ``--plot``
-and returns the JSON document (schema ``ftdesign/design/1``, ``docs/json.md``).
+and returns the JSON document (schema ``ftdesign/design/2``, ``docs/json.md``).
 """
 
 from __future__ import annotations
@@ -16,6 +16,7 @@ import numpy as np
 
 from ..kinematics.task import ROBOT_KINDS, robot_task
 from ..limits import MAX_STARTS, check_limit, check_scale
+from . import _velocity
 from ._common import UsageFailure, check_plot_path, console, emit_json
 from ._design_options import DesignOptions
 from ._options import OutputPath, VariadicOption, floats, ints
@@ -106,10 +107,15 @@ def _runner(opts: DesignOptions) -> Any:
                    "effector, keyframe 'design' at the design configuration.")
 @click.option("--html", type=OutputPath(),
               help="Write an interactive 3-D page of the robot (one file, works offline).")
+@click.option("--velocity-limits", cls=VariadicOption,
+              help="Joint velocity limits V1 ... Vn (rad/s, m/s): also report how the design "
+                   "fares under them, the guaranteed speed after each failure set, F_v and "
+                   "its worst case (docs/velocity.md).")
 def design(robot: str, probabilities: tuple[str, ...], sigma: float | None,
            signs: tuple[str, ...] | None, order: tuple[str, ...] | None, failures: int,
            objective: str, seed: int, starts: int | None, as_json: bool, urdf: str | None,
-           plot: str | None, mjcf: str | None, html: str | None) -> None:
+           plot: str | None, mjcf: str | None, html: str | None,
+           velocity_limits: tuple[str, ...] | None) -> None:
     """Design a robot whose Jacobian at its design configuration is optimally fault
     tolerant for the given joint failure probabilities (Sections III.A-III.D), and print
     its DH table (standard DH, SI units, radians) and design configuration.
@@ -119,7 +125,11 @@ def design(robot: str, probabilities: tuple[str, ...], sigma: float | None,
     spatial -> full."""
     opts = _options(robot, probabilities, sigma, signs, order, failures, objective, seed,
                     starts, urdf, plot, mjcf, html)
+    limits = _velocity.velocity_limits(velocity_limits, len(opts.probabilities))
     doc = _runner(opts).run(opts)
+    if limits is not None:
+        doc.update(_velocity.velocity_keys(doc["jacobian"], limits, doc["probabilities"],
+                                           doc["failures"]))
     if as_json:
         emit_json(doc)
     else:
@@ -165,6 +175,13 @@ def print_summary(doc: dict[str, Any]) -> None:
     if doc.get("worst_case_possible") is not None:
         out.print(f"worst possible    = {doc['worst_case_possible']:.6g} (failure sets that "
                   f"can occur, weight > 0)")
+    if doc.get("fault_tolerance_velocity") is not None:
+        with np.printoptions(precision=6, suppress=True, linewidth=120):
+            out.print(f"guaranteed speed per failure set: {np.asarray(doc['guaranteed_speed'])}",
+                      soft_wrap=True)
+        out.print(f"F_v = {doc['fault_tolerance_velocity']:.6g}, worst case "
+                  f"{doc['worst_case_velocity']:.6g} (velocity limits "
+                  f"{doc['velocity_limits']['upper']})", soft_wrap=True)
     if doc.get("exact") is not None:
         out.print(f"exact: {doc['exact']} (residual {doc.get('residual', float('nan')):.2g})")
     if doc.get("verification_error") is not None:

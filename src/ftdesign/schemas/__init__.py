@@ -12,7 +12,7 @@ extra); nothing else in ftdesign does.
 Examples
 --------
 >>> schema_id("design")
-'ftdesign/design/1'
+'ftdesign/design/2'
 >>> load_schema("design")["required"][:3]
 ['schema', 'robot', 'jacobian']
 >>> sorted(COMMANDS)[:3]
@@ -39,7 +39,8 @@ COMMANDS = ("analyze", "design", "family", "feasibility-7r", "jacobian", "reprod
 
 #: Version of each command's document layout; an entry grows when a key of that document
 #: changes meaning or shape, or a key is added (``docs/json.md`` says what changed).
-VERSIONS = {command: SCHEMA_VERSION for command in COMMANDS} | {"reproduce": 2, "workspace": 2}
+VERSIONS = {command: SCHEMA_VERSION for command in COMMANDS} | {"design": 2, "reproduce": 2,
+                                                                "workspace": 2}
 
 
 def schema_id(command: str) -> str:
@@ -57,7 +58,7 @@ def _load(command: str) -> str:
 
 def load_schema(name: str) -> dict[str, Any]:
     """The JSON Schema of ``name``: a command (``"design"``) or a schema id
-    (``"ftdesign/design/1"``).
+    (``"ftdesign/design/2"``).
 
     Returns
     -------

@@ -1,0 +1,57 @@
+"""``--velocity-limits`` of ``analyze`` and ``design``: parse the option, add the velocity
+measures of :mod:`ftdesign.velocity` to a document (docs/velocity.md, docs/json.md)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ._common import UsageFailure
+from ._options import floats
+
+__all__ = ["OPTION_HELP", "velocity_keys", "velocity_limits"]
+
+#: Help text of ``--velocity-limits``.
+OPTION_HELP = ("Joint velocity limits V1 ... Vn (rad/s revolute, m/s prismatic; each joint "
+               "within +-Vj), or 'file' to take them from the robot file (URDF <limit "
+               "velocity>): adds the guaranteed speed after each failure set, F_v and its "
+               "worst case (docs/velocity.md).")
+
+
+def velocity_limits(values: tuple[str, ...] | None, n: int, chain: Any = None,
+                    option: str = "--velocity-limits") -> NDArray[np.float64] | None:
+    """The checked limits of ``--velocity-limits``, or ``None`` when it was not given.
+
+    ``file`` takes ``chain.velocity_limits`` (a URDF's ``<limit velocity>``); a chain
+    without them (MJCF, DH tables, a Jacobian) is a :class:`UsageFailure` naming the option.
+    """
+    from ..checks import check_velocity_limits
+
+    if values is None:
+        return None
+    if len(values) == 1 and values[0].lower() == "file":
+        v = None if chain is None else getattr(chain, "velocity_limits", None)
+        if v is None:
+            raise UsageFailure(f"{option} file needs a robot file with velocity limits (--urdf "
+                               f"or --xacro: <limit velocity>); give {option} V1 ... V{n}")
+        missing = np.flatnonzero(~np.isfinite(np.asarray(v, dtype=float)))
+        if missing.size:
+            raise UsageFailure(f"{option} file: the robot file gives no velocity limit for "
+                               f"joint {int(missing[0]) + 1}; give {option} V1 ... V{n}")
+        return np.asarray(v, dtype=float)
+    v = floats(values, option)
+    try:
+        return check_velocity_limits(v, None, n, name=option)[1]
+    except ValueError as exc:
+        raise UsageFailure(str(exc)) from None
+
+
+def velocity_keys(J: ArrayLike, limits: ArrayLike, probabilities: ArrayLike | None,
+                  failures: int) -> dict[str, Any]:
+    """The velocity keys of one Jacobian's document (:meth:`VelocityAnalysis.to_dict`)."""
+    from ..velocity import analyze_velocity
+
+    return analyze_velocity(J, limits, probabilities=probabilities,
+                            failures=failures).to_dict()
