@@ -315,7 +315,9 @@ def _equality_joints(mj: Any, e: int) -> tuple[str, set[int] | None]:
             bodies = [int(mj.site_bodyid[o]) for o in (o1, o2) if o >= 0]
         else:
             bodies = [o for o in (o1, o2) if o >= 0]
-        return name, _loop_joints(mj, bodies + [0] * (len(bodies) < 2))
+        if len(bodies) == 1:  # no second body: the first one is held to the world
+            bodies.append(0)
+        return name, _loop_joints(mj, bodies)
     if kind == eq.mjEQ_JOINT:
         return name, {o for o in (o1, o2) if o >= 0}
     if kind == eq.mjEQ_TENDON:
