@@ -37,38 +37,38 @@ def circles(c0, r0, c1, r1, slack=1e-9):
     return [(mx - h * dy / d, my + h * dx / d), (mx + h * dy / d, my - h * dx / d)]
 
 
-def locked_configs(l, i, c, x):
+def locked_configs(lens, i, c, x):
     """Configurations (q0, q1, q2) of a 3R arm with joint i at c reaching x."""
     out = []
     if i == 0:
-        p1 = (l[0] * math.cos(c), l[0] * math.sin(c))
-        for p2 in circles(p1, l[1], x, l[2]):
+        p1 = (lens[0] * math.cos(c), lens[0] * math.sin(c))
+        for p2 in circles(p1, lens[1], x, lens[2]):
             f1 = math.atan2(p2[1] - p1[1], p2[0] - p1[0])
             f2 = math.atan2(x[1] - p2[1], x[0] - p2[0])
             out.append((c, f1 - c, f2 - f1))
     elif i == 1:
-        vx, vy = l[0] + l[1] * math.cos(c), l[1] * math.sin(c)
+        vx, vy = lens[0] + lens[1] * math.cos(c), lens[1] * math.sin(c)
         delta = math.atan2(vy, vx)
-        for p2 in circles((0.0, 0.0), math.hypot(vx, vy), x, l[2]):
+        for p2 in circles((0.0, 0.0), math.hypot(vx, vy), x, lens[2]):
             q0 = math.atan2(p2[1], p2[0]) - delta
             f2 = math.atan2(x[1] - p2[1], x[0] - p2[0])
             out.append((q0, c, f2 - q0 - c))
     else:
-        vx, vy = l[1] + l[2] * math.cos(c), l[2] * math.sin(c)
+        vx, vy = lens[1] + lens[2] * math.cos(c), lens[2] * math.sin(c)
         delta = math.atan2(vy, vx)
-        for p1 in circles((0.0, 0.0), l[0], x, math.hypot(vx, vy)):
+        for p1 in circles((0.0, 0.0), lens[0], x, math.hypot(vx, vy)):
             q0 = math.atan2(p1[1], p1[0])
             f = math.atan2(x[1] - p1[1], x[0] - p1[0])
             out.append((q0, f - delta - q0, c))
     return out
 
 
-def can_finish(l, limits, max_step, points, q, i, k):
+def can_finish(lens, limits, max_step, points, q, i, k):
     """(status, first failed waypoint): 0 = finishes, 1 = out of reach, 2 = limit, 3 = step."""
-    n = len(l)
+    n = len(lens)
     current = [tuple(held(q[j], *limits[j])[0] for j in range(n))]
     for j in range(k + 1, len(points)):
-        found = locked_configs(l, i, q[i], points[j])
+        found = locked_configs(lens, i, q[i], points[j])
         if not found:
             return 1, j
         inside = []
@@ -96,11 +96,11 @@ def can_finish(l, limits, max_step, points, q, i, k):
     return 0, -1
 
 
-def probability(l, limits, max_step, points, trajectory, weights, tau):
+def probability(lens, limits, max_step, points, trajectory, weights, tau):
     """P(complete) of a trajectory, waypoint by waypoint and joint by joint."""
     total = 0.0
     for k in range(len(points) - 1):
-        for i in range(len(l)):
-            status, _ = can_finish(l, limits, max_step, points, trajectory[k], i, k)
+        for i in range(len(lens)):
+            status, _ = can_finish(lens, limits, max_step, points, trajectory[k], i, k)
             total += weights[i] * tau[k] * (status == 0)
     return total

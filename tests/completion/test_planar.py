@@ -50,18 +50,18 @@ def test_unbounded_steps_and_no_limits_recover_exactly_inside_the_annulus(seed):
     """With no limits and no step bound, joint i frozen at c leaves a 2R arm whose reach is
     an annulus about its base: S_i(k) = 1 exactly when every later waypoint lies in it."""
     rng = np.random.default_rng(seed)
-    l = rng.uniform(0.3, 1.2, 3)
+    lens = rng.uniform(0.3, 1.2, 3)
     K = 8
-    r = rng.uniform(0.1, 0.95, K) * l.sum()
+    r = rng.uniform(0.1, 0.95, K) * lens.sum()
     a = rng.uniform(-np.pi, np.pi, K)
     X = np.stack([r * np.cos(a), r * np.sin(a)], axis=1)
-    q = _trajectory_through(l, X)
-    t = check_tracking(l)
+    q = _trajectory_through(lens, X)
+    t = check_tracking(lens)
     res = evaluate_trajectory(t, check_path(X, dim=2), q, np.ones(3) / 3)
     checked = 0
     for k in range(K - 1):
         for i in range(3):
-            base, inner, outer = _annulus(l, i, q[k, i])
+            base, inner, outer = _annulus(lens, i, q[k, i])
             d = np.linalg.norm(X[k + 1:] - base, axis=1)
             margin = np.minimum(d - inner, outer - d)
             if np.any(np.abs(margin) < 1e-6):
@@ -77,9 +77,9 @@ def test_unbounded_steps_and_no_limits_recover_exactly_inside_the_annulus(seed):
 def test_a_bounded_step_can_fail_where_every_waypoint_is_reachable():
     """Joint 1 locked: the 2R arm left (links 2, 3) must swing its first joint through a
     half turn to follow a path passing close by its base, which a 10 degree step cannot."""
-    l = np.array([1.0, 1.0, 1.0])
+    lens = np.array([1.0, 1.0, 1.0])
     q0 = np.array([0.0, 2.0, 1.0])                 # arm at rest; joint 1 locks at 0
-    start = forward_points(l, q0)
+    start = forward_points(lens, q0)
     base = np.array([1.0, 0.0])                    # the locked arm's base
     s = np.linspace(0, 1, 40)[1:]
     # from the start, through points at 0.05 from the base, to the other side of it
@@ -87,12 +87,12 @@ def test_a_bounded_step_can_fail_where_every_waypoint_is_reachable():
     X = np.vstack([start, (1 - s)[:, None] * start + s[:, None] * end])
     X[1:] += np.array([0.05, 0.0]) * np.sin(np.pi * s)[:, None]
     assert np.all(np.linalg.norm(X - base, axis=1) <= 2.0)   # all inside the annulus [0, 2]
-    t = check_tracking(l, max_step=np.radians(10))
+    t = check_tracking(lens, max_step=np.radians(10))
     status, first = _track(t, X, 0, q0, 0)
-    expected = oracle.can_finish(l, UNLIMITED, np.radians(10), X, q0, 0, 0)
+    expected = oracle.can_finish(lens, UNLIMITED, np.radians(10), X, q0, 0, 0)
     assert (status, first) == expected
     assert REASONS[status] == "step too large"
-    t180 = check_tracking(l, max_step=np.pi)
+    t180 = check_tracking(lens, max_step=np.pi)
     assert _track(t180, X, 0, q0, 0)[0] == 0
 
 
@@ -107,15 +107,15 @@ def _track(t, X, i, q0, k):
 @given(st.integers(0, 10_000), st.sampled_from([5.0, 12.0, 30.0]), st.booleans())
 def test_post_lock_search_matches_a_waypoint_by_waypoint_reference(seed, step_deg, limited):
     rng = np.random.default_rng(seed)
-    l = rng.uniform(0.4, 1.0, 3)
+    lens = rng.uniform(0.4, 1.0, 3)
     lim = (np.radians([[-160, 170], [-150, 150], [-140, 120]]) if limited
            else np.tile([-np.inf, np.inf], (3, 1)))
     K = 25
-    c = rng.uniform(-0.5, 0.5, 2) * l.sum() * 0.5
-    rad = rng.uniform(0.15, 0.45) * l.sum()
+    c = rng.uniform(-0.5, 0.5, 2) * lens.sum() * 0.5
+    rad = rng.uniform(0.15, 0.45) * lens.sum()
     th = rng.uniform(-np.pi, np.pi) + np.linspace(0, rng.uniform(0.5, 3.0), K)
     X = c + rad * np.stack([np.cos(th), np.sin(th)], axis=1)
-    t = check_tracking(l, physical_limits=lim, max_step=np.radians(step_deg), samples=72)
+    t = check_tracking(lens, physical_limits=lim, max_step=np.radians(step_deg), samples=72)
     try:
         q = plan_trajectory(t, check_path(X, dim=2), np.zeros(3)).trajectory
     except ValueError:
@@ -123,19 +123,19 @@ def test_post_lock_search_matches_a_waypoint_by_waypoint_reference(seed, step_de
     res = evaluate_trajectory(t, check_path(X, dim=2), q, np.ones(3) / 3)
     for k in range(K - 1):
         for i in range(3):
-            st_, ff = oracle.can_finish(l, [tuple(r) for r in lim], np.radians(step_deg), X,
+            st_, ff = oracle.can_finish(lens, [tuple(r) for r in lim], np.radians(step_deg), X,
                                         q[k], i, k)
             assert (int(res.reasons[k, i]), int(res.first_failed[k, i])) == (st_, ff), (k, i)
 
 
 def _random_case(seed, K=50, step_deg=8.0, samples=120):
     rng = np.random.default_rng(seed)
-    l = np.array([1.0, 0.8, 0.5])
+    lens = np.array([1.0, 0.8, 0.5])
     s = np.linspace(0, 1, K)
     X = np.stack([2.0 - 2.5 * s, 0.3 + 1.2 * np.sin(np.pi * s)], axis=1)
     X += rng.normal(0, 0.01, X.shape)
     lim = np.radians([[-170, 170], [-150, 150], [-150, 150]])
-    t = check_tracking(l, physical_limits=lim, max_step=np.radians(step_deg), samples=samples)
+    t = check_tracking(lens, physical_limits=lim, max_step=np.radians(step_deg), samples=samples)
     return t, check_path(X, dim=2), np.array([0.2, 0.3, 0.5])
 
 
@@ -185,13 +185,13 @@ def test_the_plan_beats_every_trajectory_through_the_same_samples():
 def test_rotating_the_base_with_the_path_leaves_p_unchanged(seed, alpha):
     """Turning the path by alpha about the base, and joint 1 (unlimited) with it."""
     rng = np.random.default_rng(seed)
-    l = rng.uniform(0.5, 1.0, 3)
+    lens = rng.uniform(0.5, 1.0, 3)
     K = 12
     th = rng.uniform(-1, 1) + np.linspace(0, 1.5, K)
-    X = 0.6 * l.sum() * np.stack([np.cos(th), np.sin(th)], axis=1)
+    X = 0.6 * lens.sum() * np.stack([np.cos(th), np.sin(th)], axis=1)
     lim = np.radians([[-360, 360], [-150, 150], [-150, 150]])
     lim[0] = [-np.inf, np.inf]
-    t = check_tracking(l, physical_limits=lim, max_step=np.radians(15), samples=72)
+    t = check_tracking(lens, physical_limits=lim, max_step=np.radians(15), samples=72)
     w = rng.dirichlet(np.ones(3))
     q = plan_trajectory(t, check_path(X, dim=2), np.zeros(3)).trajectory
     R = np.array([[np.cos(alpha), -np.sin(alpha)], [np.sin(alpha), np.cos(alpha)]])
@@ -223,21 +223,21 @@ def test_4r_locked_self_motion_converges_with_its_samples():
     link's absolute angle: S settles as the samples grow (docs/task.md has the table)."""
     from ftdesign.completion.planar import _chain_ik
 
-    l = np.array([0.8, 0.7, 0.6, 0.4])
+    lens = np.array([0.8, 0.7, 0.6, 0.4])
     K = 12
     th = np.linspace(0.2, 1.4, K)
     X = 1.6 * np.stack([np.cos(th), np.sin(th)], axis=1)
     q = []
     for x, a in zip(X, th, strict=True):  # links 3 and 4 point away from the base
-        ang, ok = _chain_ik(np.zeros((1, 2)), np.zeros(1), l[None], x, np.array([[a, a]]))
+        ang, ok = _chain_ik(np.zeros((1, 2)), np.zeros(1), lens[None], x, np.array([[a, a]]))
         assert ok[0, 0, 0]
         q.append(ang[0, 0, 0])
     q = np.array(q)
-    np.testing.assert_allclose(forward_points(l, q), X, atol=1e-12)
+    np.testing.assert_allclose(forward_points(lens, q), X, atol=1e-12)
     w = np.ones(4) / 4
     values = []
     for m in (8, 32, 128):
-        t = check_tracking(l, max_step=np.radians(15), locked_samples=m)
+        t = check_tracking(lens, max_step=np.radians(15), locked_samples=m)
         values.append(evaluate_trajectory(t, check_path(X, dim=2), q, w).probability)
     assert 0.0 < values[-1] <= 1.0
     assert abs(values[-1] - values[-2]) <= 0.1

@@ -175,3 +175,69 @@ def track_after_lock(lengths: NDArray[np.float64], lower: NDArray[np.float64],
     with kernel_threads(B) as parallel:
         (_parallel if parallel else _serial)(*args)
     return status, first
+
+
+@njit(cache=True, nogil=True)
+def _best_paths_kernel(samples, valid, reward, nbr, limited, max_step, bounded, step_tol,
+                       reverse, V, parent):  # pragma: no cover - compiled
+    K, S, n = samples.shape
+    W = nbr.shape[1]
+    for step in range(K):
+        k = K - 1 - step if reverse else step
+        if step == 0:
+            for s in range(S):
+                V[k, s] = reward[k, s] if valid[k, s] else -np.inf
+            continue
+        prev = k + 1 if reverse else k - 1
+        if not bounded:
+            b = 0
+            for s in range(S):
+                if V[prev, s] > V[prev, b]:
+                    b = s
+            for s in range(S):
+                V[k, s] = reward[k, s] + V[prev, b] if valid[k, s] else -np.inf
+                parent[k, s] = b
+            continue
+        for s in range(S):
+            V[k, s] = -np.inf
+            if not valid[k, s]:
+                continue
+            best = -np.inf
+            arg = -1
+            for w in range(W):
+                p = nbr[s, w]
+                v = V[prev, p]
+                if not v > best:
+                    continue
+                fine = True
+                for f in range(n):
+                    dq = samples[k, s, f] - samples[prev, p, f]
+                    if not limited[f]:
+                        dq = (dq + math.pi) % _TWO_PI - math.pi
+                    if abs(dq) > max_step + step_tol:
+                        fine = False
+                        break
+                if fine:
+                    best = v
+                    arg = p
+            if arg >= 0:
+                V[k, s] = reward[k, s] + best
+                parent[k, s] = arg
+
+
+def best_paths(samples: NDArray[np.float64], valid: NDArray[np.bool_],
+               reward: NDArray[np.float64], nbr: NDArray[np.intp] | None,
+               limited: NDArray[np.bool_], max_step: float, step_tol: float, reverse: bool
+               ) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
+    """Largest reward sums through the layers of samples, ``(K, S)`` values (``-inf``
+    where no path arrives) and best predecessors; as the numpy route of
+    :func:`ftdesign.completion.plan.plan_trajectory`."""
+    K, S, _ = samples.shape
+    V = np.full((K, S), -np.inf)
+    parent = np.full((K, S), -1, dtype=np.intp)
+    bounded = nbr is not None
+    table = np.zeros((S, 1), dtype=np.intp) if nbr is None else np.ascontiguousarray(nbr)
+    _best_paths_kernel(np.ascontiguousarray(samples), np.ascontiguousarray(valid),
+                       np.ascontiguousarray(reward, dtype=np.float64), table, limited,
+                       float(max_step), bounded, float(step_tol), bool(reverse), V, parent)
+    return V, parent

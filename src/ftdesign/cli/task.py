@@ -13,12 +13,14 @@ from ._robot_input import robot_file_options
 #: The figures of --plot, by file stem.
 TASK_FIGURES = ("task_path", "task_recoverable", "task_convergence")
 
-#: Sample counts of the convergence figure, as fractions of --self-motion-samples.
-CONVERGENCE_FRACTIONS = (0.125, 0.25, 0.5, 1.0)
+#: Sample counts of the convergence figure, as multiples of --self-motion-samples (the
+#: last one is the finer discretization the result is compared with).
+CONVERGENCE_FRACTIONS = (0.25, 0.5, 1.0, 2.0)
 
 
 @click.command("task")
-@click.option("--links", cls=VariadicOption, help="Planar arm: link lengths L1 ... Ln (n = 3 or 4).")
+@click.option("--links", cls=VariadicOption,
+              help="Planar arm: link lengths L1 ... Ln (n = 3 or 4).")
 @click.option("--dh", "dh_file", type=click.Path(dir_okay=False),
               help="Spatial arm: a DH table (not supported yet: refused with a message).")
 @robot_file_options("Spatial arm (not supported yet)")
@@ -118,6 +120,12 @@ def _arm(opts: dict[str, Any]) -> tuple[Any, dict[str, Any]]:
                        probabilities=floats(opts["probabilities"], "--probabilities"))
     except ValueError as exc:
         raise UsageFailure(str(exc)) from None
+    from ..completion import check_task_arm
+
+    try:
+        check_task_arm(arm)
+    except ValueError as exc:
+        raise UsageFailure(str(exc)) from None
     source: dict[str, Any] = {"kind": "given" if opts["probabilities"] else "equal"}
     for option in ("mtbf", "failure_rates"):
         if opts[option] is None:
@@ -186,7 +194,7 @@ def _document(arm: Any, path: Any, result: Any, source: dict[str, Any],
     if arm.is_planar:
         doc["links"] = [float(v) for v in arm.link_lengths]
     doc["joint_units"] = list(arm.joint_units)
-    doc["max_step"] = [rd["max_step"] if u == "deg" else None for u in arm.joint_units]
+    doc["max_step"] = [float(opts["max_step"]) if u == "deg" else None for u in arm.joint_units]
     doc["probabilities"] = [float(v) for v in arm.weights] if arm.probabilities is None \
         else [float(v) for v in arm.probabilities]
     doc["probability_source"] = {k: v for k, v in source.items() if k != "rates"}
@@ -211,10 +219,15 @@ def _plots(arm: Any, path: Any, result: Any, folder: str, kw: dict[str, Any]) ->
     counts, values = [], []
     for frac in CONVERGENCE_FRACTIONS:
         n = max(2, int(round(kw["samples"] * frac)))
-        r = result if frac == 1.0 and result.mode == "plan" else task_completion(
-            arm, path, **{**kw, "samples": n})
+        if frac == 1.0 and result.mode == "plan":
+            p = result.probability
+        else:
+            try:
+                p = task_completion(arm, path, **{**kw, "samples": n}).probability
+            except ValueError:  # too coarse for a trajectory within the step bound
+                continue
         counts.append(n)
-        values.append(r.probability)
+        values.append(p)
     return [str(p) for p in task_figures(result, path, folder, workspace=ftw,
                                          convergence=(counts, values))]
 

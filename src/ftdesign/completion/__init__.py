@@ -25,7 +25,7 @@ entry
     :func:`task_completion`, the one entry point, taking an :class:`~ftdesign.arm.Arm`.
 """
 
-from .entry import DEFAULT_MAX_STEP_DEG, task_completion
+from .entry import DEFAULT_MAX_STEP_DEG, check_task_arm, task_completion
 from .mission import success_probability
 from .path import TaskPath, check_path
 from .plan import check_tracking, evaluate_trajectory, plan_trajectory
@@ -39,6 +39,7 @@ __all__ = [
     "TaskCompletion",
     "TaskPath",
     "check_path",
+    "check_task_arm",
     "check_tracking",
     "evaluate_trajectory",
     "forward_points",

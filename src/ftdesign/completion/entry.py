@@ -13,10 +13,26 @@ from .path import TaskPath
 from .plan import check_tracking, evaluate_trajectory, plan_trajectory
 from .result import TaskCompletion
 
-__all__ = ["DEFAULT_MAX_STEP_DEG", "task_completion"]
+__all__ = ["DEFAULT_MAX_STEP_DEG", "check_task_arm", "task_completion"]
 
 #: Default largest joint step between consecutive waypoints, degrees.
 DEFAULT_MAX_STEP_DEG = 10.0
+
+
+def check_task_arm(arm: Arm) -> Arm:
+    """Refuse an arm that task completion does not handle yet (it returns the arm).
+
+    Raises
+    ------
+    ValueError
+        For a spatial arm, or a planar arm of other than 3 or 4 joints.
+    """
+    if not arm.is_planar:
+        raise ValueError("task completion is computed for planar 3R and 4R arms (--links or "
+                         "a planar --design); spatial arms are not supported yet")
+    if arm.n not in (3, 4):
+        raise ValueError(f"task completion needs a planar arm of 3 or 4 joints, got {arm.n}")
+    return arm
 
 
 def task_completion(arm: Arm, path: TaskPath, *, trajectory: ArrayLike | None = None,
@@ -62,11 +78,7 @@ def task_completion(arm: Arm, path: TaskPath, *, trajectory: ArrayLike | None = 
     >>> round(task_completion(arm, path, samples=90).probability, 6)
     1.0
     """
-    if not arm.is_planar:
-        raise ValueError("task completion is computed for planar 3R and 4R arms (--links or "
-                         "a planar --design); spatial arms are not supported yet")
-    if arm.n not in (3, 4):
-        raise ValueError(f"task completion needs a planar arm of 3 or 4 joints, got {arm.n}")
+    check_task_arm(arm)
     if path.dim != 2:
         raise ValueError(f"a planar arm tracks planar points (x y), got {path.dim} coordinates")
     track = check_tracking(arm.link_lengths, physical_limits=arm.physical_limits,

@@ -14,6 +14,7 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._compiled import resolve_backend
 from ..checks import check_joint_limits, short_repr
 from ..progress import no_progress
 from ..tolerances import ATOL_COMPLETION_STEP, RTOL_COMPLETION_TRACK
@@ -64,11 +65,11 @@ def check_tracking(lengths: ArrayLike, *, physical_limits: ArrayLike | None = No
     >>> t.n, t.bounded_steps
     (3, True)
     """
-    l = np.asarray(lengths, dtype=float).reshape(-1)
-    if l.size not in (3, 4) or not np.all(np.isfinite(l)) or np.any(l <= 0):
+    lens = np.asarray(lengths, dtype=float).reshape(-1)
+    if lens.size not in (3, 4) or not np.all(np.isfinite(lens)) or np.any(lens <= 0):
         raise ValueError("lengths must be 3 or 4 finite positive link lengths, got "
-                         f"{short_repr(l)}")
-    n = l.size
+                         f"{short_repr(lens)}")
+    n = lens.size
     C = (np.tile([-np.inf, np.inf], (n, 1)) if physical_limits is None
          else check_joint_limits(physical_limits, n, "physical_limits"))
     A = C if artificial_limits is None else check_joint_limits(artificial_limits, n,
@@ -81,7 +82,7 @@ def check_tracking(lengths: ArrayLike, *, physical_limits: ArrayLike | None = No
     for name, value in (("samples", samples), ("locked_samples", locked_samples)):
         if int(value) != value or value < 2:
             raise ValueError(f"{name} must be an integer >= 2, got {value!r}")
-    return PlanarTracking(l, C[:, 0].copy(), C[:, 1].copy(), A[:, 0].copy(), A[:, 1].copy(),
+    return PlanarTracking(lens, C[:, 0].copy(), C[:, 1].copy(), A[:, 0].copy(), A[:, 1].copy(),
                           float(max_step), int(samples), int(locked_samples))
 
 
@@ -104,7 +105,7 @@ def _recoverable(track: PlanarTracking, path: TaskPath, q: NDArray[np.float64],
 def _probability(S: NDArray[np.bool_], path: TaskPath, weights: NDArray[np.float64]) -> float:
     if path.size == 1:
         return 1.0
-    return float(path.segment_weights @ S[:-1].astype(float) @ weights)
+    return float(np.clip(path.segment_weights @ S[:-1].astype(float) @ weights, 0.0, 1.0))
 
 
 def evaluate_trajectory(track: PlanarTracking, path: TaskPath, trajectory: ArrayLike,
@@ -190,12 +191,17 @@ def _neighbours(track: PlanarTracking) -> NDArray[np.intp] | None:
     return np.repeat(nodes, 2, axis=0)                               # (2T, 2W)
 
 
-def _best_paths(track, samples, valid, reward, nbr, reverse=False):
+def _best_paths(track, samples, valid, reward, nbr, reverse=False, backend="auto"):
     """Largest reward sums through the layers: values ``(K, S)`` (``-inf`` unreachable)
     and each node's best predecessor ``(K, S)``."""
     K, S, _ = samples.shape
-    order = range(K - 1, -1, -1) if reverse else range(K)
     limited = (track.upper_pre - track.lower_pre) < TWO_PI
+    if resolve_backend(backend, batch=K * S) == "numba":
+        from .._compiled import completion as compiled
+
+        return compiled.best_paths(samples, valid, reward, nbr, limited, track.max_step,
+                                   ATOL_COMPLETION_STEP, reverse)
+    order = range(K - 1, -1, -1) if reverse else range(K)
     V = np.full((K, S), -np.inf)
     parent = np.full((K, S), -1, dtype=np.intp)
     prev = None
@@ -253,8 +259,8 @@ def plan_trajectory(track: PlanarTracking, path: TaskPath, weights: ArrayLike, *
     valid = np.stack([p[1] for p in pairs])
     nbr = _neighbours(track)
     zero = np.zeros(valid.shape)
-    fwd, _ = _best_paths(track, samples, valid, zero, nbr)
-    bwd, _ = _best_paths(track, samples, valid, zero, nbr, reverse=True)
+    fwd, _ = _best_paths(track, samples, valid, zero, nbr, backend=backend)
+    bwd, _ = _best_paths(track, samples, valid, zero, nbr, reverse=True, backend=backend)
     alive = np.isfinite(fwd) & np.isfinite(bwd)
     if not alive[-1].any():
         broken = int(np.argmax(~np.isfinite(fwd).any(axis=1)))
@@ -269,7 +275,7 @@ def plan_trajectory(track: PlanarTracking, path: TaskPath, weights: ArrayLike, *
         st, _ = track_after_lock(track, X, i, samples[kk, ss], kk, backend=backend)
         reward[kk, ss] += w[i] * path.segment_weights[kk] * (st == 0)
     progress(len(todo), len(todo))
-    V, parent = _best_paths(track, samples, alive, reward, nbr)
+    V, parent = _best_paths(track, samples, alive, reward, nbr, backend=backend)
     node = int(np.argmax(V[-1]))
     chosen = np.empty(K, dtype=np.intp)
     for k in range(K - 1, -1, -1):
@@ -282,4 +288,5 @@ def plan_trajectory(track: PlanarTracking, path: TaskPath, weights: ArrayLike, *
     return TaskCompletion("plan", P, _continuous(rep, limited), S, first, why, w,
                           path.segment_weights, track.max_step, samples=track.samples,
                           locked_samples=None if n == 3 else track.locked_samples,
-                          settings={"plan_value": float(V[-1].max()) if K > 1 else 1.0})
+                          settings={"plan_value": float(np.clip(V[-1].max(), 0.0, 1.0)) if K > 1
+                                    else 1.0})

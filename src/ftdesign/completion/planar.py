@@ -111,8 +111,8 @@ def forward_points(lengths: ArrayLike, q: ArrayLike) -> NDArray[np.float64]:
     [1.0, 2.0]
     """
     phi = np.cumsum(np.asarray(q, dtype=float), axis=-1)
-    l = np.asarray(lengths, dtype=float)
-    return np.stack([(l * np.cos(phi)).sum(-1), (l * np.sin(phi)).sum(-1)], axis=-1)
+    lens = np.asarray(lengths, dtype=float)
+    return np.stack([(lens * np.cos(phi)).sum(-1), (lens * np.sin(phi)).sum(-1)], axis=-1)
 
 
 def _wrap(a: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -169,16 +169,16 @@ def locked_chain(lengths: ArrayLike, i: int, c: ArrayLike):
     >>> L.tolist(), free.tolist()
     ([[1.0, 2.0]], [0, 1])
     """
-    l = np.asarray(lengths, dtype=float)
+    lens = np.asarray(lengths, dtype=float)
     c = np.asarray(c, dtype=float).reshape(-1)
-    n, B = l.size, c.size
+    n, B = lens.size, c.size
     free = np.array([j for j in range(n) if j != i], dtype=np.intp)
-    L = np.broadcast_to(l[free], (B, n - 1)).copy()
+    L = np.broadcast_to(lens[free], (B, n - 1)).copy()
     off = np.zeros((B, n - 1))
     if i == 0:
-        base = l[0] * np.stack([np.cos(c), np.sin(c)], axis=-1)
+        base = lens[0] * np.stack([np.cos(c), np.sin(c)], axis=-1)
         return base, c.copy(), L, off, free
-    v = l[i - 1] + l[i] * np.exp(1j * c)
+    v = lens[i - 1] + lens[i] * np.exp(1j * c)
     delta = np.angle(v)
     L[:, i - 1] = np.abs(v)
     off[:, i - 1] = delta

@@ -67,7 +67,8 @@ class TaskCompletion:
         """Completion fraction of each joint, ``sum_k tau_k S_i(k)``, shape (n,)."""
         if self.segment_weights.size == 0:
             return np.ones(self.weights.size)
-        return self.segment_weights @ self.recoverable[:-1].astype(float)
+        # a sum of tau_k: clipped, so that rounding never puts it above one
+        return np.clip(self.segment_weights @ self.recoverable[:-1].astype(float), 0.0, 1.0)
 
     @property
     def per_waypoint(self) -> NDArray[np.float64]:

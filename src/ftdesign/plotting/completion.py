@@ -101,6 +101,8 @@ def plot_completion_convergence(samples: Sequence[int], probabilities: Sequence[
         ax.annotate(f"{p:.3f}", (s, p), xytext=(0, 6), textcoords="offset points",
                     ha="center", fontsize=7)
     ax.set_xscale("log", base=2)
+    ax.set_xticks(list(samples), [str(s) for s in samples])
+    ax.minorticks_off()
     ax.set_xlabel("self-motion samples per waypoint (grid points; x2 elbow branches)")
     ax.set_ylabel("planned P(complete)")
     lo, hi = min(probabilities), max(probabilities)
@@ -121,4 +123,4 @@ def task_figures(result: TaskCompletion, path: TaskPath,
                "recoverable": plot_recoverable(result).figure}
     if convergence is not None:
         figures["convergence"] = plot_completion_convergence(*convergence).figure
-    return save_figures(figures, directory, "task", fmt)
+    return save_figures(figures, directory, prefix="task", fmt=fmt)
