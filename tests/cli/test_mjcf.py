@@ -89,6 +89,10 @@ def test_cli_analyzes_the_scene_and_refuses_a_coupled_chain(tmp_path, capsys):
         {"kind": "tendon", "type": "spatial", "name": "finger_cable",
          "joints": ["finger_a", "finger_b"]}]
     _valid(doc)
+    assert main(["analyze", "--mjcf", str(SCENE), "--ee", "tcp", "--task", "position",
+                 "--samples", "20"]) == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert "ignored, off the chain: connect equality finger_link of finger_a, finger_b" in text
     bad = _gripper_with('<tendon><fixed name="t"><joint joint="joint2" coef="1"/></fixed>'
                         '</tendon>', tmp_path)
     assert main(["analyze", "--mjcf", str(bad), "--ee", "tcp", "--task", "position",
