@@ -48,7 +48,7 @@ def plain_distinct_planar(J, w) -> int:
     seen = set()
     for order in itertools.permutations(range(n)):
         for signs in itertools.product((1, -1), repeat=n):
-            d = realize("planar", J, signs, order)
+            d = realize("planar", J, signs=signs, order=order)
             key = tuple(np.round(d.link_lengths / d.link_lengths.max(), 6)) + tuple(
                 np.round(np.asarray(w)[list(order)], 6))
             seen.add(key)

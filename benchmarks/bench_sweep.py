@@ -88,7 +88,7 @@ def main() -> None:
         t0 = time.perf_counter()
         cpu0 = _cpu_seconds()
         with make_executor(args.workers) as ex:
-            res = run_sweep(s, ex)
+            res = run_sweep(s, executor=ex)
         results[name] = (res, time.perf_counter() - t0)
         print(f"sweep ({name} kernel, backend {res.parameters['backend']}): {len(res)} designs "
               f"in {results[name][1]:.2f} s wall, {_cpu_seconds() - cpu0:.2f} s CPU "

@@ -392,7 +392,7 @@ def check_joint_limits(limits: ArrayLike, n: int, name: str = "joint_limits", *,
     >>> check_joint_limits([[1.0, 0.0]], 1)
     Traceback (most recent call last):
     ...
-    ftdesign.checks.JointLimitsError: joint_limits of joint 0 must have lo <= hi, got [1. 0.]
+    ftdesign.exceptions.JointLimitsError: joint_limits of joint 0 must have lo <= hi, got [1. 0.]
     """
     arr = np.asarray(limits, dtype=float)
     if arr.size != 2 * n:

@@ -176,7 +176,7 @@ def test_process_pool_equals_in_process():
     spec = SweepSpec(step=0.1, points=150, manifold_samples=36, chunk_size=7, backend="numpy")
     serial = run_sweep(spec)
     with make_executor(2) as ex:
-        pooled = run_sweep(spec, ex)
+        pooled = run_sweep(spec, executor=ex)
     for key, value in serial.arrays.items():
         np.testing.assert_array_equal(value, pooled.arrays[key])
 

@@ -104,7 +104,7 @@ def test_pareto_front():
 @pytest.fixture(scope="module")
 def study():
     fam, p = family_from_document(realize_planar(isotropic_jacobian(2, [1, 1, 1])).to_dict())
-    return study_family(fam, p, TINY)
+    return study_family(fam, p, settings=TINY)
 
 
 def test_study_members_and_ranking(study):

@@ -188,7 +188,7 @@ def test_fig3a_at_least_as_good_as_200_optimized_random_starts(kind, best):
     rng = np.random.default_rng(2018)
     J0 = np.stack([random_isotropic(2, 4, 1.0, rng) for _ in range(200)])
     start = objective_value(J0, None, 2, kind)
-    J, values = optimize_isotropic_jacobians(J0, None, 2, kind)
+    J, values = optimize_isotropic_jacobians(J0, None, failures=2, objective=kind)
     assert np.all(values >= start - 1e-12)  # local optimization never makes a start worse
     assert np.max(values) <= best + 1e-12
     # And the optimizer does find it: most starts reach it (none reached it before).
@@ -251,7 +251,7 @@ def test_certain_failures_reach_the_bound(m, r, seed, data):
     p[U] = rng.uniform(0.1, 1.0, size)
     sigma = float(rng.uniform(0.5, 2.0))
     for kind in ("weighted", "worst"):
-        cf = closed_form_design(m, p, k, kind, sigma)
+        cf = closed_form_design(m, p, k, objective=kind, sigma=sigma)
         assert cf is not None and cf.rule == "certain failures"
         J = cf.jacobian
         assert np.max(np.abs(J @ J.T - sigma**2 * np.eye(m))) <= 1e-10
@@ -383,7 +383,7 @@ def test_mu_final_is_small():
 
 def test_errors():
     with pytest.raises(ValueError, match="objective must be one of"):
-        design_multiple_failures(2, [1, 1, 1, 1], 2, objective="mean")
+        design_multiple_failures(2, [1, 1, 1, 1], failures=2, objective="mean")
     with pytest.raises(TypeError, match="objective must be one of"):
         objective_value(np.eye(2, 4), None, 2, objective=3)
     with pytest.raises(ValueError, match="failures must be between 1 and"):
@@ -465,7 +465,7 @@ def test_upper_bound_holds_for_random_isotropic_jacobians(m, r, seed, data):
         p[:k] = 0.5
     J = np.stack([random_isotropic(m, n, 1.0, rng) for _ in range(20)])
     for kind in ("weighted", "worst"):
-        bound = objective_upper_bound(m, p, k, kind)
+        bound = objective_upper_bound(m, p, k, objective=kind)
         assert np.all(objective_value(J, p, k, kind) <= bound + 1e-12)
 
 
@@ -498,7 +498,7 @@ def test_generator_seed_and_sigma_are_kept():
     J = d.jacobian
     assert np.max(np.abs(J @ J.T - 1.7**2 * np.eye(3))) <= 1e-10
     J0 = np.stack([random_isotropic(3, 5, s, rng) for s in (0.5, 2.0)])
-    J1, values = optimize_isotropic_jacobians(J0, None, 2, "worst")
+    J1, values = optimize_isotropic_jacobians(J0, None, failures=2, objective="worst")
     for s, Jb in zip((0.5, 2.0), J1, strict=True):
         assert np.max(np.abs(Jb @ Jb.T - s**2 * np.eye(3))) <= 1e-10
     assert np.all(values >= objective_value(J0, None, 2, "worst") - 1e-12)

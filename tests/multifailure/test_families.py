@@ -137,7 +137,7 @@ def test_random_start_study_matches_the_optimizer_on_the_same_starts():
     assert calls == [(1, 2), (2, 2)]
     J0 = random_stiefel(4, 2, 6, np.random.default_rng(5)).swapaxes(-1, -2)
     for kind in ("weighted", "worst"):
-        _, values = optimize_isotropic_jacobians(J0, None, 2, kind)
+        _, values = optimize_isotropic_jacobians(J0, None, failures=2, objective=kind)
         np.testing.assert_array_equal(study.optimized[kind], values)
         np.testing.assert_array_equal(study.initial[kind], objective_value(J0, None, 2, kind))
         assert np.all(study.optimized[kind] >= study.initial[kind] - 1e-12)

@@ -38,14 +38,14 @@ def test_slice_point_is_the_largest_horizontal_section(record):
 
 
 def test_slices_show_the_masks_of_the_layer(record):
-    ax = plot_set_slice(record, "y", 0.0)
+    ax = plot_set_slice(record, axis="y", value=0.0)
     img = ax.images[0].get_array()
     k = 10  # the layer y in [0, 0.1)
     expected = record.pre_failure[:, k, :].T.astype(int) + record.ftw[:, k, :].T.astype(int)
     assert np.array_equal(np.asarray(img), expected)
     assert [t.get_text() for t in ax.get_legend().get_texts()] == ["W(A)", "FTW(A)", "T_1",
                                                                     "T_2"]
-    rho = np.asarray(plot_reliability_slice(record, "z", 0.35).images[0].get_array())
+    rho = np.asarray(plot_reliability_slice(record, axis="z", value=0.35).images[0].get_array())
     assert np.nanmax(rho) == pytest.approx(1.0) and np.nanmin(rho) == pytest.approx(0.25)
 
 
@@ -65,9 +65,9 @@ def test_figures_are_written_as_png(record, tmp_path):
 
 def test_bad_arguments(record):
     with pytest.raises(ValueError, match="axis must be one of x, y, z"):
-        plot_set_slice(record, "w")
+        plot_set_slice(record, axis="w")
     with pytest.raises(ValueError, match="outside the grid"):
-        plot_set_slice(record, "z", 5.0)
+        plot_set_slice(record, axis="z", value=5.0)
     g2 = WorkspaceGrid(2, (0.0, 0.0), 1.0, (2, 2))
     flat = FailureTolerantWorkspace.from_masks(
         g2, np.ones((2, 2), bool), np.ones((1, 2, 2), bool), [1.0], physical_limits=[[-1, 1]],

@@ -37,7 +37,7 @@ def test_signs_and_order_keep_isotropy_and_null_space_magnitudes(n, m, seed):
                                post_failure_singular_values(d.jacobian)[o], atol=1e-10)
     np.testing.assert_allclose(fault_tolerance(J2, w2), d.fault_tolerance, atol=1e-12)
     kind = "planar" if m == 2 else "positioning"
-    design = realize(kind, d.jacobian, s, o)
+    design = realize(kind, d.jacobian, signs=s, order=o)
     assert design.verification_error <= ATOL_REALIZATION
     np.testing.assert_array_equal(design.jacobian, J2)
 
@@ -102,7 +102,7 @@ def test_planar_designs_match_brute_force_dedupe(p):
     brute = set()
     for order in itertools.permutations(range(n)):
         for rest in itertools.product((1, -1), repeat=n - 1):
-            design = realize("planar", d.jacobian, (1, *rest), order)
+            design = realize("planar", d.jacobian, signs=(1, *rest), order=order)
             rel = design.q[1:]
             brute.add(tuple(np.round(np.r_[design.link_lengths, np.cos(rel), np.sin(rel),
                                             d.weights[list(order)]], 9) + 0.0))

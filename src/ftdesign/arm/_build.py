@@ -50,7 +50,7 @@ def arm_from_links(
     ------
     ValueError
         Naming the argument: ``lengths``, ``physical_limits`` or ``artificial_limits``
-        (a :class:`~ftdesign.checks.JointLimitsError` with the joint), ``probabilities``.
+        (a :class:`~ftdesign.exceptions.JointLimitsError` with the joint), ``probabilities``.
 
     Examples
     --------
@@ -221,7 +221,7 @@ def check_limits_inside(
     >>> check_limits_inside(np.array([[-2.0, 0.5], [0.0, 1.0]]), C, ("revolute",) * 2)
     Traceback (most recent call last):
     ...
-    ftdesign.checks.JointLimitsError: artificial_limits of joint 0 must lie inside ... [-2, 0.5]
+    ftdesign.exceptions.JointLimitsError: artificial_limits of joint 0 must lie inside ... [-2, 0.5]
     """
     for i, kind in enumerate(joint_types):
         lo, hi = physical_limits[i]

@@ -78,7 +78,7 @@ def family(design_file: str, link_radius: float, total_length: float, joint_limi
     if workers is None and scheduler is None:
         workers = min(len(fam.members), _cores())
     with make_executor(workers, scheduler) as executor, progress_bar("family") as progress:
-        study = study_family(fam, p, settings, executor=executor, progress=progress)
+        study = study_family(fam, p, settings=settings, executor=executor, progress=progress)
     doc = document("family", study.to_dict(), {"input": str(design_file), "figures": None})
     if html_file is not None:
         doc["html"] = _page(study, html_file)

@@ -90,8 +90,8 @@ def sweep(robot: str, joints: int, step: float, points: int, manifold_samples: i
     )
     variant = "any" if any_location else "same"
     with make_executor(workers, scheduler) as executor, progress_bar("sweep") as progress:
-        result = run_sweep(spec, executor, checkpoint_dir, progress, variant=variant,
-                           restart=restart)
+        result = run_sweep(spec, executor=executor, checkpoint=checkpoint_dir,
+                           progress=progress, variant=variant, restart=restart)
     doc = document("sweep", result.to_dict())
     doc["parameters"]["scheduler"] = scheduler
     if out_file is not None:  # if it cannot be written now, the result is kept elsewhere

@@ -513,7 +513,7 @@ def enumerate_family(
     robot_reps = _Representatives()
     robots: list[list] = []  # [signs, order, combinations, configurations, design]
     for s, order, count in classes:
-        design = realize(kind, J, s, order)
+        design = realize(kind, J, signs=s, order=order)
         c = None
         if merge_configurations and kind in ("planar", "positioning"):
             rkey = _robot_key(design, w[list(order)])

@@ -74,7 +74,7 @@ def scale_design(design: RobotDesign, length: float) -> RobotDesign:
     linear = [k for k, r in enumerate(rows) if r < 3]
     J[linear] *= s
     lengths = None if design.link_lengths is None else design.link_lengths * s
-    return verified_design(design.kind, scaled, np.array(design.q), J, lengths)
+    return verified_design(design.kind, scaled, np.array(design.q), J, link_lengths=lengths)
 
 
 def check_joint_ranges(limits: ArrayLike | None, n: int,

@@ -61,7 +61,7 @@ def member_from_link_lengths(
         check_vector(configuration, n, name="configuration")
     w = normalized_weights(np.ones(n) if weights is None else weights, n, name="weights")
     robot = DHRobot(tuple(DHLink(float(v), 0.0, 0.0) for v in lengths))
-    design = verified_design("planar", robot, q, planar_jacobian(lengths, q), lengths)
+    design = verified_design("planar", robot, q, planar_jacobian(lengths, q), link_lengths=lengths)
     return Member(index, (1,) * n, tuple(range(n)), w, design, 1, 1, "level set",
                   None if objective is None else float(objective))
 

@@ -146,8 +146,8 @@ def family_from_document(doc: Mapping[str, Any], probabilities: ArrayLike | None
 def study_family(
     family: Family,
     probabilities: ArrayLike | None = None,
-    settings: FamilySettings | None = None,
     *,
+    settings: FamilySettings | None = None,
     executor: Executor | None = None,
     progress: ProgressCallback = no_progress,
 ) -> FamilyStudy:

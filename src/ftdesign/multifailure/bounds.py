@@ -41,6 +41,7 @@ def objective_upper_bound(
     task_dim: int,
     probabilities: ArrayLike,
     failures: int,
+    *,
     objective: str = "weighted",
     sigma: float = 1.0,
 ) -> float:
@@ -71,7 +72,8 @@ def objective_upper_bound(
     >>> round(objective_upper_bound(2, [1, 1, 1], 1), 6)  # eq. (15): 1/sqrt(3)
     0.57735
     """
-    p, m, k, kind, s = check_failure_problem(task_dim, probabilities, failures, objective, sigma)
+    p, m, k, kind, s = check_failure_problem(task_dim, probabilities, failures,
+                                             objective=objective, sigma=sigma)
     n = p.size
     w = failure_set_weights(p, n, k)
     w = w[w > 0]

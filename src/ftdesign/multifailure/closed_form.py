@@ -198,6 +198,7 @@ def closed_form_design(
     task_dim: int,
     probabilities: ArrayLike,
     failures: int,
+    *,
     objective: str = "weighted",
     sigma: float = 1.0,
 ) -> ClosedFormDesign | None:
@@ -226,7 +227,8 @@ def closed_form_design(
     >>> closed_form_design(2, [1, 1, 1, 1], 2) is None
     True
     """
-    p, m, k, kind, s = check_failure_problem(task_dim, probabilities, failures, objective, sigma)
+    p, m, k, kind, s = check_failure_problem(task_dim, probabilities, failures,
+                                             objective=objective, sigma=sigma)
     n = p.size
     U = np.flatnonzero(p > 0)
     if U.size < k:

@@ -299,6 +299,7 @@ def _stages(obj: FailureObjective) -> int:
 def optimize_isotropic_jacobians(
     J0: ArrayLike,
     probabilities: ArrayLike | None = None,
+    *,
     failures: int = 2,
     objective: str = "weighted",
     progress: ProgressCallback | None = None,
@@ -365,10 +366,10 @@ def _run_batches(obj: FailureObjective, X0: NDArray[np.float64],
 def design_multiple_failures(
     task_dim: int,
     probabilities: ArrayLike | None = None,
+    *,
     failures: int = 2,
     objective: str = "weighted",
     sigma: float = 1.0,
-    *,
     n: int | None = None,
     starts: int | None = None,
     seed: int | np.random.Generator = 0,
@@ -425,12 +426,13 @@ def design_multiple_failures(
         p = check_probabilities(probabilities)
         if n is not None and n != p.size:
             raise ValueError(f"n must equal len(probabilities) = {p.size}, got {n}")
-    p, m, k, kind, s = check_failure_problem(task_dim, p, failures, objective, sigma)
+    p, m, k, kind, s = check_failure_problem(task_dim, p, failures, objective=objective,
+                                             sigma=sigma)
     n = p.size
     nstarts = check_count(DEFAULT_STARTS if starts is None else starts, "starts",
                           maximum=MAX_STARTS)
     progress = progress or no_progress
-    cf = closed_form_design(m, p, k, kind, s) if closed_form else None
+    cf = closed_form_design(m, p, k, objective=kind, sigma=s) if closed_form else None
     if cf is not None:
         progress(1, 1)
         return _design(cf.jacobian, s, p, k, kind, f"closed form: {cf.rule}", 0, None,
@@ -468,7 +470,7 @@ def _design(J, sigma, p, k, kind, method, starts, seed, start_values) -> MultiFa
         objective=weighted if kind == "weighted" else worst,
         weighted=weighted,
         worst=worst,
-        upper_bound=objective_upper_bound(J.shape[0], p, k, kind, sigma),
+        upper_bound=objective_upper_bound(J.shape[0], p, k, objective=kind, sigma=sigma),
         method=method,
         starts=starts,
         seed=seed,

@@ -71,6 +71,7 @@ def check_failure_problem(
     task_dim: int,
     probabilities: ArrayLike,
     failures: int,
+    *,
     objective: str = "weighted",
     sigma: float = 1.0,
 ) -> tuple[NDArray[np.float64], int, int, str, float]:
@@ -97,7 +98,7 @@ def check_failure_problem(
 
     Examples
     --------
-    >>> p, m, k, kind, s = check_failure_problem(2, [1, 1, 1, 1], 2, "worst")
+    >>> p, m, k, kind, s = check_failure_problem(2, [1, 1, 1, 1], 2, objective="worst")
     >>> p.size, m, k, kind, s
     (4, 2, 2, 'worst', 1.0)
     """

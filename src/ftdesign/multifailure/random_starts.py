@@ -97,6 +97,7 @@ def random_start_study(
     n: int,
     failures: int,
     starts: int,
+    *,
     seed: int = 0,
     probabilities: ArrayLike | None = None,
     objectives: Sequence[str] = OBJECTIVE_KINDS,
@@ -148,7 +149,7 @@ def random_start_study(
     J0 = random_stiefel(n, m, int(starts), rng).swapaxes(-1, -2)
     initial, optimized = {}, {}
     for i, kind in enumerate(kinds):
-        _, optimized[kind] = optimize_isotropic_jacobians(J0, p, k, kind)
+        _, optimized[kind] = optimize_isotropic_jacobians(J0, p, failures=k, objective=kind)
         initial[kind] = objective_value(J0, p, k, kind)
         report(i + 1, len(kinds))
     return RandomStartStudy(m, int(n), k, p, int(seed), initial, optimized)

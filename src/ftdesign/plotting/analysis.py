@@ -145,7 +145,7 @@ def _plane_coordinates(positions: np.ndarray, plane: str) -> tuple[np.ndarray, s
 
 
 def plot_workspace_map(
-    analysis: WorkspaceAnalysis, ax: Any = None, plane: str | None = None,
+    analysis: WorkspaceAnalysis, ax: Any = None, *, plane: str | None = None,
     bins: int = 30, measure: str = "fault_tolerance",
 ) -> Any:
     """Map of the best measure found at each end-effector position (binned maximum).
@@ -188,7 +188,7 @@ def plot_workspace_map(
 
 
 def plot_post_failure_bars(
-    values: Mapping[str, ArrayLike], ax: Any = None,
+    values: Mapping[str, ArrayLike], ax: Any = None, *,
     optimal: ArrayLike | None = None, weights: ArrayLike | None = None,
     joint_labels: Sequence[str] | None = None, unit: str = "",
     failures: int = 1,

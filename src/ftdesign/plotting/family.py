@@ -253,9 +253,9 @@ def member_ftw_figure(m: MemberMeasures) -> Figure:
         plot_reliability_map(exp, ax=a2, title=f"limits maximizing R: "
                                                f"{exp.expected_tolerant_measure:.3g}")
     else:
-        plot_set_slice(ftw, "z", ax=a1)
+        plot_set_slice(ftw, axis="z", ax=a1)
         a1.set_title(f"limits maximizing |FTW| ({ftw.ftw_measure:.3g}): z slice", fontsize=9)
-        plot_reliability_slice(exp, "z", ax=a2)
+        plot_reliability_slice(exp, axis="z", ax=a2)
         a2.set_title(f"limits maximizing R ({exp.expected_tolerant_measure:.3g}): z slice",
                      fontsize=9)
     fig.suptitle(f"member {m.label}", fontsize=11)

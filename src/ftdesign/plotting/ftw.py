@@ -228,4 +228,5 @@ def planar_workspace_figures(result: FailureTolerantWorkspace,
     """
     r = _check(result)
     return save_figures({"sets": plot_workspace_sets(r).figure,
-                         "reliability": plot_reliability_map(r).figure}, directory, prefix, fmt)
+                         "reliability": plot_reliability_map(r).figure}, directory,
+                        prefix=prefix, fmt=fmt)

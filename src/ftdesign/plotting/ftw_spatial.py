@@ -126,8 +126,8 @@ def _extent(result: FailureTolerantWorkspace, shown: tuple[int, int]) -> list[fl
             g.origin[b], g.origin[b] + g.shape[b] * g.cell_size]
 
 
-def plot_set_slice(result: FailureTolerantWorkspace, axis: str = "z",
-                   value: float | None = None, ax: Any = None, legend: bool = True) -> Any:
+def plot_set_slice(result: FailureTolerantWorkspace, ax: Any = None, *, axis: str = "z",
+                   value: float | None = None, legend: bool = True) -> Any:
     """One slice of W(A) (grey), FTW(A) (filled) and each T_i(A) (outlined).
 
     Parameters
@@ -167,8 +167,8 @@ def plot_set_slice(result: FailureTolerantWorkspace, axis: str = "z",
     return ax
 
 
-def plot_reliability_slice(result: FailureTolerantWorkspace, axis: str = "z",
-                           value: float | None = None, ax: Any = None,
+def plot_reliability_slice(result: FailureTolerantWorkspace, ax: Any = None, *,
+                           axis: str = "z", value: float | None = None,
                            colorbar: bool = True) -> Any:
     """One slice of the reliability map rho on W(A) (blank outside W(A)).
 
@@ -264,7 +264,7 @@ def spatial_sets_figure(result: FailureTolerantWorkspace,
     fig = Figure(figsize=(14.0, 4.8), layout="constrained")
     axs = fig.subplots(1, 3)
     for j, (axis, ax) in enumerate(zip("xyz", axs, strict=True)):
-        plot_set_slice(r, axis, float(p[AXES[axis][0]]), ax=ax, legend=j == 2)
+        plot_set_slice(r, axis=axis, value=float(p[AXES[axis][0]]), ax=ax, legend=j == 2)
     fig.suptitle(_caption(r))
     return fig
 
@@ -276,8 +276,8 @@ def spatial_reliability_figure(result: FailureTolerantWorkspace,
     p = slice_point(r) if point is None else np.asarray(point, float)
     fig = Figure(figsize=(13.0, 10.0), layout="constrained")
     for j, axis in enumerate("xyz"):
-        plot_reliability_slice(r, axis, float(p[AXES[axis][0]]), ax=fig.add_subplot(2, 2, j + 1),
-                               colorbar=j == 2)
+        plot_reliability_slice(r, fig.add_subplot(2, 2, j + 1), axis=axis,
+                               value=float(p[AXES[axis][0]]), colorbar=j == 2)
     plot_reliability_3d(r, ax=fig.add_subplot(2, 2, 4, projection="3d"))
     fig.suptitle(f"reliability map, R(A) = {r.expected_tolerant_measure:.3g} m³ "
                  f"({100 * r.expected_fraction:.1f} % of |W(A)|)")
@@ -304,4 +304,5 @@ def spatial_workspace_figures(result: FailureTolerantWorkspace,
     """
     r = _check(result)
     return save_figures({"sets": spatial_sets_figure(r),
-                         "reliability": spatial_reliability_figure(r)}, directory, prefix, fmt)
+                         "reliability": spatial_reliability_figure(r)}, directory,
+                        prefix=prefix, fmt=fmt)

@@ -73,7 +73,7 @@ def save_figure(fig: Figure, path: str | os.PathLike[str], name: str = "--plot")
 
 
 def save_figures(figures: Mapping[str, Figure], directory: str | os.PathLike[str],
-                 prefix: str = "", fmt: str = "png", name: str = "--plot") -> list[Path]:
+                 *, prefix: str = "", fmt: str = "png", name: str = "--plot") -> list[Path]:
     """Write named figures into ``directory`` with :func:`save_figure`, in mapping order.
 
     Parameters

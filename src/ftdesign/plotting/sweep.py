@@ -56,7 +56,7 @@ def _grid(result: SweepResult, values: ArrayLike):
     return img, N
 
 
-def heat_map(result: SweepResult, values: ArrayLike, ax: Any = None, label: str = "",
+def heat_map(result: SweepResult, values: ArrayLike, ax: Any = None, *, label: str = "",
              title: str = "", cmap: str = "viridis") -> Any:
     """Values per design of a 3R sweep as a heat map over (l1, l2).
 
@@ -151,7 +151,7 @@ def component_maps_figure(result: SweepResult, variant: str = "any") -> Figure:
     return fig
 
 
-def draw_planar_arm(link_lengths: ArrayLike, theta: ArrayLike, ax: Any = None,
+def draw_planar_arm(link_lengths: ArrayLike, theta: ArrayLike, ax: Any = None, *,
                     color: str = "C0", label: str | None = None) -> Any:
     """Draw a planar arm: links as thick lines, joints as circles, base as a square.
 

@@ -155,8 +155,8 @@ class RobotDesign:
                              f"for a {kind} robot with {robot.n} joints, got {J.shape}")
         q = check_joint_angles(doc["q"], robot.n)
         lengths = doc.get("link_lengths")
-        return verified_design(kind, robot, q, J,
-                               None if lengths is None else np.asarray(lengths, dtype=float))
+        lengths = None if lengths is None else np.asarray(lengths, dtype=float)
+        return verified_design(kind, robot, q, J, link_lengths=lengths)
 
 
 def verified_design(
@@ -164,6 +164,7 @@ def verified_design(
     robot: DHRobot,
     q: NDArray[np.float64],
     jacobian: NDArray[np.float64],
+    *,
     link_lengths: NDArray[np.float64] | None = None,
     atol: float = ATOL_REALIZATION,
 ) -> RobotDesign:

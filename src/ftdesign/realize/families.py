@@ -88,6 +88,7 @@ _REALIZERS: dict[str, Callable[..., RobotDesign]] = {
 def realize(
     kind: str,
     J: ArrayLike,
+    *,
     signs: ArrayLike | None = None,
     order: ArrayLike | None = None,
     **options,

@@ -205,6 +205,7 @@ def row_close(
     paper: ArrayLike,
     computed: ArrayLike,
     atol: float,
+    *,
     paper_text: str | None = None,
     digits: int = 4,
 ) -> ResultRow:

@@ -336,6 +336,7 @@ def _warm_up(spec: SweepSpec) -> None:
 
 def run_sweep(
     spec: SweepSpec,
+    *,
     executor: Executor | None = None,
     checkpoint: Any = None,
     progress: ProgressCallback = no_progress,

@@ -120,7 +120,7 @@ class _WrongRangeExecutor:
 def test_result_must_cover_every_design_exactly_once():
     spec = SweepSpec(step=0.1, points=30, manifold_samples=12, chunk_size=8, backend="numpy")
     with pytest.raises(ValueError, match="design"):
-        run_sweep(spec, _WrongRangeExecutor())
+        run_sweep(spec, executor=_WrongRangeExecutor())
 
 
 def test_library_resume_refuses_a_renamed_chunk(tmp_path):

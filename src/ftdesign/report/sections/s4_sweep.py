@@ -50,7 +50,7 @@ def run(ctx: ReportContext) -> SectionResult:
     spec = SweepSpec(step=step, points=points, manifold_samples=samples, backend=backend)
     workers = 1 if ctx.mode == "quick" else None
     with make_executor(workers) as ex:
-        res = run_sweep(spec, ex, progress=ctx.progress)
+        res = run_sweep(spec, executor=ex, progress=ctx.progress)
     L = res.link_lengths
     rows: list[ResultRow] = []
 

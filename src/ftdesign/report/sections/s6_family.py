@@ -182,7 +182,7 @@ def run(ctx: ReportContext) -> SectionResult:
         rows.append(_count_row("Fig. 1(a) planar 3R family: distinct robots (2^(n-1) sign "
                                "partitions; orders add none)", 4, len(fam3)))
         rows.append(_local_row("Fig. 1(a) family", J3, p3, fam3.members))
-        st3 = study_family(fam3, p3, _settings(cfg["planar"], ctx.seed), executor=ex)
+        st3 = study_family(fam3, p3, settings=_settings(cfg["planar"], ctx.seed), executor=ex)
         rows += _findings("Fig. 1(a) family", st3)
         done += 1
         ctx.progress(done, total)
@@ -191,7 +191,7 @@ def run(ctx: ReportContext) -> SectionResult:
                     for _ in range(3))
         nl = cfg["limit_members"]
         fam3l = fam3 if nl is None else fam3.select(range(len(fam3) - nl, len(fam3)))
-        st3l = study_family(fam3l, p3, _settings(cfg["limits"], ctx.seed,
+        st3l = study_family(fam3l, p3, settings=_settings(cfg["limits"], ctx.seed,
                                                  {"joint_limits": lim}), executor=ex)
         rows += _limit_rows(st3l)
         done += 1
@@ -208,8 +208,8 @@ def run(ctx: ReportContext) -> SectionResult:
         rows.append(_local_row("Fig. 2(a) family", J4, p4, fam4.members))
         keep = cfg["positioning_members"]
         sub4 = fam4 if keep is None else fam4.select(range(keep))
-        st4 = study_family(sub4, p4, _settings(cfg["positioning"], ctx.seed, cfg["spatial"]),
-                           executor=ex)
+        st4 = study_family(sub4, p4, executor=ex,
+                           settings=_settings(cfg["positioning"], ctx.seed, cfg["spatial"]))
         rows += _findings("Fig. 2(a) family" + ("" if keep is None else
                                                 f" (first {keep} members)"), st4)
         done += 1
@@ -217,7 +217,7 @@ def run(ctx: ReportContext) -> SectionResult:
         # --- the Section IV family: the level set of the best objective --------------------
         step, points, samples, backend = cfg["sweep"]
         res = run_sweep(SweepSpec(step=step, points=points, manifold_samples=samples,
-                                  backend=backend), ex)
+                                  backend=backend), executor=ex)
         done += 1
         ctx.progress(done, total)
         fam_iv = level_set_family(res.link_lengths, res.objective("same"),
@@ -230,7 +230,8 @@ def run(ctx: ReportContext) -> SectionResult:
                               f"{len(fam_iv)} designs, max |l3 - 0.4| = {gap:.1e}",
                               f"abs {ATOL_GRID:g}", gap <= ATOL_GRID, gap))
         p_iv = np.full(3, 1 / 3)
-        st_iv = study_family(fam_iv, p_iv, _settings(cfg["level_set"], ctx.seed), executor=ex)
+        st_iv = study_family(fam_iv, p_iv, settings=_settings(cfg["level_set"], ctx.seed),
+                             executor=ex)
         rows += _findings("Section IV family", st_iv)
         done += 1
         ctx.progress(done, total)
