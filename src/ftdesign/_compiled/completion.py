@@ -31,6 +31,19 @@ def _held(q, lo, hi, limited, tol):  # pragma: no cover - compiled
 
 
 @njit(cache=True, nogil=True, inline="always")
+def _step_fine(new, old, limited, max_step, tol):  # pragma: no cover - compiled
+    """Whether every joint steps at most ``max_step`` from ``old`` to ``new`` (held
+    angles; unlimited joints' steps wrapped)."""
+    for f in range(new.shape[0]):
+        dq = new[f] - old[f]
+        if not limited[f]:
+            dq = (dq + math.pi) % _TWO_PI - math.pi
+        if abs(dq) > max_step + tol:
+            return False
+    return True
+
+
+@njit(cache=True, nogil=True, inline="always")
 def _item(b, lengths, lower, upper, limited, max_step, bounded, points, i, q0, k, tails,
           cos_tol, step_tol, status, first):  # pragma: no cover - compiled
     n = lengths.shape[0]
@@ -114,15 +127,7 @@ def _item(b, lengths, lower, upper, limited, max_step, bounded, points, i, q0, k
                 linked = not bounded
                 if bounded:
                     for p in range(n_prev):
-                        fine = True
-                        for f in range(n):
-                            dq = cur[n_cur, f] - prev[p, f]
-                            if not limited[f]:
-                                dq = (dq + math.pi) % _TWO_PI - math.pi
-                            if abs(dq) > max_step + step_tol:
-                                fine = False
-                                break
-                        if fine:
+                        if _step_fine(cur[n_cur], prev[p], limited, max_step, step_tol):
                             linked = True
                             break
                 if linked:
@@ -180,7 +185,7 @@ def track_after_lock(lengths: NDArray[np.float64], lower: NDArray[np.float64],
 @njit(cache=True, nogil=True)
 def _best_paths_kernel(samples, valid, reward, nbr, limited, max_step, bounded, step_tol,
                        reverse, V, parent):  # pragma: no cover - compiled
-    K, S, n = samples.shape
+    K, S, _ = samples.shape
     W = nbr.shape[1]
     for step in range(K):
         k = K - 1 - step if reverse else step
@@ -209,15 +214,7 @@ def _best_paths_kernel(samples, valid, reward, nbr, limited, max_step, bounded, 
                 v = V[prev, p]
                 if not v > best:
                     continue
-                fine = True
-                for f in range(n):
-                    dq = samples[k, s, f] - samples[prev, p, f]
-                    if not limited[f]:
-                        dq = (dq + math.pi) % _TWO_PI - math.pi
-                    if abs(dq) > max_step + step_tol:
-                        fine = False
-                        break
-                if fine:
+                if _step_fine(samples[k, s], samples[prev, p], limited, max_step, step_tol):
                     best = v
                     arg = p
             if arg >= 0:
