@@ -258,3 +258,22 @@ def test_checkers_name_the_argument():
         evaluate_trajectory(t, p, [[0, 0, 0], [np.pi / 2, 0, 0]], np.ones(3) / 3)
     with pytest.raises(ValueError, match="row 2 misses its waypoint"):
         evaluate_trajectory(t, p, [[0, 0, 0], [0, 0, 0]], np.ones(3) / 3)
+
+
+def test_a_path_inside_the_ftw_is_always_finished_without_a_step_bound():
+    """C unlimited, A finite, every waypoint in FTW(A) (decided point by point), the
+    trajectory inside A and no step bound: every lock leaves every later waypoint reachable
+    (x in T_i(A) for the lock angle, which lies in A_i), so P = 1."""
+    from ftdesign.arm import arm_from_links
+    from ftdesign.completion import task_completion
+    from ftdesign.ftw import evaluate_tasks
+
+    A = np.radians([[-60, 60], [-90, 90], [-90, 90]])
+    arm = arm_from_links([1.0, 1.0, 1.0], artificial_limits=A, probabilities=[0.2, 0.3, 0.5])
+    th = np.linspace(-0.25, 0.25, 15)
+    X = np.stack([2.0 * np.cos(th), 2.0 * np.sin(th)], axis=1)
+    assert evaluate_tasks(arm, X).guaranteed.all()
+    res = task_completion(arm, check_path(X, dim=2), max_step=np.pi, samples=120)
+    assert np.all((res.trajectory >= A[:, 0] - 1e-9) & (res.trajectory <= A[:, 1] + 1e-9))
+    assert res.probability == pytest.approx(1.0, abs=1e-12)
+    assert res.recoverable.all()
