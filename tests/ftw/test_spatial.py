@@ -340,3 +340,26 @@ def test_panda_urdf_runs_and_finds_its_idle_flange_joint():
     assert r.run.idle_joints == (7,)
     assert r.pre_failure_measure > 0
     assert r.tolerant[3].sum() == 0  # the elbow fixes the shoulder-wrist distance
+
+
+def test_the_entry_points_take_the_arm_record_and_pick_the_spatial_route(chain_4r):
+    """failure_tolerant_workspace on an arm_from_chain record gives what the spatial route
+    gives for the same chain, limits and probabilities (volumes; the budget's total is the
+    estimate); evaluate_tasks decides a point on the vertical axis, reached inside A."""
+    from ftdesign.arm import arm_from_chain
+    from ftdesign.ftw import evaluate_tasks, failure_tolerant_workspace
+
+    p = [0.1, 0.2, 0.3, 0.4]
+    A = np.radians([[-90, 90]] * 4)
+    arm = arm_from_chain(chain_4r, artificial_limits=A, probabilities=p)
+    kw = dict(resolution=8, lock_samples=3, seed=1)
+    r = failure_tolerant_workspace(arm, **kw)
+    lib = spatial_workspace(chain_4r, p, artificial_limits=A, **kw)
+    assert r.measure_name == "volume" and r.grid.dim == 3
+    assert np.array_equal(r.tolerant, lib.tolerant) and r.ftw_measure == lib.ftw_measure
+    assert r.error_estimate == pytest.approx(r.budget.total)
+    d = r.to_dict()["details"]
+    assert d["volume_error_bound"] == r.budget.volume_error_bound
+    assert d["ik_decided_voxels"]["tolerant"] == list(r.run.ik_decided_voxels.tolerant)
+    ev = evaluate_tasks(arm, [[0.0, 0.0, -0.6]], lock_samples=3, seed=1)
+    assert ev.in_pre_failure.tolist() == [True] and ev.points.shape == (1, 3)
