@@ -7,9 +7,12 @@ same local fault tolerance (Section III.B of Xie & Maciejewski 2018):
   hence every post-failure singular value;
 - permuting the columns together with their failure weights keeps them too.
 
-Convention (as in :mod:`ftdesign.realize.families`): ``J' = (J diag(s))[:, order]`` and
+Convention (as in :mod:`ftdesign.realize.variants`): ``J' = (J diag(s))[:, order]`` and
 ``w' = w[order]``; new joint ``k`` is original joint ``order[k]``. There are ``2^n n!``
-such combinations; many are the same robot.
+such combinations (the sign-and-order *variants* of :mod:`ftdesign.realize.variants`, where
+a mirror image is a variant of its own); many are the same robot. A *member* of a family
+(:class:`Member`) is one distinct robot: variants with the same :func:`gram_key` (the same
+robot up to base rotation and mirror image) are one member.
 
 Which combinations are the same robot (the Gram-matrix argument)
 ----------------------------------------------------------------

@@ -17,20 +17,20 @@ Examples
 
 from ._axes import axis_points, dh_from_axes
 from ._design import RealizationError, RobotDesign, verified_design
-from .families import (
-    FamilyMember,
-    apply_signs_and_order,
-    check_order,
-    check_signs,
-    planar_designs,
-    realize,
-)
 from .planar import planar_link_lengths, realize_planar
 from .positioning import axis_angles_of, axis_circle, orthogonal_axes, realize_positioning
 from .spatial import realize_spatial
+from .variants import (
+    SignOrderVariant,
+    apply_signs_and_order,
+    check_order,
+    check_signs,
+    planar_variants,
+    realize,
+)
 
 __all__ = [
-    "FamilyMember",
+    "SignOrderVariant",
     "RealizationError",
     "RobotDesign",
     "apply_signs_and_order",
@@ -41,7 +41,7 @@ __all__ = [
     "check_signs",
     "dh_from_axes",
     "orthogonal_axes",
-    "planar_designs",
+    "planar_variants",
     "planar_link_lengths",
     "realize",
     "realize_planar",

@@ -13,7 +13,7 @@ from ...multifailure import (
     design_multiple_failures,
     objective_value,
 )
-from ...multifailure.families import (
+from ...multifailure.equal_norm import (
     EQUAL_NORM_SAMPLES,
     column_line_gaps,
     equal_norm_best_spacing,
@@ -82,7 +82,7 @@ def run(ctx: ReportContext) -> SectionResult:
         da.jacobian, geometric_jacobian(ra.robot, ra.q)[:2], ATOL_REALIZATION,
         paper_text="designed J"))
     # Among equal-norm designs the optimum is proved (closed_form docstring): check the
-    # one-parameter family that contains them all (multifailure.families).
+    # one-parameter family that contains them all (multifailure.equal_norm).
     for kind in ("weighted", "worst"):
         rows.append(row_close(
             "III.D.2", "Fig. 3(a)", f"equal-norm isotropic designs ({EQUAL_NORM_SAMPLES} on "

@@ -1,5 +1,8 @@
 """The planar 4R designs with equal column norms, and the geometry of Fig. 3(a).
 
+A one-parameter curve of Jacobians (not a family of robots in the sense of
+:mod:`ftdesign.family`, nor sign-and-order variants as in :mod:`ftdesign.realize.variants`).
+
 For two simultaneous failures of a planar 4R robot the optimum of Fig. 3(a) (Roberts and
 Maciejewski 1996, :func:`~ftdesign.multifailure.roberts_maciejewski_4r`) has four columns
 of equal norm whose lines are 45 degrees apart. This module holds the pieces of the
@@ -13,7 +16,7 @@ docstring of :mod:`ftdesign.multifailure.closed_form`):
 - **The family.** With equal norms (``r_i^2 = 1/2``) four numbers of modulus 1/2 summing to
   zero form two antipodal pairs, ``w = (e^{i a}, -e^{i a}, e^{i b}, -e^{i b}) / 2``. Up to a
   rotation (``a``) and a renumbering of the joints, every equal-norm isotropic design is
-  :func:`equal_norm_family` at one value of ``d = (a - b) / 2``, the angle between the
+  :func:`equal_norm_design` at one value of ``d = (a - b) / 2``, the angle between the
   lines of columns 1 and 3.
 - **Its optimum.** :func:`equal_norm_best_spacing` samples ``d`` and returns where each
   objective is largest: ``pi / 4`` for both, lines 45 degrees apart
@@ -39,7 +42,7 @@ __all__ = [
     "EQUAL_NORM_SAMPLES",
     "column_line_gaps",
     "equal_norm_best_spacing",
-    "equal_norm_family",
+    "equal_norm_design",
     "perpendicular_failure_pairs",
 ]
 
@@ -48,7 +51,7 @@ __all__ = [
 EQUAL_NORM_SAMPLES = 181
 
 
-def equal_norm_family(d: ArrayLike, alpha: float = 0.0, sigma: float = 1.0) -> NDArray[np.float64]:
+def equal_norm_design(d: ArrayLike, alpha: float = 0.0, sigma: float = 1.0) -> NDArray[np.float64]:
     """Planar 4R isotropic Jacobians with equal column norms, by the line spacing ``d``.
 
     Column ``i`` has angle ``t_i = angle(w_i) / 2`` for
@@ -71,12 +74,12 @@ def equal_norm_family(d: ArrayLike, alpha: float = 0.0, sigma: float = 1.0) -> N
 
     Examples
     --------
-    >>> J = equal_norm_family(np.pi / 4)
+    >>> J = equal_norm_design(np.pi / 4)
     >>> bool(np.allclose(J @ J.T, np.eye(2)))
     True
     >>> np.degrees(column_line_gaps(J)).round(9).tolist()
     [45.0, 45.0, 45.0, 45.0]
-    >>> equal_norm_family([0.0, 0.1, 0.2]).shape
+    >>> equal_norm_design([0.0, 0.1, 0.2]).shape
     (3, 2, 4)
     """
     s = check_sigma(sigma)
@@ -124,7 +127,7 @@ def equal_norm_best_spacing(objective: str = "weighted",
     """The line spacing ``d`` at which an objective is largest among equal-norm designs.
 
     Evaluates the two-failure ``objective`` (equal probabilities) of
-    :func:`equal_norm_family` at ``samples`` equally spaced ``d`` in ``[0, pi / 2]`` (the
+    :func:`equal_norm_design` at ``samples`` equally spaced ``d`` in ``[0, pi / 2]`` (the
     other spacings repeat these up to a renumbering of the joints) and returns the
     maximizer (the first of ties).
 
@@ -150,7 +153,7 @@ def equal_norm_best_spacing(objective: str = "weighted",
     if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2:
         raise ValueError(f"samples must be an integer >= 2, got {samples!r}")
     d = np.linspace(0.0, np.pi / 2, int(samples))
-    values = objective_value(equal_norm_family(d), None, 2, kind)
+    values = objective_value(equal_norm_design(d), None, 2, kind)
     return float(d[np.argmax(values)])
 
 

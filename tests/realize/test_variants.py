@@ -15,7 +15,7 @@ from ftdesign.realize import (
     apply_signs_and_order,
     check_order,
     check_signs,
-    planar_designs,
+    planar_variants,
     realize,
 )
 from ftdesign.tolerances import ATOL_REALIZATION
@@ -44,7 +44,7 @@ def test_signs_and_order_keep_isotropy_and_null_space_magnitudes(n, m, seed):
 
 def test_planar_designs_equal_case_counts_and_distinctness():
     d = isotropic_design(2, [1, 1, 1])
-    members = planar_designs(d.jacobian, d.weights)
+    members = planar_variants(d.jacobian, d.weights)
     assert 1 <= len(members) <= 4 * math.factorial(3)
     keys = {tuple(np.round(m.design.link_lengths, 9)) + tuple(np.round(m.design.q[1:], 9))
             for m in members}
@@ -55,7 +55,7 @@ def test_planar_designs_equal_case_counts_and_distinctness():
         J2, _ = apply_signs_and_order(d.jacobian, None, m.signs, m.order)
         np.testing.assert_array_equal(m.design.jacobian, J2)
     # without reordering: the 4 sign patterns of an equal-probability 3R are all distinct
-    assert len(planar_designs(d.jacobian, reorder=False)) == 4
+    assert len(planar_variants(d.jacobian, reorder=False)) == 4
 
 
 def test_planar_designs_global_flip_is_congruent():
@@ -69,11 +69,11 @@ def test_planar_designs_global_flip_is_congruent():
 
 def test_planar_designs_progress_and_errors():
     calls = []
-    planar_designs(isotropic_design(2, [1, 1, 1]).jacobian,
+    planar_variants(isotropic_design(2, [1, 1, 1]).jacobian,
                    progress=lambda done, total: calls.append((done, total)))
     assert calls[-1] == (24, 24)
     with pytest.raises(ValueError, match="2 rows"):
-        planar_designs(np.ones((3, 4)))
+        planar_variants(np.ones((3, 4)))
 
 
 def test_sign_and_order_checkers():
@@ -106,4 +106,4 @@ def test_planar_designs_match_brute_force_dedupe(p):
             rel = design.q[1:]
             brute.add(tuple(np.round(np.r_[design.link_lengths, np.cos(rel), np.sin(rel),
                                             d.weights[list(order)]], 9) + 0.0))
-    assert len(planar_designs(d.jacobian, d.weights)) == len(brute)
+    assert len(planar_variants(d.jacobian, d.weights)) == len(brute)

@@ -1,4 +1,10 @@
-"""Families of robots from one Jacobian: column sign flips and joint reorders.
+"""Sign-and-order variants of one Jacobian: column sign flips and joint reorders.
+
+A *variant* is one sign pattern and one joint order applied to a Jacobian, realized as a
+robot. Variants are told apart by their geometry as built (link lengths, relative joint
+angles, weights in joint order), so a mirror image is a different variant. The robots
+that are *the same* up to base rotation and mirror image are the members of a family,
+:mod:`ftdesign.family` (whose ``gram_key`` identifies them).
 
 Flipping the sign of column ``i`` (``J -> J diag(s)``) keeps ``J J^T``, hence isotropy,
 and flips only the sign of null-space entry ``i``, so the null-space magnitudes (and every
@@ -31,11 +37,11 @@ from .positioning import realize_positioning
 from .spatial import realize_spatial
 
 __all__ = [
-    "FamilyMember",
+    "SignOrderVariant",
     "apply_signs_and_order",
     "check_order",
     "check_signs",
-    "planar_designs",
+    "planar_variants",
     "realize",
 ]
 
@@ -115,8 +121,9 @@ def realize(
 
 
 @dataclass(frozen=True, eq=False)
-class FamilyMember:
-    """One robot of a family: the sign pattern and joint order that produced it.
+class SignOrderVariant:
+    """One sign-and-order variant of a Jacobian: the sign pattern and joint order that
+    produced a robot (mirror images are different variants).
 
     Attributes
     ----------
@@ -159,13 +166,13 @@ def _key(J: NDArray[np.float64], w: NDArray[np.float64] | None) -> tuple:
     return tuple(tuple(np.round(p, DECIMALS_DISTINCT) + 0.0) for p in parts)
 
 
-def planar_designs(
+def planar_variants(
     J: ArrayLike,
     weights: ArrayLike | None = None,
     *,
     reorder: bool = True,
     progress: ProgressCallback = no_progress,
-) -> tuple[FamilyMember, ...]:
+) -> tuple[SignOrderVariant, ...]:
     """The distinct planar robots obtained from ``J`` by sign flips and joint reorders.
 
     Flipping every sign rotates the robot by 180 degrees (a congruent robot), so the
@@ -188,13 +195,13 @@ def planar_designs(
 
     Returns
     -------
-    tuple of FamilyMember
+    tuple of SignOrderVariant
         At most ``2^(n-1) n!`` members (``2^(n-1)`` without reordering).
 
     Examples
     --------
     >>> from ftdesign import isotropic_jacobian
-    >>> members = planar_designs(isotropic_jacobian(2, [1, 1, 1]), reorder=False)
+    >>> members = planar_variants(isotropic_jacobian(2, [1, 1, 1]), reorder=False)
     >>> [m.design.link_lengths.round(4).tolist() for m in members][:2]
     [[1.4142, 1.4142, 0.8165], [1.4142, 0.8165, 0.8165]]
     """
@@ -206,14 +213,14 @@ def planar_designs(
     orders = list(itertools.permutations(range(n))) if reorder else [tuple(range(n))]
     sign_patterns = [(1, *rest) for rest in itertools.product((1, -1), repeat=n - 1)]
     total = len(orders) * len(sign_patterns)
-    seen: dict[tuple, FamilyMember] = {}
+    seen: dict[tuple, SignOrderVariant] = {}
     done = 0
     for order in orders:
         for signs in sign_patterns:
             J2, w2 = apply_signs_and_order(J, w, signs, order)
             key = _key(J2, w2)
             if key not in seen:
-                seen[key] = FamilyMember(tuple(signs), tuple(order), w2, realize_planar(J2))
+                seen[key] = SignOrderVariant(tuple(signs), tuple(order), w2, realize_planar(J2))
             done += 1
         progress(done, total)
     return tuple(seen.values())

@@ -25,10 +25,10 @@ from ftdesign.multifailure import (
     random_stiefel,
     roberts_maciejewski_4r,
 )
-from ftdesign.multifailure.families import (
+from ftdesign.multifailure.equal_norm import (
     column_line_gaps,
     equal_norm_best_spacing,
-    equal_norm_family,
+    equal_norm_design,
     perpendicular_failure_pairs,
 )
 from ftdesign.multifailure.random_starts import RandomStartStudy, random_start_study
@@ -37,7 +37,7 @@ from ftdesign.tolerances import ATOL_EXACT_CONSTRUCTION, ATOL_OPTIMIZED_OBJECTIV
 
 def test_family_is_isotropic_with_equal_norms_and_lines_d_apart():
     d = np.linspace(0.0, np.pi / 2, 37)
-    J = equal_norm_family(d, alpha=0.3, sigma=2.0)
+    J = equal_norm_design(d, alpha=0.3, sigma=2.0)
     assert J.shape == (37, 2, 4)
     JJt = J @ np.swapaxes(J, -1, -2)
     assert np.max(np.abs(JJt - 4.0 * np.eye(2))) <= ATOL_EXACT_CONSTRUCTION
@@ -53,7 +53,7 @@ def test_family_objectives_match_the_closed_forms():
     """closed_form docstring: F(d) = (sqrt2/6)(1 + (sqrt2 - 1) sin(d/2) + cos(d/2)) and
     W(d) = sqrt((1 - max(|cos d|, |sin d|)) / 2), for d in [0, pi/2]."""
     d = np.linspace(0.0, np.pi / 2, 721)
-    J = equal_norm_family(d, alpha=-1.1)
+    J = equal_norm_design(d, alpha=-1.1)
     F = objective_value(J, None, 2, "weighted")
     W = objective_value(J, None, 2, "worst")
     F_hand = np.sqrt(2) / 6 * (1 + (np.sqrt(2) - 1) * np.sin(d / 2) + np.cos(d / 2))
@@ -66,7 +66,7 @@ def test_family_objectives_match_the_closed_forms():
 def test_best_spacing_is_45_degrees(kind, best):
     d = equal_norm_best_spacing(kind)
     assert d == pytest.approx(np.pi / 4, abs=1e-12)
-    value = objective_value(equal_norm_family(d), None, 2, kind)
+    value = objective_value(equal_norm_design(d), None, 2, kind)
     assert abs(float(value) - best) <= ATOL_EXACT_CONSTRUCTION
     # a grid without pi/4 lands on a neighbour
     assert abs(equal_norm_best_spacing(kind, 10) - np.pi / 4) <= np.pi / 18
@@ -75,7 +75,7 @@ def test_best_spacing_is_45_degrees(kind, best):
 @pytest.mark.parametrize("call, error, match", [
     (lambda: equal_norm_best_spacing("best"), ValueError, "objective"),
     (lambda: equal_norm_best_spacing("worst", 1), ValueError, "samples must be an integer"),
-    (lambda: equal_norm_family(0.1, sigma=-1.0), ValueError, "sigma"),
+    (lambda: equal_norm_design(0.1, sigma=-1.0), ValueError, "sigma"),
     (lambda: column_line_gaps(np.eye(3)), ValueError, r"shape \(\.\.\., 2, n\)"),
 ])
 def test_family_errors(call, error, match):
@@ -99,7 +99,7 @@ def test_line_gaps_sum_to_pi_and_ignore_signs_and_rotation(angles, rot, data):
 
 
 def test_line_gaps_batched():
-    J = np.stack([roberts_maciejewski_4r(), equal_norm_family(0.2)])
+    J = np.stack([roberts_maciejewski_4r(), equal_norm_design(0.2)])
     gaps = column_line_gaps(J)
     assert gaps.shape == (2, 4)
     np.testing.assert_allclose(gaps[0], np.pi / 4, atol=1e-12)
