@@ -218,10 +218,17 @@ def test_square_route_matches_the_general_route():
     hi = rng.uniform(0.5, 2.0, 7)
     lo = -rng.uniform(0.1, 2.0, 7)
     sets = failure_sets(7, 1)
+    J[3, :, 2] = J[3, :, 5]  # joints 3 and 6 parallel: J_{-i} singular for the others
+    J[4, :, :3] = 0.0  # J loses rank: the single-factorization route hands it on
     r_sq, u_sq = sp._square(J, lo, hi, sets)
+    r_one, u_one = sp._square_single(J, lo, hi, sets)
     r_gen, u_gen = sp._general(J, lo, hi, sets)
-    np.testing.assert_allclose(r_sq, r_gen, rtol=1e-10)
-    np.testing.assert_allclose(u_sq, u_gen, atol=1e-8)
+    for r, u in ((r_sq, u_sq), (r_one, u_one)):
+        finite = np.isfinite(r_gen) & (r_gen > 1e-9)
+        np.testing.assert_allclose(r[finite], r_gen[finite], rtol=1e-10)
+        np.testing.assert_allclose(u[finite], u_gen[finite], atol=1e-8)
+    full = guaranteed_speed(J, hi, lo)
+    assert np.all(full[3, [0, 1, 3, 4, 6]] == 0.0) and np.all(full[4] == 0.0)
 
 
 def test_checker_messages():

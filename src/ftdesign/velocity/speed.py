@@ -40,7 +40,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..checks import check_failures, check_jacobian, check_velocity_limits
 from ..probabilities import failure_sets
-from ..tolerances import RTOL_SPEED_ZERO
+from ..tolerances import RTOL_RANK, RTOL_SPEED_ZERO
 from ._normals import facet_normals, subsets
 
 __all__ = ["guaranteed_speed", "speed_and_direction"]
@@ -85,7 +85,11 @@ def _general(J: NDArray[np.float64], lo: NDArray[np.float64], hi: NDArray[np.flo
     def without_sets(X: NDArray[np.float64]) -> NDArray[np.float64]:
         """``sum_{j not in S} X_j`` for every set: ``(C, n, B) -> (C, s, B)``."""
         total = X.sum(axis=1, keepdims=True)
-        return total - (X if single else np.matmul(ind.T, X))
+        if single:
+            return total - X
+        C_, _, B_ = X.shape  # one matrix product (numpy's stacked matmul is slow here)
+        inside = (ind.T @ np.moveaxis(X, 1, 0).reshape(n, -1)).reshape(-1, C_, B_)
+        return total - np.moveaxis(inside, 0, 1)
 
     A = np.abs(D)
     A *= half[:, None]
@@ -128,6 +132,46 @@ def _square(J: NDArray[np.float64], lo: NDArray[np.float64], hi: NDArray[np.floa
         r[:, s] = np.where(ok, np.take_along_axis(cand, best[:, None], axis=-1)[:, 0], np.inf)
         dirs = np.take_along_axis(inv, row[:, None, None], axis=1)[:, 0]
         u[:, s] = dirs / np.linalg.norm(dirs, axis=-1, keepdims=True) * sign[:, None]
+    return r, u
+
+
+def _square_single(J: NDArray[np.float64], lo: NDArray[np.float64], hi: NDArray[np.float64],
+                   sets: NDArray[np.intp]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """:func:`_square` for single failures of ``n = m + 1`` joints, from one factorization.
+
+    With the pseudo-inverse ``P = J^+`` (rows ``p_l``) and the unit null vector ``z`` of
+    ``J``, the inverse of ``J_{-i}`` has the rows ``p_l - (z_l / z_i) p_i``, ``l != i``
+    (``J_{-i}`` is singular where ``z_i = 0``). One complete QR factorization
+    ``J^T = Q R`` gives both (``z`` is the last column of ``Q``, ``P^T = R^{-1} Q^T``), in
+    place of ``n`` inverses; Jacobians that lose rank go to :func:`_square`.
+    """
+    B, m, n = J.shape
+    Qc, R = np.linalg.qr(np.swapaxes(J, -1, -2), mode="complete")  # (B, n, n), (B, n, m)
+    diag = np.abs(np.diagonal(R[:, :m, :], axis1=-2, axis2=-1))
+    good = diag.min(axis=-1) > RTOL_RANK * diag.max(axis=-1)
+    r = np.empty((B, n))
+    u = np.empty((B, n, m))
+    if not np.all(good):
+        r[~good], u[~good] = _square(J[~good], lo, hi, sets)
+    if not np.any(good):
+        return r, u
+    idx = np.flatnonzero(good)
+    Pt = np.linalg.solve(R[idx, :m, :], np.swapaxes(Qc[idx, :, :m], -1, -2))  # (b, m, n)
+    Pt = np.ascontiguousarray(np.moveaxis(Pt, 0, -1))  # (m, n, b): batch last
+    z = np.ascontiguousarray(Qc[idx, :, -1].T)  # (n, b)
+    cols = np.arange(len(idx))
+    for i in range(n):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            rows = Pt - (z / z[i])[None] * Pt[:, i][:, None]  # (m, n, b): rows of J_{-i}^{-1}
+            rho = np.sqrt(np.einsum("mnb,mnb->nb", rows, rows))
+            cand = np.concatenate([hi[:, None] / rho, -lo[:, None] / rho])  # (2n, b)
+        cand[[i, n + i]] = np.inf
+        cand[:, z[i] == 0] = np.inf
+        best = np.argmin(cand, axis=0)
+        r[idx, i] = cand[best, cols]
+        d = rows[:, best % n, cols]  # (m, b)
+        with np.errstate(invalid="ignore"):
+            u[idx, i] = (d / np.linalg.norm(d, axis=0) * np.where(best < n, 1.0, -1.0)).T
     return r, u
 
 
@@ -175,7 +219,10 @@ def _flat_speed_and_direction(J: NDArray[np.float64], lo: NDArray[np.float64],
         for s, S in enumerate(sets):
             u[:, s] = _flat_direction(J, 0.5 * (hi - lo), np.setdiff1d(np.arange(n), S))
         return r, u
-    kernel = _square if (n - k == m and m >= 4) else _general
+    if n - k == m and m >= 4:
+        kernel = _square_single if k == 1 else _square
+    else:
+        kernel = _general
     r, u = kernel(J, lo, hi, sets)
     if not np.any(hi + lo):  # symmetric limits: -u is limiting as well
         u = _canonical(u)
