@@ -19,9 +19,8 @@ from ftdesign.completion import (
     plan_trajectory,
     recovery_trajectory,
 )
+from ftdesign.completion import reference as oracle
 from ftdesign.completion.planar import locked_chain
-
-from . import oracle
 
 UNLIMITED = [(-math.inf, math.inf)] * 3
 

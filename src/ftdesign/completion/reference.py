@@ -1,9 +1,16 @@
 """A straightforward per-waypoint reference for planar 3R task completion.
 
-Written independently of ``ftdesign.completion.planar``: the locked arm's configurations
-come from intersecting two circles in Cartesian coordinates (not from the elbow cosine),
-and the post-lock search walks the waypoints one by one in plain Python. It is the
-benchmark's peer and the tests' oracle.
+Written independently of :mod:`ftdesign.completion.planar`: the locked arm's
+configurations come from intersecting two circles in Cartesian coordinates (not from the
+elbow cosine), and the post-lock search walks the waypoints one by one in plain Python,
+with the standard library's ``math``. It is the tests' oracle and the benchmark's peer
+(``benchmarks/bench_completion.py``); it is slow on purpose.
+
+Examples
+--------
+>>> can_finish([1, 1, 1], [(-math.inf, math.inf)] * 3, math.pi, [(3.0, 0.0), (2.0, 0.0)],
+...            (0.0, 0.0, 0.0), 0, 0)
+(0, -1)
 """
 
 from __future__ import annotations
@@ -11,6 +18,9 @@ from __future__ import annotations
 import math
 
 TWO_PI = 2.0 * math.pi
+
+
+__all__ = ["can_finish", "circles", "held", "locked_configs", "probability", "wrap"]
 
 
 def wrap(a: float) -> float:
