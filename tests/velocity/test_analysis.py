@@ -8,7 +8,12 @@ import numpy as np
 import pytest
 
 from ftdesign.probabilities import failure_set_weights
-from ftdesign.velocity import VelocityAnalysis, analyze_velocity, guaranteed_speed
+from ftdesign.velocity import (
+    VelocityAnalysis,
+    analyze_velocity,
+    concatenate_velocity,
+    guaranteed_speed,
+)
 
 
 def test_weighted_like_eq3():
@@ -76,3 +81,24 @@ def test_full_task_length_scale():
     rp1 = guaranteed_speed(J6[:3], hi)
     rpL = guaranteed_speed(task_jacobian(J6, task_space("position", length_scale=0.5)), hi)
     np.testing.assert_allclose(rpL, rp1 / 0.5, rtol=1e-12)
+
+
+def test_samples_and_chunks():
+    rng = np.random.default_rng(6)
+    J = rng.normal(size=(9, 3, 6))
+    whole = analyze_velocity(J, 1.5, probabilities=np.arange(1.0, 7.0) / 10)
+    parts = [analyze_velocity(J[a:b], 1.5, probabilities=np.arange(1.0, 7.0) / 10)
+             for a, b in ((0, 4), (4, 5), (5, 9))]
+    joined = concatenate_velocity(parts)
+    for name in ("guaranteed_speed", "limiting_directions", "fault_tolerance_velocity",
+                 "worst_case_velocity", "jacobian"):
+        np.testing.assert_array_equal(getattr(joined, name), getattr(whole, name))
+    d = whole.sample_dict(7)
+    assert list(d) == ["guaranteed_speed", "fault_tolerance_velocity", "worst_case_velocity",
+                       "limiting_direction"]
+    one = whole.sample(7).to_dict()
+    assert all(d[k] == one[k] for k in d)
+    with pytest.raises(ValueError, match="same limits"):
+        concatenate_velocity([parts[0], analyze_velocity(J[:2], 1.0)])
+    with pytest.raises(ValueError, match="flat stack"):
+        whole.sample(0).sample_columns()

@@ -22,7 +22,11 @@ from ..measures import min_over_possible_sets
 from ..probabilities import failure_set_weights, failure_sets, probabilities_or_equal
 from .speed import speed_and_direction
 
-__all__ = ["VelocityAnalysis", "analyze_velocity"]
+__all__ = ["SAMPLE_KEYS", "VelocityAnalysis", "analyze_velocity", "concatenate_velocity"]
+
+#: The keys of one sample of a stack (:meth:`VelocityAnalysis.sample_dict`), in order.
+SAMPLE_KEYS = ("guaranteed_speed", "fault_tolerance_velocity", "worst_case_velocity",
+               "limiting_direction")
 
 
 @displayed("velocity_analysis")
@@ -118,6 +122,30 @@ class VelocityAnalysis:
             worst_case_velocity=pick(self.worst_case_velocity),
         )
 
+    def sample_columns(self) -> dict[str, NDArray[np.float64]]:
+        """The columns of :data:`SAMPLE_KEYS` over a flat stack, one row per Jacobian:
+        ``guaranteed_speed`` (N, s), ``fault_tolerance_velocity`` (N,),
+        ``worst_case_velocity`` (N,), ``limiting_direction`` (N, m)."""
+        if len(self.shape) != 1:
+            raise ValueError(f"sample_columns needs a flat stack of Jacobians, got shape "
+                             f"{self.shape}")
+        return {"guaranteed_speed": self.guaranteed_speed,
+                "fault_tolerance_velocity": self.fault_tolerance_velocity,
+                "worst_case_velocity": self.worst_case_velocity,
+                "limiting_direction": self.limiting_direction}
+
+    def sample_dict(self, i: int) -> dict:
+        """Sample ``i`` (0-based) of a flat stack: the keys of :data:`SAMPLE_KEYS`, as in
+        the ``samples`` of ``ftdesign analyze --velocity-limits``.
+
+        Examples
+        --------
+        >>> a = analyze_velocity(np.stack([np.eye(2, 3), 2 * np.eye(2, 3)]), 1.0)
+        >>> a.sample_dict(1)["guaranteed_speed"]
+        [0.0, 0.0, 2.0]
+        """
+        return {k: np.asarray(v[i]).tolist() for k, v in self.sample_columns().items()}
+
     def to_dict(self) -> dict:
         """JSON-ready dictionary for a single Jacobian; joints numbered from 1.
 
@@ -192,3 +220,32 @@ def analyze_velocity(J: ArrayLike, upper: ArrayLike, lower: ArrayLike | None = N
         worst_case_velocity=r.min(axis=-1),
     )
 
+
+
+def concatenate_velocity(parts: list[VelocityAnalysis]) -> VelocityAnalysis:
+    """One analysis of the flat stacks of ``parts`` (same limits, probabilities and ``k``),
+    in order: the chunks of a workspace analysed piece by piece."""
+    if not parts:
+        raise ValueError("concatenate_velocity needs at least one analysis")
+    first = parts[0]
+    for a in parts[1:]:
+        if (a.failures != first.failures or not np.array_equal(a.upper, first.upper)
+                or not np.array_equal(a.lower, first.lower)
+                or not np.array_equal(a.probabilities, first.probabilities)):
+            raise ValueError("concatenate_velocity needs analyses of the same limits, "
+                             "probabilities and number of failures")
+    for a in parts:
+        if len(a.shape) != 1:
+            raise ValueError(f"concatenate_velocity joins flat stacks, got shape {a.shape}")
+
+    def cat(name: str) -> NDArray[np.float64]:
+        return np.concatenate([getattr(a, name) for a in parts])
+
+    return VelocityAnalysis(
+        jacobian=cat("jacobian"), lower=first.lower, upper=first.upper,
+        probabilities=first.probabilities, failures=first.failures,
+        failure_sets=first.failure_sets, set_weights=first.set_weights,
+        guaranteed_speed=cat("guaranteed_speed"), limiting_directions=cat("limiting_directions"),
+        fault_tolerance_velocity=cat("fault_tolerance_velocity"),
+        worst_case_velocity=cat("worst_case_velocity"),
+    )
