@@ -316,7 +316,8 @@ def track_after_lock(track: PlanarTracking, points: NDArray[np.float64], i: int,
     if B == 0:
         return status, first
     tails = _locked_tails(track)
-    if resolve_backend(backend, batch=B) == "numba":
+    # the work is the waypoints each lock may walk, not the number of locks
+    if resolve_backend(backend, batch=B * (points.shape[0] - int(k.min()))) == "numba":
         from .._compiled import completion as compiled
 
         # interleave early and late locks, so that the threads' shares cost alike
