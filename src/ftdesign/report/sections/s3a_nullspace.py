@@ -27,9 +27,9 @@ def _vec(x: np.ndarray) -> str:
     return "[" + ", ".join(f"{v:.3g}" for v in x) + "]"
 
 
-def run(ctx: ReportContext) -> SectionResult:
+def _fig1_rows(ctx: ReportContext) -> list[ResultRow]:
+    """Eq. (15) and (18) for the four planar 3R cases of Fig. 1."""
     rows: list[ResultRow] = []
-    # Eq. (15) and (18) for the four planar 3R cases of Fig. 1.
     for i, (case, p) in enumerate(FIG1_PROBABILITIES.items()):
         d = isotropic_design(2, p)
         rows.append(row_close(
@@ -42,16 +42,24 @@ def run(ctx: ReportContext) -> SectionResult:
             [1.0, 1.0], singular_values(d.jacobian), ATOL_EXACT_CONSTRUCTION,
         ))
         ctx.progress(i + 1, 7)
-    # Fig. 2: spatial 4R, equal probabilities.
+    return rows
+
+
+def _fig2_row() -> ResultRow:
+    """Fig. 2: spatial 4R, equal probabilities."""
     d4 = isotropic_design(3, [0.25] * 4)
     sv4 = post_failure_singular_values(d4.jacobian)
-    rows.append(row_close(
+    return row_close(
         "III.B.2", "Fig. 2(a)", "3x4 isotropic J, equal p: singular values after each failure",
         np.tile([1.0, 1.0, 0.5], (4, 1)), sv4, ATOL_EXACT_CONSTRUCTION,
         paper_text="(1.00, 1.00, 0.50) for all 4",
-    ))
-    ctx.progress(5, 7)
-    # Eq. (24): analyze the printed 7R Jacobian.
+    )
+
+
+def _eq24_rows() -> tuple[list[ResultRow], dict[str, np.ndarray]]:
+    """Eq. (24): the printed 7R Jacobian, compared to its two-digit rounding; the rows and
+    the vectors the text quotes."""
+    rows: list[ResultRow] = []
     a = analyze_jacobian(EQ24_JACOBIAN, EQ24_WEIGHTS)
     n_hat = a.null_space[:, 0]
     implied = weights_from_null_vector(n_hat)
@@ -79,22 +87,46 @@ def run(ctx: ReportContext) -> SectionResult:
         "III.C", "eq. (20)", "printed J: ||omega_i|| = 1 (revolute columns)",
         np.ones(7), omega, ATOL_EQ24_AXIS_NORMS, digits=3,
     ))
-    ctx.progress(6, 7)
-    # Eq. (29): multiple degrees of redundancy with clamping.
+    return rows, {"implied": implied, "n_hat": n_hat, "target": target, "gaps": gaps,
+                  "allowed": allowed}
+
+
+def _eq29_rows() -> list[ResultRow]:
+    """Eq. (29): several degrees of redundancy, with clamping."""
     w = np.array([0.5, 0.1, 0.1, 0.1, 0.1, 0.1])
     nu = optimal_null_space_row_norms(w, 2)
     d = isotropic_design(4, w)
-    rows.append(row_close(
-        "III.D.1", "eq. (29)", "4x6, w=[.5,.1,.1,.1,.1,.1]: clamped row norms of null space",
-        [1.0] + [np.sqrt(1 / 5)] * 5, nu, ATOL_EXACT_CONSTRUCTION,
-        paper_text="[1, sqrt(1/5) x 5]",
-    ))
-    rows.append(row_close(
-        "III.D.1", "eq. (27)", "4x6: post-failure sigma_min = sigma ||n_i|| of built J",
-        nu, post_failure_singular_values(d.jacobian)[:, -1], ATOL_EXACT_CONSTRUCTION,
-    ))
+    return [
+        row_close(
+            "III.D.1", "eq. (29)",
+            "4x6, w=[.5,.1,.1,.1,.1,.1]: clamped row norms of null space",
+            [1.0] + [np.sqrt(1 / 5)] * 5, nu, ATOL_EXACT_CONSTRUCTION,
+            paper_text="[1, sqrt(1/5) x 5]",
+        ),
+        row_close(
+            "III.D.1", "eq. (27)", "4x6: post-failure sigma_min = sigma ||n_i|| of built J",
+            nu, post_failure_singular_values(d.jacobian)[:, -1], ATOL_EXACT_CONSTRUCTION,
+        ),
+    ]
+
+
+def run(ctx: ReportContext) -> SectionResult:
+    rows = _fig1_rows(ctx)
+    rows.append(_fig2_row())
+    ctx.progress(5, 7)
+    eq24, quoted = _eq24_rows()
+    rows += eq24
+    ctx.progress(6, 7)
+    rows += _eq29_rows()
     ctx.progress(7, 7)
-    text = f"""
+    return SectionResult(SECTION_ID, TITLE, text=_text(**quoted), rows=rows,
+                         parameters={"atol_exact": ATOL_EXACT_CONSTRUCTION,
+                                     "half_unit": HALF_UNIT_TWO_DIGITS})
+
+
+def _text(implied: np.ndarray, n_hat: np.ndarray, target: np.ndarray, gaps: np.ndarray,
+          allowed: np.ndarray) -> str:
+    return f"""
 The fault-tolerance measure of eq. (3) weights the smallest singular value left after each
 locked-joint failure by the normalized failure probabilities of eq. (4). For an isotropic
 Jacobian the post-failure sigma_min of joint i is sigma times the norm of row i of the
@@ -117,6 +149,3 @@ and well within what the two-digit rounding of w alone allows, {allowed.min():.3
 {allowed.max():.3f} per entry (first-order propagation of +-{HALF_UNIT_TWO_DIGITS:g} in every
 weight).
 """
-    return SectionResult(SECTION_ID, TITLE, text=text, rows=rows,
-                         parameters={"atol_exact": ATOL_EXACT_CONSTRUCTION,
-                                  "half_unit": HALF_UNIT_TWO_DIGITS})

@@ -17,7 +17,7 @@ from ...tolerances import (
     ATOL_TWIST_DEG,
     HALF_UNIT_TWO_DIGITS,
 )
-from ..core import ReportContext, ResultRow, SectionResult, row_close
+from ..core import FigureRef, ReportContext, ResultRow, SectionResult, row_close
 
 SECTION_ID = "III.B"
 TITLE = "Robots from the optimal Jacobians: planar 3R (Fig. 1) and positioning 4R (Fig. 2)"
@@ -42,13 +42,10 @@ def _verification_row(section: str, where: str, what: str, target, realized) -> 
                      f"abs {ATOL_REALIZATION:g}", gap <= ATOL_REALIZATION, gap)
 
 
-def run(ctx: ReportContext) -> SectionResult:
+def _fig1(ctx: ReportContext, total: int) -> tuple[list[ResultRow], FigureRef]:
+    """Fig. 1: the planar 3R robots (sigma = 1), their rows and the saved figure."""
     rows: list[ResultRow] = []
-    figures = []
-    # every mode draws Figs. 1 and 2: the coverage table needs them (about 5 s)
-    total = len(FIG1_PROBABILITIES) + len(FIG2_CASES) + 2
     done = 0
-    # --- Fig. 1: planar 3R, sigma = 1 ----------------------------------------------------
     fig1_designs, fig1_titles = [], []
     for k, (case, p) in enumerate(FIG1_PROBABILITIES.items()):
         d = realize_planar(isotropic_jacobian(2, p, 1.0))
@@ -70,7 +67,7 @@ def run(ctx: ReportContext) -> SectionResult:
                            + ", ".join(f"{v:.3f}" for v in d.link_lengths) + "] m")
         done += 1
         ctx.progress(done, total)
-    figures.append(ctx.save_figure(
+    figure = ctx.save_figure(
         planar_designs_figure(fig1_designs, list(FIG1_PROBABILITIES.values()), fig1_titles,
                               title="Fig. 1: optimally fault-tolerant planar 3R robots "
                                     "(sigma = 1); ellipses: end-effector velocities for unit "
@@ -78,10 +75,14 @@ def run(ctx: ReportContext) -> SectionResult:
         "fig1_planar_3r",
         "Fig. 1 reproduced: the planar 3R robots generated from the optimal isotropic "
         "Jacobians, joints coloured by failure probability, with the velocity ellipse before "
-        "failure (solid) and after the most likely failure (dashed).", where="Fig. 1"))
-    done += 1
-    ctx.progress(done, total)
-    # --- Fig. 2: spatial positioning 4R ------------------------------------------------------
+        "failure (solid) and after the most likely failure (dashed).", where="Fig. 1")
+    ctx.progress(done + 1, total)
+    return rows, figure
+
+
+def _fig2(ctx: ReportContext, done: int, total: int) -> tuple[list[ResultRow], FigureRef]:
+    """Fig. 2: the spatial positioning 4R robots, their rows and the saved figure."""
+    rows: list[ResultRow] = []
     fig2_designs = []
     for k, (case, p) in enumerate(FIG2_CASES.items()):
         d = realize_positioning(isotropic_jacobian(3, p, 1.0))
@@ -118,7 +119,7 @@ def run(ctx: ReportContext) -> SectionResult:
         fig2_designs.append(d)
         done += 1
         ctx.progress(done, total)
-    figures.append(ctx.save_figure(
+    figure = ctx.save_figure(
         spatial_designs_figure(fig2_designs, list(FIG2_CASES.values()),
                                [f"({_LETTERS[k]}) {case}" for k, case in enumerate(FIG2_CASES)],
                                title="Fig. 2: optimally fault-tolerant spatial positioning 4R "
@@ -127,10 +128,23 @@ def run(ctx: ReportContext) -> SectionResult:
         "fig2_positioning_4r",
         "Fig. 2 reproduced: positioning 4R robots for equal probabilities (a) and for each "
         "joint failing (b)-(e), with consecutive joint axes orthogonal as in the paper.",
-        where="Fig. 2"))
-    done += 1
-    ctx.progress(done, total)
-    text = f"""
+        where="Fig. 2")
+    ctx.progress(done + 1, total)
+    return rows, figure
+
+
+def run(ctx: ReportContext) -> SectionResult:
+    # every mode draws Figs. 1 and 2: the coverage table needs them (about 5 s)
+    total = len(FIG1_PROBABILITIES) + len(FIG2_CASES) + 2
+    rows1, figure1 = _fig1(ctx, total)
+    rows2, figure2 = _fig2(ctx, len(FIG1_PROBABILITIES) + 1, total)
+    return SectionResult(SECTION_ID, TITLE, text=TEXT, rows=rows1 + rows2,
+                         figures=[figure1, figure2],
+                         parameters={"sigma": 1.0, "atol_exact": ATOL_EXACT_CONSTRUCTION,
+                                     "atol_realization": ATOL_REALIZATION})
+
+
+TEXT = f"""
 Each optimal isotropic Jacobian of Section III.A is turned into a robot (the method of
 reference [17]). A planar column j_i = z x (p_e - p_i) fixes the joint position relative
 to the end effector, so the link lengths are l_i = ||j_i - j_(i+1)|| and l_n = ||j_n||. A
@@ -146,6 +160,3 @@ compared to {ATOL_EXACT_CONSTRUCTION:g}. The paper shows only one member of each
 robots; the drawings of Fig. 2 are ftdesign's choice within the +-90 deg family and need
 not match the paper's pictures (which are not in the text version).
 """
-    return SectionResult(SECTION_ID, TITLE, text=text, rows=rows, figures=figures,
-                         parameters={"sigma": 1.0, "atol_exact": ATOL_EXACT_CONSTRUCTION,
-                                     "atol_realization": ATOL_REALIZATION})

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from typing import Any
 
 import numpy as np
 
@@ -38,9 +39,76 @@ EQUAL_STARTS = {"quick": 8, "default": 32, "full": 256}
 EQUAL_CANDIDATES = {"quick": 1, "default": 4, "full": 4}
 
 
+def _printed_rows(d: Any, design: Any) -> list[ResultRow]:
+    """The design for the printed weights: exact, its weights, eq. (21), (20), the robot."""
+    J = d.jacobian
+    return [
+        ResultRow(
+            "III.C", "eq. (24), footnote 1", "printed weights: exact optimal 7R Jacobian found",
+            "exists (rounded weights)", f"exact: {d.exact}, residual {d.residual:.1e}",
+            f"residual <= {ATOL_EXACT_7R:g}", bool(d.exact), d.residual),
+        row_close(
+            "III.C", "eq. (24), footnote 1", "achieved weights vs printed weights",
+            EQ24_WEIGHTS, d.weights, ATOL_EQ24_WEIGHTS, digits=3),
+        row_close(
+            "III.C", "eq. (21)", "singular values of the computed J vs sqrt(7/3)",
+            np.full(6, SIGMA_7R), singular_values(J), ATOL_7R_CHECKS),
+        row_close(
+            "III.C", "eq. (20)", "computed J: revolute columns (max | ||w||-1 |, |v.w|)",
+            0.0, revolute_defect(J), ATOL_7R_CHECKS, paper_text="0"),
+        row_close(
+            "III.C", "[19], robots issue", "7R robot: Jacobian at q vs computed J (all 6 rows)",
+            0.0, design.verification_error, ATOL_7R_CHECKS, paper_text="0"),
+    ]
+
+
+def _nearest_printed_rows(closest: Any, al: Any) -> list[ResultRow]:
+    """The exact design nearest to the printed eq. (24), against it."""
+    return [
+        ResultRow(
+            "III.C", "eq. (24)", "exact design nearest to printed J: exact",
+            "exact", f"exact: {closest.exact}, residual {closest.residual:.1e}",
+            f"residual <= {ATOL_EXACT_7R:g}", bool(closest.exact), closest.residual),
+        ResultRow(
+            "III.C", "eq. (24)", "nearest exact design vs printed J, up to rotation and signs",
+            "eq. (24), 42 two-digit entries",
+            f"max entry gap {al.max_abs_gap:.4f}, rms {al.rms_gap:.4f}",
+            f"abs {ATOL_EQ24_ENTRIES:g}", bool(al.max_abs_gap <= ATOL_EQ24_ENTRIES),
+            al.max_abs_gap),
+        row_close(
+            "III.C", "eq. (24), footnote 1", "its weights, rounded to two digits",
+            EQ24_WEIGHTS, closest.weights, HALF_UNIT_TWO_DIGITS, digits=3),
+    ]
+
+
+def _equal_rows(eq: Any) -> list[ResultRow]:
+    """Equal probabilities: no exact design found, and the nearest realizable weights."""
+    return [
+        ResultRow(
+            "III.C", "Section III.C, [16]", "equal probabilities: no exact design",
+            "none found", f"exact: {eq.exact}, best residual {eq.target_residual:.3g} "
+            f"({eq.starts} starts)", f"residual > {ATOL_EXACT_7R:g}", not eq.exact,
+            eq.target_residual),
+        ResultRow(
+            "III.C", "beyond the paper", "equal probabilities: nearest realizable weights",
+            "-", f"distance {eq.distance:.4f}, design residual {eq.residual:.1e}, "
+            f"w' = [{', '.join(f'{x:.4f}' for x in eq.weights)}]",
+            f"design residual <= {ATOL_EXACT_7R:g}",
+            bool(eq.residual <= ATOL_EXACT_7R and eq.distance > 0), eq.distance),
+    ]
+
+
+def _figure(ctx: ReportContext, design: Any) -> Any:
+    """The drawing of the 7R robot for the printed weights."""
+    ax = plot_spatial_design(design, probabilities=EQ24_WEIGHTS,
+                             title="Optimal 7R robot for the Section III.C weights")
+    return ctx.save_figure(
+        ax.figure, "s3c_7r_robot",
+        "Joint axes and common normals of the 7R robot realizing the exact optimal Jacobian "
+        "for the printed Section III.C weights (colour: failure probability).")
+
+
 def run(ctx: ReportContext) -> SectionResult:
-    rows: list[ResultRow] = []
-    figures = []
     starts, near_starts = STARTS[ctx.mode]
     # 1. The exact design nearest to the printed eq. (24).
     closest = closest_exact_design(EQ24_JACOBIAN)
@@ -55,64 +123,31 @@ def run(ctx: ReportContext) -> SectionResult:
     how = ("one start, the exact design nearest to eq. (24)" if starts == 0
            else f"seeded random starts (seed {ctx.seed}, up to {starts})")
     ctx.progress(2, 4)
-    J = d.jacobian
-    rows.append(ResultRow(
-        "III.C", "eq. (24), footnote 1", "printed weights: exact optimal 7R Jacobian found",
-        "exists (rounded weights)", f"exact: {d.exact}, residual {d.residual:.1e}",
-        f"residual <= {ATOL_EXACT_7R:g}", bool(d.exact), d.residual))
-    rows.append(row_close(
-        "III.C", "eq. (24), footnote 1", "achieved weights vs printed weights",
-        EQ24_WEIGHTS, d.weights, ATOL_EQ24_WEIGHTS, digits=3))
-    rows.append(row_close(
-        "III.C", "eq. (21)", "singular values of the computed J vs sqrt(7/3)",
-        np.full(6, SIGMA_7R), singular_values(J), ATOL_7R_CHECKS))
-    rows.append(row_close(
-        "III.C", "eq. (20)", "computed J: revolute columns (max | ||w||-1 |, |v.w|)",
-        0.0, revolute_defect(J), ATOL_7R_CHECKS, paper_text="0"))
-    design = realize_spatial(J, name="7R Section III.C")
-    rows.append(row_close(
-        "III.C", "[19], robots issue", "7R robot: Jacobian at q vs computed J (all 6 rows)",
-        0.0, design.verification_error, ATOL_7R_CHECKS, paper_text="0"))
-    first = align_jacobians(J, EQ24_JACOBIAN)
-    rows.append(ResultRow(
-        "III.C", "eq. (24)", "exact design nearest to printed J: exact",
-        "exact", f"exact: {closest.exact}, residual {closest.residual:.1e}",
-        f"residual <= {ATOL_EXACT_7R:g}", bool(closest.exact), closest.residual))
-    rows.append(ResultRow(
-        "III.C", "eq. (24)", "nearest exact design vs printed J, up to rotation and signs",
-        "eq. (24), 42 two-digit entries",
-        f"max entry gap {al.max_abs_gap:.4f}, rms {al.rms_gap:.4f}",
-        f"abs {ATOL_EQ24_ENTRIES:g}", bool(al.max_abs_gap <= ATOL_EQ24_ENTRIES),
-        al.max_abs_gap))
-    rows.append(row_close(
-        "III.C", "eq. (24), footnote 1", "its weights, rounded to two digits",
-        EQ24_WEIGHTS, closest.weights, HALF_UNIT_TWO_DIGITS, digits=3))
+    design = realize_spatial(d.jacobian, name="7R Section III.C")
+    rows = _printed_rows(d, design) + _nearest_printed_rows(closest, al)
     # 3. Equal probabilities.
     eq = optimal_revolute_jacobian(np.full(7, 1 / 7), seed=ctx.seed,
                                    starts=EQUAL_STARTS[ctx.mode],
                                    nearest_starts=near_starts,
                                    candidates=EQUAL_CANDIDATES[ctx.mode])
     ctx.progress(3, 4)
-    rows.append(ResultRow(
-        "III.C", "Section III.C, [16]", "equal probabilities: no exact design",
-        "none found", f"exact: {eq.exact}, best residual {eq.target_residual:.3g} "
-        f"({eq.starts} starts)", f"residual > {ATOL_EXACT_7R:g}", not eq.exact,
-        eq.target_residual))
-    rows.append(ResultRow(
-        "III.C", "beyond the paper", "equal probabilities: nearest realizable weights",
-        "-", f"distance {eq.distance:.4f}, design residual {eq.residual:.1e}, "
-        f"w' = [{', '.join(f'{x:.4f}' for x in eq.weights)}]",
-        f"design residual <= {ATOL_EXACT_7R:g}",
-        bool(eq.residual <= ATOL_EXACT_7R and eq.distance > 0), eq.distance))
+    rows += _equal_rows(eq)
     # 4. The drawing.
-    ax = plot_spatial_design(design, probabilities=EQ24_WEIGHTS,
-                             title="Optimal 7R robot for the Section III.C weights")
-    figures.append(ctx.save_figure(
-        ax.figure, "s3c_7r_robot",
-        "Joint axes and common normals of the 7R robot realizing the exact optimal Jacobian "
-        "for the printed Section III.C weights (colour: failure probability)."))
+    figures = [_figure(ctx, design)]
     ctx.progress(4, 4)
-    text = f"""
+    text = _text(d=d, t_design=t_design, how=how, first=align_jacobians(d.jacobian,
+                                                                        EQ24_JACOBIAN),
+                 al=al, closest=closest, eq=eq)
+    return SectionResult(SECTION_ID, TITLE, text=text, rows=rows, figures=figures,
+                         parameters={"seed": ctx.seed, "starts": starts,
+                                     "nearest_starts": near_starts,
+                                     "atol_exact": ATOL_EXACT_7R,
+                                     "atol_eq24_entries": ATOL_EQ24_ENTRIES})
+
+
+def _text(*, d: Any, t_design: float, how: str, first: Any, al: Any, closest: Any,
+          eq: Any) -> str:
+    return f"""
 A revolute column is [v; omega] with ||omega|| = 1 and v orthogonal to omega (eq. 20), so the
 isotropic Jacobian of eq. (18) is not a 7R Jacobian. ftdesign parameterizes each column by
 eq. (22), fixes ||v_i|| by eq. (23) and solves J J^T = (7/3) I by Levenberg-Marquardt from
@@ -143,8 +178,3 @@ The nearest realizable weights found are at distance {eq.distance:.4f}. This is 
 bound from local searches. It does not prove that no design exists; see docs/7r.md and
 `ftdesign feasibility-7r`.
 """
-    return SectionResult(SECTION_ID, TITLE, text=text, rows=rows, figures=figures,
-                         parameters={"seed": ctx.seed, "starts": starts,
-                                     "nearest_starts": near_starts,
-                                     "atol_exact": ATOL_EXACT_7R,
-                                     "atol_eq24_entries": ATOL_EQ24_ENTRIES})

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any
+
 import numpy as np
 
 from ...kinematics import geometric_jacobian
@@ -31,7 +34,7 @@ from ...tolerances import (
     ATOL_OPTIMIZED_OBJECTIVE,
     ATOL_REALIZATION,
 )
-from ..core import ReportContext, ResultRow, SectionResult, row_close
+from ..core import FigureRef, ReportContext, ResultRow, SectionResult, row_close
 
 SECTION_ID = "III.D"
 TITLE = "Several simultaneous joint failures: planar 4R designs of Fig. 3 (Section III.D.2)"
@@ -43,19 +46,10 @@ STARTS = {"quick": 20, "default": 200, "full": 1000}
 DESIGN_STARTS = {"quick": 4, "default": 32, "full": 128}
 
 
-def run(ctx: ReportContext) -> SectionResult:
+def _fig3a(ctx: ReportContext, dstarts: int) -> tuple[list[ResultRow], Any, Any]:
+    """Fig. 3(a): equal probabilities, the Roberts & Maciejewski (1996) design; the rows,
+    the design and its robot."""
     rows: list[ResultRow] = []
-    figures = []
-    total, done = 7, 0
-    nstarts = STARTS[ctx.mode]
-    dstarts = DESIGN_STARTS[ctx.mode]
-
-    def tick():
-        nonlocal done
-        done += 1
-        ctx.progress(done, total)
-
-    # --- Fig. 3(a): equal probabilities, the Roberts & Maciejewski (1996) design -------------
     p_eq = (0.1, 0.1, 0.1, 0.1)
     da = design_multiple_failures(2, p_eq, failures=2, starts=dstarts, seed=ctx.seed)
     ra = realize_planar(da.jacobian)
@@ -90,8 +84,14 @@ def run(ctx: ReportContext) -> SectionResult:
             f"at the largest {kind} objective (deg)",
             45.0, np.degrees(equal_norm_best_spacing(kind)), ATOL_OPTIMIZED_ANGLE_DEG,
             digits=6))
-    tick()
-    # No locally optimized random start beats it (both objectives).
+    return rows, da, ra
+
+
+def _fig3a_random_starts(ctx: ReportContext, nstarts: int, da: Any, ra: Any,
+                         tick: Callable[[], None]) -> tuple[list[ResultRow], list[FigureRef]]:
+    """No locally optimized random start beats Fig. 3(a) (both objectives); its figures."""
+    rows: list[ResultRow] = []
+    figures = []
     study = random_start_study(2, 4, 2, nstarts, seed=ctx.seed,
                                progress=lambda done, total: tick())
     fig3a = {"weighted": RM4R_WEIGHTED, "worst": RM4R_WORST}
@@ -119,8 +119,13 @@ def run(ctx: ReportContext) -> SectionResult:
             f"Fig. 3(a) check: the objective reached from each of {nstarts} random "
             "isotropic starts after local optimization (sorted), against the Fig. 3(a) value.",
             where="Fig. 3(a)"))
-    tick()
-    # --- Fig. 3(b): joints 1 and 3 certain to fail ------------------------------------------
+    return rows, figures
+
+
+def _fig3b(ctx: ReportContext, dstarts: int) -> tuple[list[ResultRow], FigureRef]:
+    """Fig. 3(b): joints 1 and 3 certain to fail (a closed form), and the optimizer
+    without it."""
+    rows: list[ResultRow] = []
     p_13 = (1.0, 0.0, 1.0, 0.0)
     db = design_multiple_failures(2, p_13, failures=2)
     rb = realize_planar(db.jacobian)
@@ -148,13 +153,17 @@ def run(ctx: ReportContext) -> SectionResult:
         paper_text="zero"))
     fig = multifailure_figure(db, rb, title="Fig. 3(b): planar 4R, joints 1 and 3 certain to "
                               "fail")
-    figures.append(ctx.save_figure(
+    figure = ctx.save_figure(
         fig, "fig3b_planar4r_joints13",
         "Fig. 3(b): joints 1 and 3 are certain to fail; their Jacobian columns vanish, so the "
         "end effector lies on both of their axes (joints 1 and 3 coincide with it), and "
-        "after they lock the robot keeps sigma_min = sigma = 1.", where="Fig. 3(b)"))
-    tick()
-    # --- Checks of the optimizer on known answers: k = 1 against eq. (15) / (29) ------------
+        "after they lock the robot keeps sigma_min = sigma = 1.", where="Fig. 3(b)")
+    return rows, figure
+
+
+def _single_failure_rows(ctx: ReportContext) -> list[ResultRow]:
+    """The optimizer on known answers: k = 1 against eq. (15) / (29)."""
+    rows: list[ResultRow] = []
     for m, p in ((2, (0.2, 0.5, 0.3)), (4, (0.9, 0.1, 0.1, 0.1, 0.1, 0.1))):
         d1 = design_multiple_failures(m, p, failures=1, starts=4, seed=ctx.seed,
                                       closed_form=False)
@@ -164,8 +173,12 @@ def run(ctx: ReportContext) -> SectionResult:
             f"optimizer with k = 1, {m}x{len(p)}, p = {list(p)}: F against the closed form",
             optimal_fault_tolerance(p, 1.0, len(p) - m), d1.objective, ATOL_OPTIMIZED_OBJECTIVE,
             digits=10))
-    tick()
-    # --- Extension: spatial positioning 5R, two failures, realized --------------------------
+    return rows
+
+
+def _positioning_5r_rows(ctx: ReportContext, dstarts: int) -> list[ResultRow]:
+    """Extension: a spatial positioning 5R for two failures, realized and re-measured."""
+    rows: list[ResultRow] = []
     d5 = design_multiple_failures(3, (0.05, 0.1, 0.15, 0.2, 0.1), failures=2,
                                   starts=dstarts, seed=ctx.seed)
     r5 = realize_positioning(d5.jacobian)
@@ -179,10 +192,42 @@ def run(ctx: ReportContext) -> SectionResult:
         "positioning 5R: F recomputed from the realized robot's Jacobian",
         d5.objective, objective_value(geometric_jacobian(r5.robot, r5.q)[:3], d5.probabilities,
                                       2, "weighted"), ATOL_REALIZATION, digits=10))
+    return rows
+
+
+def run(ctx: ReportContext) -> SectionResult:
+    total, done = 7, 0
+    nstarts = STARTS[ctx.mode]
+    dstarts = DESIGN_STARTS[ctx.mode]
+
+    def tick():
+        nonlocal done
+        done += 1
+        ctx.progress(done, total)
+
+    rows, da, ra = _fig3a(ctx, dstarts)
+    tick()
+    more, figures = _fig3a_random_starts(ctx, nstarts, da, ra, tick)
+    rows += more
+    tick()
+    more, figure = _fig3b(ctx, dstarts)
+    rows += more
+    figures.append(figure)
+    tick()
+    rows += _single_failure_rows(ctx)
+    tick()
+    rows += _positioning_5r_rows(ctx, dstarts)
     tick()
     perpendicular = " and ".join(
         "{" + ",".join(str(j + 1) for j in S) + "}" for S in perpendicular_failure_pairs(da))
-    text = f"""
+    return SectionResult(SECTION_ID, TITLE, text=_text(dstarts, nstarts, perpendicular),
+                         rows=rows, figures=figures,
+                         parameters={"random_starts": nstarts, "design_starts": dstarts,
+                                     "mu_final": MU_FINAL, "seed": ctx.seed})
+
+
+def _text(dstarts: int, nstarts: int, perpendicular: str) -> str:
+    return f"""
 With k simultaneous failures the post-failure sigma_min of an isotropic J = sigma Q is
 sigma * sigma_min(N_S), where N_S holds the null-space rows of the failed joints: their
 angles matter, not only their norms, so eq. (15) has no counterpart. ftdesign maximizes the
@@ -211,7 +256,3 @@ way to reach it; a zero planar column puts the end effector on that joint's axis
 optimizer, run without this fast path, converges to it as well. With k = 1 the optimizer
 recovers eq. (15) and eq. (29) to {ATOL_OPTIMIZED_OBJECTIVE:g}.
 """
-    return SectionResult(SECTION_ID, TITLE, text=text, rows=rows, figures=figures,
-                         parameters={"random_starts": nstarts, "design_starts": dstarts,
-                                     "mu_final": MU_FINAL, "seed": ctx.seed})
-

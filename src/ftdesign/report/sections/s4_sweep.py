@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ...executor import make_executor
@@ -29,7 +31,7 @@ from ...tolerances import (
     ATOL_SWEEP_FAMILY,
     FIG7_MIN_SPREAD_DEG,
 )
-from ..core import ReportContext, ResultRow, SectionResult, row_close
+from ..core import FigureRef, ReportContext, ResultRow, SectionResult, row_close
 
 SECTION_ID = "IV"
 TITLE = "Design for several cases of failure probabilities (Section IV, Figs. 4-7)"
@@ -45,16 +47,11 @@ RESOLUTION = {
 }
 
 
-def run(ctx: ReportContext) -> SectionResult:
-    step, points, samples, backend = RESOLUTION[ctx.mode]
-    spec = SweepSpec(step=step, points=points, manifold_samples=samples, backend=backend)
-    workers = 1 if ctx.mode == "quick" else None
-    with make_executor(workers) as ex:
-        res = run_sweep(spec, executor=ex, progress=ctx.progress)
+def _fig4_rows(res: Any) -> tuple[list[ResultRow], dict[str, Any]]:
+    """Fig. 4: the optimal family on l3 = 0.4, and the same location losing nothing; the
+    rows and the numbers the text quotes."""
     L = res.link_lengths
     rows: list[ResultRow] = []
-
-    # Fig. 4: the optimal family.
     F = res.objective("same")
     fam = optimal_family(F)
     gap = float(np.max(np.abs(L[fam, 2] - FIG4_OPTIMAL_L3)))
@@ -73,7 +70,12 @@ def run(ctx: ReportContext) -> SectionResult:
         "no loss of optimality", f"max F_any - F_same = {dF:.2e}", f"abs {ATOL_SWEEP_FAMILY:g}",
         bool(dF <= ATOL_SWEEP_FAMILY), dF))
 
-    # Fig. 5: functional dependencies of each component (each maximized on its own).
+    return rows, {"F": F, "fam": fam, "margin": margin, "dF": dF}
+
+
+def _fig5_rows(res: Any) -> tuple[list[ResultRow], list[str]]:
+    """Fig. 5: functional dependencies of each component (each maximized on its own)."""
+    rows: list[ResultRow] = []
     spreads = []
     for dep in fig5_dependences(res, "any"):
         spreads.append(f"{dep.where} {100 * dep.relative:.2g}%")
@@ -83,6 +85,14 @@ def run(ctx: ReportContext) -> SectionResult:
             f"spread {dep.spread:.2e} of range {dep.span:.3f} ({100 * dep.relative:.2f}%)",
             f"rel {dep.rtol:g}", dep.holds, dep.relative))
 
+    return rows, spreads
+
+
+def _fig6_fig7_rows(res: Any, spec: SweepSpec) -> tuple[list[ResultRow], Any, Any,
+                                                        dict[str, float]]:
+    """Figs. 6 and 7: the configurations of two designs; the rows, both designs and their
+    spreads."""
+    rows: list[ResultRow] = []
     # Fig. 6: configurations of l = [0.3, 0.3, 0.4], compared modulo the base rotation.
     d6 = res.design(res.find(FIG6_LINK_LENGTHS), "same")
     q6 = np.degrees(align_base_rotation(d6, np.radians(FIG6_CONFIG_EQUAL_AND_JOINT2_DEG)))
@@ -105,7 +115,12 @@ def run(ctx: ReportContext) -> SectionResult:
         f"{spread7:.1f} deg (Fig. 6 design: {spread6:.1f} deg)",
         f">= {FIG7_MIN_SPREAD_DEG:g} deg", bool(spread7 >= FIG7_MIN_SPREAD_DEG), spread7))
 
-    figures = [
+    return rows, d6, d7, {"spread6": spread6, "spread7": spread7}
+
+
+def _figures(ctx: ReportContext, res: Any, d6: Any, d7: Any) -> list[FigureRef]:
+    """Figs. 4 to 7."""
+    return [
         ctx.save_figure(objective_figure(res, "same"), "s4_fig4_objective",
                         "Fig. 4: objective of eq. (30) over (l1, l2) with all cases at the "
                         f"same location; red circles: designs within {ATOL_SWEEP_FAMILY:g} of "
@@ -119,8 +134,32 @@ def run(ctx: ReportContext) -> SectionResult:
                         "Fig. 7: l = [0.43, 0.29, 0.28] in the optimal configuration of each "
                         "component (same end-effector location)"),
     ]
+
+
+def run(ctx: ReportContext) -> SectionResult:
+    step, points, samples, backend = RESOLUTION[ctx.mode]
+    spec = SweepSpec(step=step, points=points, manifold_samples=samples, backend=backend)
+    workers = 1 if ctx.mode == "quick" else None
+    with make_executor(workers) as ex:
+        res = run_sweep(spec, executor=ex, progress=ctx.progress)
+    rows, fig4 = _fig4_rows(res)
+    more, spreads = _fig5_rows(res)
+    rows += more
+    more, d6, d7, spread = _fig6_fig7_rows(res, spec)
+    rows += more
+    figures = _figures(ctx, res, d6, d7)
     p = res.parameters
-    text = f"""
+    text = _text(ctx, res, step=step, points=points, samples=samples, spreads=spreads,
+                 **fig4, **spread)
+    return SectionResult(SECTION_ID, TITLE, text=text, rows=rows, figures=figures,
+                         parameters=dict(p, mode=ctx.mode, seconds=round(res.seconds, 2)))
+
+
+def _text(ctx: ReportContext, res: Any, *, step: float, points: int, samples: int,
+          spreads: list[str], F: Any, fam: Any, margin: float, dF: float, spread6: float,
+          spread7: float) -> str:
+    p = res.parameters
+    return f"""
 Every design with link lengths on a grid of step {step:g} summing to one
 ({p['designs']} designs) is evaluated for the four cases of eq. (30): equal failure
 probabilities, then each joint certain to fail. For each design, {points} workspace points
@@ -153,5 +192,3 @@ effector), the tie is broken toward the equal case's configuration.
 Fig. 7: for l = [0.43, 0.29, 0.28] the four configurations differ by up to
 {spread7:.0f} degrees, against {spread6:.0f} degrees for the Fig. 6 robot.
 """
-    return SectionResult(SECTION_ID, TITLE, text=text, rows=rows, figures=figures,
-                         parameters=dict(p, mode=ctx.mode, seconds=round(res.seconds, 2)))
