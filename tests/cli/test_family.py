@@ -132,4 +132,4 @@ def test_members_option_selects_members(capsys, design_file):
     assert [m["member"] for m in doc["members"]] == [3, 1]
     assert doc["counts"]["robots"] == 3  # the counts describe the whole family
     code, _, err = run(capsys, "family", design_file, "--members", 4)
-    assert code == 2 and "member indices" in err
+    assert code == 2 and "--members must be numbers from 1 to 3" in err and "got 4" in err

@@ -36,7 +36,7 @@ def run_json(capsys, *args):
 
 def check(doc, command):
     """Validate ``doc`` and the meaning of the common keys."""
-    version = {"design": 2, "reproduce": 2}.get(command, 1)  # docs/json.md says what changed
+    version = {"design": 2, "reproduce": 2, "workspace": 2}.get(command, 1)  # docs/json.md says what changed
     assert doc["schema"] == schema_id(command) == f"ftdesign/{command}/{version}"
     jsonschema.Draft202012Validator(load_schema(command)).validate(doc)
     validate(doc)  # the package helper agrees

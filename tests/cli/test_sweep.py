@@ -94,7 +94,8 @@ def test_custom_cases_and_joint_limits(capsys):
 @pytest.mark.parametrize("extra, match", [
     (["--scheduler", "tcp://127.0.0.1:9"], "either --workers or --scheduler"),
     (["--joint-limits", "0", "1"], "2 values per joint"),
-    (["--joint-limits", "10", "0", "0", "1", "0", "1"], "lo <= hi"),
+    (["--joint-limits", "10", "0", "0", "1", "0", "1"],
+     "--joint-limits of joint 1 must have LO <= HI, got 10 0 (deg)"),
     (["--probabilities", "1", "0"], "3 values per case"),
     (["--probabilities", "-1", "1", "1"], "non-negative"),
     (["--case-weights", "1", "1"], "case_weights must have 4 values"),

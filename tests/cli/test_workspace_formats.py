@@ -122,7 +122,7 @@ def assert_same(a, b, where="document"):
 
 def comparable(doc):
     """The document without where the arm came from and without wall-clock timings."""
-    out = {k: v for k, v in doc.items() if k != "input"}
+    out = {k: v for k, v in doc.items() if k not in ("input", "ignored_constraints")}
     out["details"] = {k: v for k, v in doc["details"].items() if k != "timings"}
     return out
 

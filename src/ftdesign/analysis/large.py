@@ -49,19 +49,21 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._compiled import resolve_backend
 from ..checks import check_count
-from ..kinematics.chain import KinematicChain, check_configurations
+from ..kinematics.chain import KinematicChain
 from ..kinematics.task import TaskSpace, task_space
 from ..limits import MAX_CONFIGURATIONS
 from ..measures import concatenate_rows, take_rows
 from ..outputs import atomic_path, to_jsonable
 from ..progress import ProgressCallback, no_progress
-from .workspace import WorkspaceAnalysis, analyze_configurations, summarize
+from .request import AnalysisRequest, check_analysis_request
+from .workspace import WorkspaceAnalysis, measure_checked, summarize
 
 __all__ = [
     "DEFAULT_CHUNK",
     "COLUMNS_SCHEMA",
     "SampledConfigurations",
     "analyze_in_chunks",
+    "analyze_request",
     "concatenate",
     "SummaryAccumulator",
     "ColumnWriter",
@@ -120,11 +122,10 @@ class SampledConfigurations:
 
 
 def _chunk(chain: KinematicChain, q: NDArray[np.float64], task: TaskSpace,
-           probabilities: NDArray[np.float64] | None, failures: int,
+           probabilities: NDArray[np.float64], failures: int,
            backend: str) -> WorkspaceAnalysis:
-    """One chunk on the resolved ``backend`` (runs in a worker process, too)."""
-    return analyze_configurations(chain, q, task=task, probabilities=probabilities,
-                                  failures=failures, backend=backend)
+    """One chunk of a checked request on the resolved ``backend`` (in a worker, too)."""
+    return measure_checked(chain, q, task, probabilities, failures, backend=backend)
 
 
 def analyze_in_chunks(
@@ -135,6 +136,9 @@ def analyze_in_chunks(
 ) -> Iterator[tuple[int, WorkspaceAnalysis]]:
     """:func:`~ftdesign.analysis.analyze_configurations` of consecutive chunks, in order.
 
+    The inputs are checked once, now (:func:`~ftdesign.analysis.request.
+    check_analysis_request`), and the chunks are run by :func:`analyze_request`.
+
     Parameters
     ----------
     chain : KinematicChain
@@ -143,6 +147,35 @@ def analyze_in_chunks(
         The configurations, or a sampler that draws them chunk by chunk.
     task, probabilities, failures
         As for :func:`~ftdesign.analysis.analyze_configurations`.
+    chunk, workers, scheduler, backend, progress
+        As for :func:`analyze_request`.
+
+    Returns
+    -------
+    iterator of (int, WorkspaceAnalysis)
+        As for :func:`analyze_request`.
+    """
+    from ..arm import arm_from_chain
+
+    task = task if isinstance(task, TaskSpace) else task_space(task)
+    arm = arm_from_chain(chain, task=task, probabilities=probabilities)
+    request = check_analysis_request(arm, configurations, failures=failures)
+    return analyze_request(request, chunk=chunk, workers=workers, scheduler=scheduler,
+                           backend=backend, progress=progress)
+
+
+def analyze_request(
+    request: AnalysisRequest, *, chunk: int = DEFAULT_CHUNK, workers: int | None = None,
+    scheduler: str | None = None, backend: str = "auto",
+    progress: ProgressCallback | None = None,
+) -> Iterator[tuple[int, WorkspaceAnalysis]]:
+    """The analysis of a checked request, chunk by chunk, in order; nothing is checked again.
+
+    Parameters
+    ----------
+    request : AnalysisRequest
+        From :func:`~ftdesign.analysis.request.check_analysis_request`. Its chain must
+        pickle when chunks run in other processes (URDF, DH and MJCF chains do).
     chunk : int
         Configurations per chunk.
     workers : int or None
@@ -166,44 +199,40 @@ def analyze_in_chunks(
     -----
     At most two chunks per worker are in flight, so memory stays bounded whatever ``N``.
     """
-    from ..executor import make_executor
-
-    task = task if isinstance(task, TaskSpace) else task_space(task)
-    if isinstance(configurations, SampledConfigurations):
-        sampled = configurations
-    else:
-        q_all = check_configurations(configurations, chain, "configurations")
-        if q_all.ndim != 2 or len(q_all) == 0:
-            raise ValueError(f"configurations must have shape (N, {chain.n}) with N >= 1, "
-                             f"got shape {q_all.shape}")
     if isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)) or chunk < 1:
         raise ValueError(f"chunk must be a positive integer, got {chunk!r}")
-    N = len(configurations) if isinstance(configurations, SampledConfigurations) else len(q_all)
+    resolved = resolve_backend(backend, batch=request.count)
+    return _run(request, int(chunk), workers, scheduler, resolved, progress or no_progress)
+
+
+def _run(request: AnalysisRequest, chunk: int, workers: int | None, scheduler: str | None,
+         resolved: str, report: ProgressCallback) -> Iterator[tuple[int, WorkspaceAnalysis]]:
+    from ..executor import make_executor
+
+    chain, task, p, k = request.chain, request.task, request.probabilities, request.failures
+    configurations, N = request.configurations, request.count
 
     def rows(start: int) -> NDArray[np.float64]:
-        if isinstance(configurations, SampledConfigurations):
-            return sampled.take(start + chunk)
-        return q_all[start:start + chunk]
+        if request.sampled:
+            return configurations.take(start + chunk)
+        return configurations[start:start + chunk]
 
-    resolved = resolve_backend(backend, batch=N)
-    p = None if probabilities is None else np.asarray(probabilities, dtype=float)
-    report = progress or no_progress
-    starts = list(range(0, N, int(chunk)))
+    starts = list(range(0, N, chunk))
     report(0, N)
     if workers is None and scheduler is None:
         workers = 1
     with make_executor(workers, scheduler) as pool:
         if pool is None:
             for start in starts:
-                yield start, _chunk(chain, rows(start), task, p, failures, resolved)
+                yield start, _chunk(chain, rows(start), task, p, k, resolved)
                 report(min(start + chunk, N), N)
             return
         depth = 2 * max(1, int(workers or os.cpu_count() or 1))
         pending: deque = deque()
         queue = iter(starts)
         for start in queue:
-            pending.append((start, pool.submit(_chunk, chain, rows(start), task, p,
-                                               failures, resolved)))
+            pending.append((start, pool.submit(_chunk, chain, rows(start), task, p, k,
+                                               resolved)))
             if len(pending) >= depth:
                 break
         while pending:
@@ -211,8 +240,8 @@ def analyze_in_chunks(
             a = future.result()
             nxt = next(queue, None)
             if nxt is not None:
-                pending.append((nxt, pool.submit(_chunk, chain, rows(nxt), task, p,
-                                                 failures, resolved)))
+                pending.append((nxt, pool.submit(_chunk, chain, rows(nxt), task, p, k,
+                                                 resolved)))
             yield start, a
             report(min(start + chunk, N), N)
 

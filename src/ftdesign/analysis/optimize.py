@@ -224,6 +224,17 @@ def pose_target(target: ArrayLike) -> tuple[NDArray[np.float64], str]:
                      f"got {v.size}")
 
 
+def _target_text(T: NDArray[np.float64], constraint: str) -> str:
+    """The target as the user gave it: X Y Z, and roll, pitch, yaw when the pose is held."""
+    text = str(np.round(T[:3, 3], 6).tolist())
+    if constraint != "pose":
+        return text
+    from scipy.spatial.transform import Rotation  # scipy: not at import (CLI start-up)
+
+    rpy = Rotation.from_matrix(T[:3, :3]).as_euler("xyz")
+    return f"{text} with roll, pitch, yaw {np.round(rpy, 6).tolist()} rad"
+
+
 def pose_error(T: ArrayLike, target: ArrayLike, constraint: str = "pose") -> NDArray[np.float64]:
     """Residual of poses ``T`` from ``target``: position difference, then rotation vector.
 
@@ -414,7 +425,7 @@ def optimize_at_pose(
         best_err = min(float(np.linalg.norm(prob.full_residual(prob.project(c))[:3]))
                        for c in candidates[:3])
         raise ValueError(
-            f"target pose {np.round(T[:3, 3], 6).tolist()} ({constraint}) is not reachable "
+            f"target pose {_target_text(T, constraint)} ({constraint}) is not reachable "
             f"within the joint limits from {len(candidates)} starts (smallest position "
             f"error {best_err:.3g} m)"
         )

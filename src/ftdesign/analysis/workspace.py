@@ -511,6 +511,22 @@ def analyze_configurations(
     if k > 1:
         failure_set_weights(p, chain.n, k)  # fails now if fewer than k joints can fail
     check_workspace_size(len(q), chain.n, task.m, failures=k)
+    return measure_checked(chain, q, task, p, k, backend=backend, progress=progress)
+
+
+def measure_checked(
+    chain: KinematicChain, q: NDArray[np.float64], task: TaskSpace,
+    probabilities: NDArray[np.float64], failures: int, *, backend: str = "auto",
+    progress: ProgressCallback | None = None,
+) -> WorkspaceAnalysis:
+    """:func:`analyze_configurations` of inputs that are already checked (no check again).
+
+    The core that :func:`analyze_configurations` runs after its checks, and that each
+    chunk of :func:`ftdesign.analysis.large.analyze_request` runs: ``q`` of shape (N, n),
+    N >= 1, finite; a redundant ``task``; ``probabilities`` of shape (n,); ``failures`` a
+    valid k. See :func:`ftdesign.analysis.request.check_analysis_request`.
+    """
+    p, k = probabilities, failures
     report = progress or no_progress
     N = len(q)
     J = np.empty((N, 6, chain.n))

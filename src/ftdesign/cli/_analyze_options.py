@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any
+
+from ._common import UsageFailure
 
 
 @dataclass(frozen=True)
@@ -46,6 +49,45 @@ class AnalyzeOptions:
     workers: int | None = None
     scheduler: str | None = None
     backend: str = "auto"
+    strict_limits: bool = False
+    given: frozenset[str] = field(default_factory=frozenset)
+
+    @classmethod
+    def from_click(cls, ctx: Any, values: dict[str, Any]) -> AnalyzeOptions:
+        """The options of a click call: ``values`` and which of them the user typed."""
+        import click
+
+        typed = frozenset(name for name in values
+                          if ctx.get_parameter_source(name) not in (
+                              click.core.ParameterSource.DEFAULT, None))
+        return cls(**values, given=typed)
+
+    def robot_input(self) -> Any:
+        """The robot options as a :class:`~ftdesign.interop.arm.RobotInput`."""
+        from ..interop.arm import RobotInput
+
+        return RobotInput(dh=self.dh_file, urdf=self.urdf_file, mjcf=self.mjcf_file,
+                          xacro=self.xacro_file, xacro_args=tuple(self.xacro_args),
+                          ee=self.ee_frame)
+
+    def refuse_without_effect(self) -> None:
+        """Refuse the robot-path options that would do nothing (issue 25 item 10)."""
+        if self.task_mask is not None and "task" in self.given:
+            raise UsageFailure("give either --task or --task-mask, not both")
+        if self.optimize_pose is None and "starts" in self.given:
+            raise UsageFailure("--starts counts the optimizer starts of --optimize-pose; give "
+                               "--optimize-pose too")
+        if self.configurations_file is not None:
+            if self.samples is not None:
+                raise UsageFailure("give either --samples or --configurations, not both")
+            if "seed" in self.given and self.optimize_pose is None:
+                raise UsageFailure("--seed has no effect here: --configurations are analysed "
+                                   "as given; it seeds --samples and --optimize-pose")
+        elif self.strict_limits:
+            raise UsageFailure("--strict-limits checks --configurations; sampled "
+                               "configurations lie inside the joint limits")
+        if self.mission_time is not None and not (self.mtbf or self.failure_rates):
+            raise UsageFailure("--mission-time goes with --mtbf or --failure-rates")
 
     def robots_given(self) -> list[str]:
         """The robot options given: ``--urdf``, ``--mjcf``, ``--xacro``, ``--dh``."""
@@ -62,5 +104,9 @@ class AnalyzeOptions:
                       "--optimize-pose": self.optimize_pose, "--threshold": self.threshold,
                       "--plot": self.plot_dir, "--html": self.html_file,
                       "--xacro-arg": self.xacro_args or None, "--out": self.out_file,
-                      "--workers": self.workers, "--scheduler": self.scheduler}
-        return [k for k, v in robot_only.items() if v is not None]
+                      "--workers": self.workers, "--scheduler": self.scheduler,
+                      "--strict-limits": self.strict_limits or None}
+        typed = {"--task": "task", "--length-scale": "length_scale", "--seed": "seed",
+                 "--starts": "starts", "--top": "top"}
+        return ([k for k, v in robot_only.items() if v is not None]
+                + [o for o, name in typed.items() if name in self.given])

@@ -20,6 +20,7 @@ __all__ = [
     "emit_json",
     "document",
     "check_plot_path",
+    "check_figure_paths",
     "progress_bar",
     "console",
     "one_line",
@@ -127,6 +128,22 @@ def check_plot_path(path: str | None, option: str = "--plot") -> None:
 
     if not str(path).lower().endswith(tuple(f".{f}" for f in FIGURE_FORMATS)):
         raise UsageFailure(f"{option} must name a .png, .svg or .pdf file, got {path!r}")
+
+
+def check_figure_paths(folder: str, stems: Any, option: str = "--plot", fmt: str = "png"
+                       ) -> None:
+    """Refuse, before any work, a figure folder where one of the figures ``<stem>.<fmt>``
+    could not be written (a folder in its place, say), so that a refused run writes
+    nothing."""
+    from pathlib import Path
+
+    from ..outputs import check_output_path
+
+    for stem in stems:
+        try:
+            check_output_path(Path(folder) / f"{stem}.{fmt}", option)
+        except ValueError as exc:
+            raise UsageFailure(str(exc)) from None
 
 
 def console() -> Any:

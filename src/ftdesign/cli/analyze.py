@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 from typing import Any
 
@@ -10,9 +11,17 @@ import numpy as np
 
 from ..kinematics.task import TASK_PRESETS
 from ._analyze_options import AnalyzeOptions
-from ._common import UsageFailure, console, document, emit_json, progress_bar
+from ._common import (
+    UsageFailure,
+    check_figure_paths,
+    console,
+    document,
+    emit_json,
+    one_line,
+    progress_bar,
+)
 from ._options import OutputPath, VariadicOption, floats
-from ._robot_input import check_xacro_args, load_robot_file, require_ee, robot_file_options
+from ._robot_input import robot_file_options
 
 #: Configurations sampled when neither --samples nor --configurations is given.
 DEFAULT_SAMPLES = 2000
@@ -53,6 +62,10 @@ DEFAULT_SAMPLES = 2000
 @click.option("--configurations", "configurations_file", type=click.Path(dir_okay=False),
               help="Configurations to analyse instead of sampling: .csv, .npy (or .json), "
                    "one per row, radians (m for prismatic joints).")
+@click.option("--strict-limits", "strict_limits", is_flag=True,
+              help="Refuse --configurations outside the robot's joint limits (default: warn "
+                   "on stderr, naming the first row and joint; configurations are radians, "
+                   "metres for prismatic joints).")
 @click.option("--optimize-pose", "optimize_pose", cls=VariadicOption,
               metavar="X Y Z [ROLL PITCH YAW]",
               help="Optimize the configuration at this end-effector target: X Y Z (position "
@@ -97,7 +110,7 @@ def analyze(**options: Any) -> None:
     The task (--task) is what the robot is asked to do; a robot designed by 'ftdesign
     design --robot KIND' is built for the task of its kind: planar -> planar,
     positioning -> position, spatial -> full."""
-    opts = AnalyzeOptions(**options)
+    opts = AnalyzeOptions.from_click(click.get_current_context(), options)
     robots = opts.robots_given()
     if opts.jacobian_file is not None and robots:
         raise UsageFailure(f"give either --jacobian or a robot ({' / '.join(robots)}), "
@@ -154,33 +167,47 @@ def _print_jacobian_analysis(doc: dict) -> None:
 # --------------------------------------------------------------------------- robot path
 
 
-def _load_chain(opts: AnalyzeOptions) -> Any:
+#: The figures of --plot, by file stem (``along_configurations`` with --configurations).
+ANALYZE_FIGURES = ("measure_histogram", "workspace_map", "post_failure_sigma_min")
+
+
+def _load_arm(opts: AnalyzeOptions) -> tuple[Any, dict]:
+    """The checked arm (chain, task rows, probabilities) and ``probability_source``."""
+    from ..arm import arm_with
+    from ..interop.arm import load_arm
+    from ..kinematics.task import task_space
+
     robots = opts.robots_given()
     if len(robots) > 1:
         raise UsageFailure(f"give either {' or '.join(robots)}, not both" if len(robots) == 2
                            else f"give only one of {', '.join(robots)}")
-    check_xacro_args(opts.xacro_file, opts.xacro_args)
-    if robots[0] != "--dh":
-        require_ee(robots[0], opts.ee_frame)
-        path = {"--urdf": opts.urdf_file, "--mjcf": opts.mjcf_file,
-                "--xacro": opts.xacro_file}[robots[0]]
-        return load_robot_file(robots[0], path, opts.ee_frame, opts.xacro_args)
-    if opts.ee_frame is not None:
-        raise UsageFailure("--ee goes with --urdf, --mjcf or --xacro; a DH table ends at its "
-                           "tool frame")
-    from ..interop.dh import load_dh
+    try:
+        task = task_space(opts.task_mask if opts.task_mask is not None else opts.task,
+                          opts.length_scale)
+    except ValueError:
+        if opts.task_mask is None:
+            raise UsageFailure(f"--length-scale must be a positive finite length in metres, "
+                               f"got {opts.length_scale:g}") from None
+        raise UsageFailure(f"--task-mask must name distinct rows from x, y, z, rx, ry, rz "
+                           f"(e.g. x,y,rz) or give six 0/1 values (e.g. 110001), got "
+                           f"{opts.task_mask}") from None
+    try:
+        arm = load_arm(opts.robot_input(), allowed=("--dh", "--urdf", "--mjcf", "--xacro"),
+                       noun="robot", task=task)
+        p, source = _probabilities(arm, opts)
+        return arm_with(arm, probabilities=p), source
+    except ValueError as exc:
+        raise UsageFailure(str(exc)) from None
 
-    return load_dh(opts.dh_file)
 
-
-def _count_check(values: list[float], chain: Any, option: str) -> None:
-    if len(values) != chain.n:
-        names = ", ".join(chain.joint_names[:8]) + (", ..." if chain.n > 8 else "")
+def _count_check(values: list[float], arm: Any, option: str) -> None:
+    if len(values) != arm.n:
+        names = ", ".join(arm.chain.joint_names[:8]) + (", ..." if arm.n > 8 else "")
         raise UsageFailure(f"{option} has {len(values)} values but the chain of "
-                           f"{chain.name or 'the robot'} has {chain.n} joints ({names})")
+                           f"{arm.name or 'the robot'} has {arm.n} joints ({names})")
 
 
-def _probabilities(chain: Any, opts: AnalyzeOptions) -> tuple[np.ndarray, dict]:
+def _probabilities(arm: Any, opts: AnalyzeOptions) -> tuple[np.ndarray, dict]:
     """The joint failure probabilities and where they came from (``probability_source``)."""
     from ..checks import check_probabilities
     from ..probabilities import (
@@ -193,106 +220,120 @@ def _probabilities(chain: Any, opts: AnalyzeOptions) -> tuple[np.ndarray, dict]:
                             ("--failure-rates", opts.failure_rates)) if v is not None]
     if len(given) > 1:
         raise UsageFailure(f"give only one of {', '.join(given)}")
-    if opts.mission_time is not None and not (opts.mtbf or opts.failure_rates):
-        raise UsageFailure("--mission-time goes with --mtbf or --failure-rates")
     if opts.probabilities is not None:
         p = floats(opts.probabilities, "--probabilities")
-        _count_check(p, chain, "--probabilities")
-        return check_probabilities(p, chain.n), {"kind": "given"}
+        _count_check(p, arm, "--probabilities")
+        return check_probabilities(p, arm.n, "--probabilities"), {"kind": "given"}
     for option, values, fn, key in (("--mtbf", opts.mtbf, probabilities_from_mtbf, "mtbf"),
                                     ("--failure-rates", opts.failure_rates,
                                      probabilities_from_failure_rates, "failure_rates")):
         if values is None:
             continue
         v = floats(values, option)
-        _count_check(v, chain, option)
+        _count_check(v, arm, option)
         if opts.mission_time is None:
             raise UsageFailure(f"{option} needs --mission-time T (same time unit)")
-        return (fn(v, opts.mission_time, chain.n),
+        return (fn(v, opts.mission_time, arm.n),
                 {"kind": key, key: v, "mission_time": opts.mission_time})
-    return probabilities_or_equal(None, chain.n), {"kind": "equal"}
+    return probabilities_or_equal(None, arm.n), {"kind": "equal"}
 
 
-def _configurations(chain: Any, opts: AnalyzeOptions,
-                    sampler: bool = False) -> tuple[Any, dict]:
-    """The configurations to analyse and where they came from (``configurations``); with
-    ``sampler``, sampled ones come as a :class:`~ftdesign.analysis.large.SampledConfigurations`
-    (drawn chunk by chunk)."""
+def _configurations(arm: Any, opts: AnalyzeOptions) -> tuple[Any, dict]:
+    """The configurations to analyse and where they came from (``configurations``): a
+    file's rows (checked against the joint limits), or a sampler that draws them chunk by
+    chunk."""
     from ..analysis.large import SampledConfigurations
-    from ..analysis.workspace import sample_configurations
     from ..interop.matrix import load_matrix
 
     if opts.configurations_file is not None:
-        if opts.samples is not None:
-            raise UsageFailure("give either --samples or --configurations, not both")
         q = load_matrix(opts.configurations_file)
-        if q.shape[1] != chain.n:
+        if q.shape[1] != arm.n:
             raise UsageFailure(f"{opts.configurations_file}: {q.shape[1]} values per row but "
-                               f"the chain has {chain.n} joints")
+                               f"the chain has {arm.n} joints")
+        _check_inside_limits(q, arm, opts)
         return q, {"kind": "file", "file": opts.configurations_file, "count": len(q)}
     count = DEFAULT_SAMPLES if opts.samples is None else opts.samples
     if count < 1:
         raise UsageFailure(f"--samples must be at least 1, got {count}")
-    source = {"kind": "sampled", "count": count, "seed": opts.seed}
-    if sampler:
-        return SampledConfigurations(chain, count, opts.seed), source
-    return sample_configurations(chain, count, opts.seed), source
+    try:
+        sampler = SampledConfigurations(arm.chain, count, opts.seed)
+    except ValueError as exc:
+        raise UsageFailure(f"--{exc}" if str(exc).startswith("samples ") else str(exc)
+                           ) from None
+    return sampler, {"kind": "sampled", "count": count, "seed": opts.seed}
+
+
+def _check_inside_limits(q: np.ndarray, arm: Any, opts: AnalyzeOptions) -> None:
+    """Warn (or, with --strict-limits, refuse) when a configuration leaves the limits: a
+    user who typed degrees gets values far outside (issue 25 item 7)."""
+    from ..analysis.request import outside_limits
+    from ..interop.arm import limits_to_user
+
+    hit = outside_limits(q, arm)
+    if hit is None:
+        return
+    row, j = hit
+    unit = "m" if arm.joint_types[j] == "prismatic" else "rad"
+    lo, hi = arm.physical_limits[j]
+    text = (f"--configurations {opts.configurations_file}: row {row + 1}, joint {j + 1} is "
+            f"{q[row, j]:.6g} {unit}, outside the joint limits [{lo:.6g}, {hi:.6g}] {unit}")
+    if unit == "rad":
+        lo_d, hi_d = limits_to_user(arm.physical_limits[j:j + 1], ("revolute",))[0]
+        text += f" ([{lo_d:.4g}, {hi_d:.4g}] deg)"
+    text += "; configurations are in radians (metres for prismatic joints)"
+    if opts.strict_limits:
+        raise UsageFailure(text + " (--strict-limits)")
+    click.echo(one_line(text, prefix="ftdesign: warning: "), err=True)
 
 
 def _analyze_robot(opts: AnalyzeOptions) -> None:
     from .._compiled import resolve_backend
     from ..analysis import closest_configuration, optimize_at_pose, pose_target, summarize
-    from ..analysis.large import ColumnWriter, analyze_in_chunks, concatenate
-    from ..analysis.workspace import check_workspace_size
-    from ..checks import check_failures
-    from ..kinematics.task import task_space
+    from ..analysis.large import ColumnWriter, analyze_request, concatenate
+    from ..analysis.request import check_analysis_request
     from ..limits import MAX_STARTS, check_limit
-    from ..probabilities import failure_set_weights
 
+    opts.refuse_without_effect()
     if opts.top < 0:
         raise UsageFailure(f"--top must be non-negative, got {opts.top}")
     if opts.workers is not None and opts.scheduler is not None:
         raise UsageFailure("give either --workers or --scheduler, not both")
     if opts.out_file is not None and not str(opts.out_file).lower().endswith(".npz"):
         raise UsageFailure(f"--out must name a .npz file, got {opts.out_file!r}")
-    resolve_backend(opts.backend)  # the fast extra is named before the long part
     t = opts.threshold
     if t is not None and not (np.isfinite(t) and t >= 0):
         raise UsageFailure(f"--threshold must be a non-negative number, got {t}")
-    chain = _load_chain(opts)
-    tspace = task_space(opts.task_mask if opts.task_mask is not None else opts.task,
-                        opts.length_scale)
-    p, p_source = _probabilities(chain, opts)
-    k = opts.failures
-    if tspace.m < chain.n:  # else analyze_configurations says the task is not redundant
-        k = check_failures(opts.failures, chain.n, tspace.m, "--failures")
-        failure_set_weights(p, chain.n, k)  # fails before the long part
+    if opts.plot_dir is not None:  # every output is checked before the long part
+        check_figure_paths(opts.plot_dir, ANALYZE_FIGURES + (
+            ("along_configurations",) if opts.configurations_file is not None else ()))
+    resolve_backend(opts.backend)  # the fast extra is named before the long part
+    arm, p_source = _load_arm(opts)
     target = floats(opts.optimize_pose, "--optimize-pose")
-    # figures, the 3-D page and the pose optimizer read the whole analysis; the summary,
-    # --json and --out are computed chunk by chunk in bounded memory
-    whole = target is not None or opts.plot_dir is not None or opts.html_file is not None
-    if tspace.m < chain.n and whole and opts.configurations_file is None:
-        check_workspace_size(DEFAULT_SAMPLES if opts.samples is None else opts.samples,
-                             chain.n, tspace.m, failures=k, name="--samples")  # before allocating
     if target is not None:  # fail before the long part
         pose_target(target)
         check_limit(opts.starts, MAX_STARTS, "--starts", "optimizer starts")
-    q, q_source = _configurations(chain, opts, sampler=not whole)
+    # figures, the 3-D page and the pose optimizer read the whole analysis; the summary,
+    # --json and --out are computed chunk by chunk in bounded memory
+    whole = target is not None or opts.plot_dir is not None or opts.html_file is not None
+    q, q_source = _configurations(arm, opts)
+    request = check_analysis_request(
+        arm, q, failures=opts.failures, whole=whole,
+        names={"failures": "--failures", "configurations": "--configurations",
+               "samples": "--samples"})
+    inputs = _inputs(opts, arm, p_source, q_source)
     with progress_bar("Jacobians", enabled=None if not opts.as_json else False) as cb:
-        chunks = analyze_in_chunks(chain, q, task=tspace, probabilities=p, failures=k,
-                                   workers=opts.workers, scheduler=opts.scheduler,
-                                   backend=opts.backend, progress=cb)
+        chunks = analyze_request(request, workers=opts.workers, scheduler=opts.scheduler,
+                                 backend=opts.backend, progress=cb)
         if not whole:
-            _analyze_robot_in_chunks(opts, chain, chunks,
-                                     _inputs(opts, chain, p_source, q_source))
+            _analyze_robot_in_chunks(opts, chunks, inputs)
             return
         a = concatenate([c for _, c in chunks])
+    chain, p, k = arm.chain, request.probabilities, request.failures
     opt = None
     if target is not None:
-        opt = optimize_at_pose(chain, target, task=tspace, probabilities=p,
+        opt = optimize_at_pose(chain, target, task=arm.task, probabilities=p,
                                q0=closest_configuration(a.configurations, a.positions, target),
                                starts=opts.starts, seed=opts.seed, failures=k)
-    inputs = _inputs(opts, chain, p_source, q_source)
     outputs: dict[str, Any] = {}
     if opt is not None:
         outputs["optimization"] = opt.to_dict()
@@ -304,9 +345,10 @@ def _analyze_robot(opts: AnalyzeOptions) -> None:
 
         outputs["html"] = analysis_page(opts.html_file, chain, a, opts.threshold)
     if opts.out_file is not None:
-        writer = ColumnWriter(opts.out_file, len(a))
-        writer.add(0, a)
-        outputs["columns"] = str(writer.close())
+        with _writing(opts.out_file):
+            writer = ColumnWriter(opts.out_file, len(a))
+            writer.add(0, a)
+            outputs["columns"] = str(writer.close())
     summary = summarize(a, threshold=opts.threshold, top=opts.top)
     doc = document("analyze", inputs, {**a.to_dict(), "summary": summary.to_dict()}, outputs)
     if opts.as_json:
@@ -315,24 +357,34 @@ def _analyze_robot(opts: AnalyzeOptions) -> None:
     _print_robot_analysis(doc)
 
 
-def _inputs(opts: AnalyzeOptions, chain: Any, p_source: dict, q_source: dict) -> dict:
+@contextlib.contextmanager
+def _writing(path: str) -> Any:
+    """Say a failed write of --out with the user's path, not a temporary file's."""
+    from ..outputs import OutputError
+
+    try:
+        yield
+    except OutputError:
+        raise
+    except OSError as exc:
+        raise UsageFailure(f"cannot write --out {path} ({exc.strerror or exc})") from None
+
+
+def _inputs(opts: AnalyzeOptions, arm: Any, p_source: dict, q_source: dict) -> dict:
     """The ``robot``, ``probability_source`` and ``configurations`` keys of the document."""
     from ..kinematics.chain import joint_limits_table
 
-    robot_option = opts.robots_given()[0]
-    robot_doc = {"name": chain.name, "file": (opts.urdf_file or opts.mjcf_file
-                                              or opts.xacro_file or opts.dh_file),
-                 "format": robot_option.removeprefix("--"), "ee_frame": opts.ee_frame,
-                 "joints": joint_limits_table(chain)}
-    if opts.xacro_file is not None:
-        from ..interop.xacro import parse_xacro_args
-
-        robot_doc["xacro_args"] = parse_xacro_args(list(opts.xacro_args))
+    src = arm.source
+    robot_doc = {"name": arm.chain.name, "file": src.path, "format": src.option,
+                 "ee_frame": src.ee, "joints": joint_limits_table(arm.chain)}
+    if src.option == "xacro":
+        robot_doc["xacro_args"] = dict(src.xacro_args)
+    if hasattr(arm.chain, "ignored_constraints_dict"):  # an MJCF model's off-chain couplings
+        robot_doc["ignored_constraints"] = arm.chain.ignored_constraints_dict()
     return {"robot": robot_doc, "probability_source": p_source, "configurations": q_source}
 
 
-def _analyze_robot_in_chunks(opts: AnalyzeOptions, chain: Any, chunks: Any, inputs: dict,
-                             ) -> None:
+def _analyze_robot_in_chunks(opts: AnalyzeOptions, chunks: Any, inputs: dict) -> None:
     """Summary, streamed --json and --out of a chunked analysis (bounded memory)."""
     import sys
 
@@ -346,15 +398,17 @@ def _analyze_robot_in_chunks(opts: AnalyzeOptions, chain: Any, chunks: Any, inpu
         for start, a in chunks:
             acc.add(start, a)
             if opts.out_file is not None:
-                if writer is None:
-                    writer = ColumnWriter(opts.out_file, inputs["configurations"]["count"])
-                writer.add(start, a)
+                with _writing(opts.out_file):
+                    if writer is None:
+                        writer = ColumnWriter(opts.out_file, inputs["configurations"]["count"])
+                    writer.add(start, a)
             yield a
 
     def tail() -> dict:
         out: dict[str, Any] = {"summary": acc.summary_dict(opts.threshold)}
         if writer is not None:
-            out["columns"] = str(writer.close())
+            with _writing(opts.out_file):
+                out["columns"] = str(writer.close())
         return out
 
     try:
@@ -399,13 +453,21 @@ def _print_robot_analysis(doc: dict) -> None:
               f"{', end effector ' + rb['ee_frame'] if rb['ee_frame'] else ''}); task "
               f"{','.join(tk['rows'])} (m = {tk['m']}, redundancy {tk['redundancy']}, "
               f"L = {tk['length_scale']:g} m)", markup=False)
+    ignored = rb.get("ignored_constraints") or []
+    if ignored:  # an MJCF model's couplings off the chain (a gripper's fingers)
+        out.print("ignored, off the chain: " + "; ".join(
+            f"{c['type']} {c['kind']} {c['name'] or '(unnamed)'} of {', '.join(c['joints'])}"
+            for c in ignored), markup=False)
     jt = Table(title="joints")
-    for col in ("joint", "name", "lower", "upper", "probability", "weight"):
+    for col in ("joint", "name", "lower", "upper", "unit", "probability", "weight"):
         jt.add_column(col, justify="right" if col not in ("name",) else "left")
     for j, pj, wj in zip(doc["robot"]["joints"], doc["probabilities"], doc["weights"],
                          strict=True):
-        lim = ["-" if j[k] is None else f"{j[k]:.4g}" for k in ("lower", "upper")]
-        jt.add_row(str(j["joint"]), j["name"], *lim, f"{pj:.4g}", f"{wj:.4f}")
+        revolute = j["type"] == "revolute"  # limits as the CLI takes them: deg or m
+        lim = ["-" if j[k] is None else f"{np.degrees(j[k]) if revolute else j[k]:.4g}"
+               for k in ("lower", "upper")]
+        jt.add_row(str(j["joint"]), j["name"], *lim, "deg" if revolute else "m",
+                   f"{pj:.4g}", f"{wj:.4f}")
     out.print(jt)
     st = Table(title=f"{s['samples']} configurations")
     st.add_column("measure")

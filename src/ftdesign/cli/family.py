@@ -52,7 +52,6 @@ def family(design_file: str, link_radius: float, total_length: float, joint_limi
     and joint orders, measured as a whole robot at one total length (workspace,
     failure-tolerant workspace and R with optimized artificial limits, F over the
     workspace, self-collision of capsule links, joint limits), then ranked."""
-    import numpy as np
 
     from ..executor import make_executor
     from ..family.characterize import FamilySettings
@@ -63,6 +62,15 @@ def family(design_file: str, link_radius: float, total_length: float, joint_limi
         raise UsageFailure("give either --workers or --scheduler, not both")
     doc_in = _read(design_file)
     probs = floats(probabilities, "--probabilities")
+    if probs is not None:
+        from ..checks import check_probabilities
+
+        n = (len(doc_in["designs"][0]["link_lengths"]) if "designs" in doc_in
+             else len(doc_in["dh"]))
+        if len(probs) != n:
+            raise UsageFailure(f"--probabilities needs one value per joint of the design "
+                               f"({n}), got {len(probs)}")
+        check_probabilities(probs, n, "--probabilities")
     fam, p = family_from_document(doc_in, probs)
     chosen = ints(members, "--members")
     if chosen is not None:
@@ -113,7 +121,25 @@ def _read(path: str) -> dict[str, Any]:
     if not isinstance(doc, dict) or not ({"robot", "dh"} <= set(doc) or "designs" in doc):
         raise UsageFailure(f"{path}: expected the JSON document of 'ftdesign design' (with "
                            "'robot' and 'dh') or of 'ftdesign sweep' (with 'designs')")
+    if "designs" not in doc:  # a design: its parts must agree, as on every route
+        from ..interop.arm import check_design_document
+
+        try:
+            check_design_document(doc, str(path))
+        except ValueError as exc:
+            raise UsageFailure(str(exc)) from None
     return doc
+
+
+def _limits(values: Any, n: int) -> tuple[tuple[float, float], ...] | None:
+    """--joint-limits in degrees (the members' joints are revolute), checked, in radians."""
+    from ..interop.arm import check_user_limits
+
+    try:
+        limits = check_user_limits(floats(values, "--joint-limits"), ("revolute",) * n)
+    except ValueError as exc:
+        raise UsageFailure(str(exc)) from None
+    return None if limits is None else tuple((float(lo), float(hi)) for lo, hi in limits)
 
 
 def _plots(study, plot_dir: str) -> list[str]:

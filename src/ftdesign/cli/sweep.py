@@ -58,7 +58,6 @@ def sweep(robot: str, joints: int, step: float, points: int, manifold_samples: i
     """Design sweep of Section IV: evaluate every link-length design on a grid for several
     failure-probability cases (eq. 30), sampling the workspace and every self-motion
     manifold, and report each design's objective, components and configurations."""
-    import numpy as np
 
     from ..executor import make_executor
     from ..outputs import keep_result, write_json_or_keep
@@ -68,13 +67,18 @@ def sweep(robot: str, joints: int, step: float, points: int, manifold_samples: i
         raise UsageFailure("give either --workers or --scheduler, not both")
     if restart and checkpoint_dir is None:
         raise UsageFailure("--restart goes with --checkpoint DIR")
-    limits = floats(joint_limits, "--joint-limits")
+    if sampling != "random" and _typed("seed"):
+        raise UsageFailure("--seed seeds --sampling random; the sunflower sampling has no "
+                           "random numbers")
+    from ..interop.arm import check_user_limits
+
+    try:  # planar revolute joints: degrees, joints numbered from 1 in messages
+        limits = check_user_limits(floats(joint_limits, "--joint-limits"),
+                                   ("revolute",) * joints)
+    except ValueError as exc:
+        raise UsageFailure(str(exc)) from None
     if limits is not None:
-        if len(limits) != 2 * joints:
-            raise UsageFailure(f"--joint-limits needs 2 values per joint ({2 * joints}), "
-                               f"got {len(limits)}")
-        limits = tuple((np.radians(lo), np.radians(hi))
-                       for lo, hi in zip(limits[0::2], limits[1::2], strict=True))
+        limits = tuple((float(lo), float(hi)) for lo, hi in limits)
     probs = floats(probabilities, "--probabilities")
     if probs is not None:
         if len(probs) % joints:
@@ -109,6 +113,12 @@ def sweep(robot: str, joints: int, step: float, points: int, manifold_samples: i
         emit_json(doc)
         return
     _summary(result, doc)
+
+
+def _typed(name: str) -> bool:
+    """Whether the user typed the option of parameter ``name`` (not its default)."""
+    source = click.get_current_context().get_parameter_source(name)
+    return source not in (click.core.ParameterSource.DEFAULT, None)
 
 
 def _plots(result, plot_dir: str) -> None:

@@ -6,18 +6,16 @@ from typing import Any
 
 import click
 
-from ._common import UsageFailure, console, document, emit_json, progress_bar, read_json_document
+from ._common import UsageFailure, check_figure_paths, console, document, emit_json, progress_bar
 from ._options import OutputPath, VariadicOption, floats
-from ._robot_input import (
-    ROBOT_FILE_OPTIONS,
-    check_xacro_args,
-    load_robot_file,
-    require_ee,
-    robot_file_options,
-)
+from ._robot_input import robot_file_options
+from ._workspace_options import DEFAULT_SEED, DEFAULT_STARTS, WorkspaceOptions
 
-#: Default grid of planar arms (cells a side of the reach square).
+#: Default grid of planar arms (cells a side of the reach square; ftw's default too).
 PLANAR_RESOLUTION = 256
+
+#: The figures of --plot, by file stem (planar and spatial arms alike).
+WORKSPACE_FIGURES = ("workspace_sets", "workspace_reliability")
 
 
 @click.command("workspace")
@@ -29,11 +27,12 @@ PLANAR_RESOLUTION = 256
 @click.option("--design", "design_file", type=click.Path(dir_okay=False),
               help="The JSON document of 'ftdesign design' (planar, positioning or spatial).")
 @click.option("--joint-limits", cls=VariadicOption,
-              help="Physical joint ranges C: LO1 HI1 ... LOn HIn in degrees (default: "
-                   "unlimited, or the file's limits).")
+              help="Physical joint ranges C: LO1 HI1 ... LOn HIn, degrees for a revolute "
+                   "joint and metres for a prismatic one (default: unlimited, or the file's "
+                   "limits).")
 @click.option("--artificial-limits", cls=VariadicOption,
-              help="Artificial limits A inside C: LO1 HI1 ... LOn HIn in degrees (default: "
-                   "A = C, a full turn for an unlimited joint).")
+              help="Artificial limits A inside C: LO1 HI1 ... LOn HIn, degrees (revolute) or "
+                   "metres (prismatic) (default: A = C, a full turn for an unlimited joint).")
 @click.option("--optimize-limits", is_flag=True,
               help="Choose A to maximize --objective (planar arms; seeded multi-start).")
 @click.option("--optimize-links", is_flag=True,
@@ -50,9 +49,9 @@ PLANAR_RESOLUTION = 256
 @click.option("--resolution", type=click.IntRange(min=2), default=None,
               help=f"Grid cells along the longest axis [default: {PLANAR_RESOLUTION} planar; "
                    "the spatial default otherwise].")
-@click.option("--starts", type=click.IntRange(min=1), default=4, show_default=True,
+@click.option("--starts", type=click.IntRange(min=1), default=DEFAULT_STARTS, show_default=True,
               help="Independent starts of --optimize-limits.")
-@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True,
+@click.option("--seed", type=click.IntRange(min=0), default=DEFAULT_SEED, show_default=True,
               help="Seed of the optimization (and of the spatial sampling).")
 @click.option("--lock-samples", type=click.IntRange(min=2), default=None, metavar="N",
               help="Spatial arms: lock angles sampled per joint [default: the spatial "
@@ -69,106 +68,104 @@ PLANAR_RESOLUTION = 256
               help="Write an interactive 3-D page: the arm at the middle of A, with W(A) "
                    "as a point cloud coloured by rho (FTW(A) where every T_i holds).")
 @click.option("--json", "as_json", is_flag=True, help="Print the JSON document on stdout.")
-def workspace(**opts: Any) -> None:
+def workspace(**options: Any) -> None:
     """Failure-tolerant workspace: the points an arm reaches before a failure (W(A)) and,
     whichever joint locks wherever it is, after it (T_i(A)); their intersection FTW(A); the
-    reliability map rho(x) = sum_i w_i [x in T_i(A)] and its integral R(A). Angles are in
-    degrees; see docs/workspace.md."""
-    import numpy as np
+    reliability map rho(x) = sum_i w_i [x in T_i(A)] and its integral R(A). Limits are in
+    degrees for revolute joints and metres for prismatic ones; see docs/workspace.md."""
+    opts = WorkspaceOptions.from_click(click.get_current_context(), options)
+    opts.refuse_conflicts()
+    if opts.plot_dir is not None:  # every output is checked before the long part
+        check_figure_paths(opts.plot_dir, WORKSPACE_FIGURES)
+    arm = _load(opts)
+    opts.refuse_without_effect(arm.is_planar)
+    tasks = _tasks(opts, arm)
+    if opts.resolution is not None:
+        from ..limits import check_memory
 
-    inputs = [o for o, v in (("--links", opts["links"]), ("--dh", opts["dh_file"]),
-                             ("--urdf", opts["urdf_file"]), ("--mjcf", opts["mjcf_file"]),
-                             ("--xacro", opts["xacro_file"]), ("--design", opts["design_file"]))
-              if v is not None]
-    if len(inputs) != 1:
-        raise UsageFailure("give one arm: --links L1 .. Ln, --dh FILE, --urdf, --mjcf or "
-                           "--xacro FILE --ee FRAME, or --design FILE"
-                           + (f" (got {', '.join(inputs)})" if inputs else ""))
-    files = [o for o in inputs if o in ROBOT_FILE_OPTIONS]
-    if files:
-        require_ee(files[0], opts["ee_frame"])
-    if opts["ee_frame"] and not files:
-        raise UsageFailure("--ee goes with --urdf, --mjcf or --xacro")
-    check_xacro_args(opts["xacro_file"], opts["xacro_args"])
-    if opts["optimize_limits"] and opts["artificial_limits"] is not None:
-        raise UsageFailure("give either --artificial-limits or --optimize-limits, not both")
-    if opts["optimize_links"] and not opts["optimize_limits"]:
-        raise UsageFailure("--optimize-links goes with --optimize-limits")
-    if opts["objective"] is not None and not opts["optimize_limits"]:
-        raise UsageFailure("--objective is what --optimize-limits maximizes; give "
-                           "--optimize-limits too")
-    objective = opts["objective"] or "expected"
-    if objective == "tasks" and opts["tasks_file"] is None:
-        raise UsageFailure("--objective tasks needs --tasks FILE")
+        check_memory(float(opts.resolution) ** (2 if arm.is_planar else 3) * (arm.n + 3),
+                     "--resolution", "the grid")
 
-    arm = _arm(opts)
-    n = arm["n"]
-    probs = floats(opts["probabilities"], "--probabilities")
-    if probs is not None and len(probs) != n:
-        raise UsageFailure(f"--probabilities needs one value per joint ({n}), got {len(probs)}")
-    if probs is None:
-        probs = arm.get("probabilities")
-    C = _limits(opts["joint_limits"], "--joint-limits", n)
-    A = _limits(opts["artificial_limits"], "--artificial-limits", n)
-    tasks = None
-    if opts["tasks_file"] is not None:
-        from ..interop.matrix import load_matrix
+    from ..arm import arm_with
+    from ..ftw import evaluate_tasks, failure_tolerant_workspace, optimize_limits
 
-        tasks = load_matrix(opts["tasks_file"])
-        dim = 2 if arm["kind"] == "planar" else 3
-        if tasks.shape[1] != dim:
-            raise UsageFailure(f"--tasks must hold {dim} coordinates per point "
-                               f"({'x y' if dim == 2 else 'x y z'}), got {tasks.shape[1]} "
-                               f"columns in {opts['tasks_file']}")
-
-    if opts["workers"] is not None and opts["scheduler"] is not None:
-        raise UsageFailure("give either --workers or --scheduler, not both")
-    spatial_only = [o for o, v in (("--lock-samples", opts["lock_samples"]),
-                                   ("--workers", opts["workers"]),
-                                   ("--scheduler", opts["scheduler"])) if v is not None]
-    if arm["kind"] == "planar" and spatial_only:
-        raise UsageFailure(f"{spatial_only[0]} is for spatial arms; planar arms are computed "
-                           "in one process (exactly, or with their own lock sampling)")
-    doc_extra: dict[str, Any] = {"robot": arm["kind"], "input": arm["input"]}
     optimization = None
     with progress_bar("workspace") as progress:
-        if arm["kind"] == "planar":
-            from ..ftw import optimize_limits, planar_ftw, planar_tasks
-
-            res = opts["resolution"] or PLANAR_RESOLUTION
-            if opts["optimize_limits"]:
-                optimization = optimize_limits(
-                    arm["links"], probs, C, objective=objective, tasks=tasks,
-                    optimize_links=opts["optimize_links"], resolution=res,
-                    starts=opts["starts"], seed=opts["seed"], progress=progress)
-                result = optimization.workspace
-                links = optimization.lengths
-                A = optimization.artificial_limits
-            else:
-                links = np.asarray(arm["links"], float)
-                result = planar_ftw(links, A, C, probs, resolution=res, progress=progress)
-            doc_extra["links"] = [float(v) for v in links]
-            evaluation = None if tasks is None else planar_tasks(
-                links, result.artificial_limits, tasks, C, probs)
+        if opts.optimize_limits:
+            optimization = optimize_limits(
+                arm, objective=opts.objective or "expected", tasks=tasks,
+                optimize_links=opts.optimize_links, progress=progress,
+                resolution=opts.resolution or PLANAR_RESOLUTION, starts=opts.starts,
+                seed=opts.seed)
+            result = optimization.workspace
+            arm = arm_with(arm, link_lengths=optimization.lengths,
+                           artificial_limits=optimization.artificial_limits)
         else:
-            if opts["optimize_limits"]:
-                raise UsageFailure("--optimize-limits is for planar arms (--links or a "
-                                   "planar --design)")
-            from ..ftw.spatial import spatial_tasks, spatial_workspace
+            result = failure_tolerant_workspace(
+                arm, resolution=opts.resolution, lock_samples=opts.lock_samples,
+                seed=opts.seed, progress=progress, workers=opts.workers or 1,
+                scheduler=opts.scheduler)
+        evaluation = None if tasks is None else evaluate_tasks(
+            arm, tasks, lock_samples=None if arm.is_planar else result.lock_samples,
+            seed=opts.seed)
+    doc = _document(arm, result, evaluation, optimization)
+    if opts.plot_dir is not None:
+        doc["plots"] = [str(p) for p in _plots(result, opts.plot_dir)]
+    if opts.html_file is not None:
+        doc["html"] = _page(opts.html_file, arm, result)
+    if opts.as_json:
+        emit_json(doc)
+        return
+    _summary(doc)
 
-            kw = {} if opts["resolution"] is None else {"resolution": opts["resolution"]}
-            if opts["lock_samples"] is not None:
-                kw["lock_samples"] = opts["lock_samples"]
-            result = spatial_workspace(arm["chain"], probs, A, C, seed=opts["seed"],
-                                       progress=progress, scheduler=opts["scheduler"],
-                                       workers=opts["workers"] or 1, **kw)
-            evaluation = None if tasks is None else spatial_tasks(
-                arm["chain"], tasks, probs, A, C, lock_samples=result.lock_samples,
-                seed=opts["seed"])
-    from ..probabilities import probabilities_or_equal
 
-    doc_extra["probabilities"] = [float(v) for v in probabilities_or_equal(probs, n)]
-    doc = document("workspace", result.to_dict(), doc_extra)
+def _load(opts: WorkspaceOptions) -> Any:
+    """The checked arm of the options (limits in the user's units per joint)."""
+    from ..interop.arm import load_arm
+
+    try:
+        return load_arm(opts.robot_input(),
+                        joint_limits=floats(opts.joint_limits, "--joint-limits"),
+                        artificial_limits=floats(opts.artificial_limits, "--artificial-limits"),
+                        probabilities=floats(opts.probabilities, "--probabilities"))
+    except ValueError as exc:
+        raise UsageFailure(str(exc)) from None
+
+
+def _tasks(opts: WorkspaceOptions, arm: Any) -> Any:
+    if opts.tasks_file is None:
+        return None
+    from ..interop.matrix import load_matrix
+
+    tasks = load_matrix(opts.tasks_file)
+    dim = 2 if arm.is_planar else 3
+    if tasks.shape[1] != dim:
+        raise UsageFailure(f"--tasks must hold {dim} coordinates per point "
+                           f"({'x y' if dim == 2 else 'x y z'}), got {tasks.shape[1]} "
+                           f"columns in {opts.tasks_file}")
+    return tasks
+
+
+def _document(arm: Any, result: Any, evaluation: Any, optimization: Any) -> dict[str, Any]:
+    """The JSON document: the result's keys, the arm's, tasks and optimization."""
+    import numpy as np
+
+    from ..interop.arm import limits_to_user
+
+    extra: dict[str, Any] = {"robot": arm.kind, "input": arm.source.to_dict()}
+    if arm.is_planar:
+        extra["links"] = [float(v) for v in arm.link_lengths]
+    extra["probabilities"] = [float(v) for v in (
+        arm.probabilities if arm.probabilities is not None else np.full(arm.n, 1.0 / arm.n))]
+    doc = document("workspace", result.to_dict(), extra)
+    doc["joint_units"] = list(arm.joint_units)
+    if hasattr(arm.chain, "ignored_constraints_dict"):  # an MJCF model's off-chain couplings
+        doc["ignored_constraints"] = arm.chain.ignored_constraints_dict()
+    for key, limits in (("joint_limits", result.physical_limits),
+                        ("artificial_limits", result.artificial_limits)):
+        user = limits_to_user(np.asarray(limits, float), arm.joint_types)
+        doc[key] = [[None if not np.isfinite(v) else round(float(v), 10) for v in pair]
+                    for pair in user]
     if evaluation is not None:
         ev = evaluation.to_dict()
         doc["tasks"] = ev["points"]
@@ -178,73 +175,7 @@ def workspace(**opts: Any) -> None:
         od = optimization.to_dict()
         doc["optimization"] = {k: od[k] for k in ("objective", "value", "spread", "starts",
                                                   "evaluations", "settings")}
-    if opts["plot_dir"] is not None:
-        doc["plots"] = [str(p) for p in _plots(result, opts["plot_dir"])]
-    if opts["html_file"] is not None:
-        doc["html"] = _page(opts["html_file"], arm, result, doc.get("links"))
-    if opts["as_json"]:
-        emit_json(doc)
-        return
-    _summary(doc)
-
-
-def _arm(opts: dict[str, Any]) -> dict[str, Any]:
-    """The arm to analyse: its kind, size, and either link lengths or a chain."""
-    if opts["links"] is not None:
-        links = floats(opts["links"], "--links")
-        return {"kind": "planar", "n": len(links), "links": links,
-                "input": {"links": links}}
-    if opts["dh_file"] is not None:
-        from ..interop.dh import load_dh
-
-        chain = load_dh(opts["dh_file"])
-        return {"kind": "spatial", "n": chain.n, "chain": chain,
-                "input": {"dh": str(opts["dh_file"])}}
-    for option in ROBOT_FILE_OPTIONS:
-        path = opts[f"{option.removeprefix('--')}_file"]
-        if path is None:
-            continue
-        source: dict[str, Any] = {option.removeprefix("--"): str(path), "ee": opts["ee_frame"]}
-        if option == "--xacro":
-            from ..interop.xacro import parse_xacro_args
-
-            source["xacro_args"] = parse_xacro_args(list(opts["xacro_args"]))
-        chain = load_robot_file(option, path, opts["ee_frame"], source.get("xacro_args", ()))
-        return {"kind": "spatial", "n": chain.n, "chain": chain, "input": source}
-    return _design(opts["design_file"])
-
-
-def _design(path: str) -> dict[str, Any]:
-    doc = read_json_document(path, f"--design {path}")
-    if not isinstance(doc, dict) or "robot" not in doc or "dh" not in doc:
-        raise UsageFailure(f"--design {path}: expected the JSON document of 'ftdesign design' "
-                           "(with 'robot' and 'dh')")
-    probs = doc.get("probabilities")
-    source = {"design": str(path)}
-    if doc["robot"] == "planar":
-        links = doc.get("link_lengths")
-        if not isinstance(links, list):
-            raise UsageFailure(f"--design {path}: a planar design needs 'link_lengths'")
-        return {"kind": "planar", "n": len(links), "links": [float(v) for v in links],
-                "probabilities": probs, "input": source}
-    from ..interop.dh import dh_chain
-    from ..realize import RobotDesign
-
-    design = RobotDesign.from_dict(doc)
-    chain = dh_chain(design.robot)
-    return {"kind": "spatial", "n": chain.n, "chain": chain, "probabilities": probs,
-            "input": source}
-
-
-def _limits(values, option: str, n: int):
-    import numpy as np
-
-    v = floats(values, option)
-    if v is None:
-        return None
-    if len(v) != 2 * n:
-        raise UsageFailure(f"{option} needs 2 values per joint ({2 * n}), got {len(v)}")
-    return np.radians(np.array(v, float).reshape(n, 2))
+    return doc
 
 
 def _plots(result, plot_dir: str) -> list:
@@ -257,20 +188,21 @@ def _plots(result, plot_dir: str) -> list:
     return spatial_workspace_figures(result, plot_dir)
 
 
-def _page(path: str, arm: dict[str, Any], result, links: list[float] | None) -> str:
-    """Write the --html page: the arm (planar: the final ``links``) with W(A) as a cloud
+def _page(path: str, arm: Any, result: Any) -> str:
+    """Write the --html page: the arm (planar: its final link lengths) with W(A) as a cloud
     coloured by rho."""
     from ..viewer import planar_arm, write_workspace_html
 
-    robot = planar_arm(links, result.joint_limits) if arm["kind"] == "planar" else arm["chain"]
+    robot = (planar_arm(arm.link_lengths, result.physical_limits) if arm.is_planar
+             else arm.chain)
     return str(write_workspace_html(path, robot, result))
 
 
-def _fmt_limits(pair) -> str:
+def _fmt_limits(pair: list, unit: str) -> str:
     lo, hi = pair
     if lo is None or hi is None:
         return "unlimited"
-    return f"[{lo:.1f}, {hi:.1f}]"
+    return f"[{lo:.1f}, {hi:.1f}]" if unit == "deg" else f"[{lo:.4g}, {hi:.4g}]"
 
 
 def _summary(doc: dict) -> None:
@@ -283,11 +215,14 @@ def _summary(doc: dict) -> None:
         head += ", links " + ", ".join(f"{v:.4g}" for v in doc["links"])
     con.print(f"[bold]Failure-tolerant workspace[/bold] ({head})")
     table = Table(show_header=True, header_style="bold")
-    for col in ("joint", "w", "C (deg)", "A (deg)", f"|W ∩ T_i| ({unit})"):
+    for col in ("joint", "w", "unit", "C", "A", f"|W ∩ T_i| ({unit})"):
         table.add_column(col, justify="right")
     for i, j in enumerate(doc["joints"]):
-        table.add_row(str(j), f"{doc['weights'][i]:.3f}", _fmt_limits(doc["joint_limits"][i]),
-                      _fmt_limits(doc["artificial_limits"][i]), f"{doc['tolerant_area'][i]:.4g}")
+        u = doc["joint_units"][i]
+        table.add_row(str(j), f"{doc['weights'][i]:.3f}", u,
+                      _fmt_limits(doc["joint_limits"][i], u),
+                      _fmt_limits(doc["artificial_limits"][i], u),
+                      f"{doc['tolerant_area'][i]:.4g}")
     con.print(table)
     con.print(f"pre-failure {unit} |W(A)|         {doc['pre_failure_area']:.4g}")
     con.print(f"failure-tolerant {unit} |FTW(A)| {doc['ftw_area']:.4g}")

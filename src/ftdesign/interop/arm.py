@@ -28,6 +28,7 @@ __all__ = [
     "ROBOT_OPTIONS",
     "RobotInput",
     "check_design_document",
+    "check_user_limits",
     "limits_from_user",
     "limits_to_user",
     "load_arm",
@@ -207,6 +208,33 @@ def limits_from_user(values: Sequence[float] | None, joint_types: Sequence[str],
     revolute = np.array([t == "revolute" for t in joint_types])
     out[revolute] = np.radians(out[revolute])
     return out
+
+
+def check_user_limits(values: Sequence[float] | None, joint_types: Sequence[str],
+                      option: str = "--joint-limits") -> NDArray[np.float64] | None:
+    """Joint limits typed in the user's units, checked and converted (radians, metres).
+
+    :func:`limits_from_user`, then :func:`~ftdesign.checks.check_joint_limits`, whose
+    refusal is said again with ``option``, the joint numbered from 1 and the typed values.
+
+    Examples
+    --------
+    >>> check_user_limits([0, 90, 90, -90], ("revolute",) * 2)
+    Traceback (most recent call last):
+    ...
+    ValueError: --joint-limits of joint 2 must have LO <= HI, got 90 -90 (deg)
+    """
+    from ..checks import check_joint_limits
+
+    out = limits_from_user(values, joint_types, option)
+    if out is None:
+        return None
+    try:
+        return check_joint_limits(out, len(joint_types), option)
+    except JointLimitsError as exc:
+        exc.name = "physical_limits"
+        raise ValueError(_limits_message(exc, tuple(joint_types), values, None, None, None)
+                         ) from None
 
 
 def limits_to_user(limits: NDArray[np.float64], joint_types: Sequence[str]

@@ -18,6 +18,7 @@ import os
 import re
 from collections.abc import Iterable, Mapping
 from dataclasses import replace
+from pathlib import Path
 from typing import Any
 
 from .matrix import check_input_file
@@ -127,7 +128,7 @@ def expand_xacro(source: str | os.PathLike[str],
             doc = xacro.process_file(str(path), mappings=table)
         except Exception as exc:  # xacro raises XacroException, XML and evaluation errors
             message = " ".join(str(exc).split()) or type(exc).__name__
-            raise ValueError(f"{path}: xacro failed: {message}") from None
+            raise ValueError(f"{path}: xacro failed{_where(xacro, path)}: {message}") from None
     unused = sorted(set(given) - table.asked)
     if unused:
         declared = sorted(set(table) - set(given))
@@ -135,6 +136,15 @@ def expand_xacro(source: str | os.PathLike[str],
             f"{path}: xacro argument(s) {', '.join(unused)} are neither declared nor used by "
             f"the file; it declares {', '.join(declared) if declared else 'no arguments'}")
     return doc.toxml()
+
+
+def _where(xacro: Any, path: Path) -> str:
+    """`` in the included file F`` when xacro failed inside an include of ``path``: its
+    line and column count in F, not in ``path``."""
+    stack = [str(f) for f in (getattr(xacro, "filestack", None) or []) if f]
+    if not stack or Path(stack[-1]).resolve() == path.resolve():
+        return ""
+    return f" in the included file {stack[-1]}"
 
 
 def load_xacro(source: str | os.PathLike[str], ee_frame: str,
