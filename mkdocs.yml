@@ -45,6 +45,7 @@ nav:
   - Section IV sweep: sweep.md
   - Optimal families: family.md
   - Analyze your robot: analyze-your-robot.md
+  - Task completion: task.md
   - JSON documents: json.md
   - Reproduction report: report.md
   - Benchmarks: benchmarks.md
