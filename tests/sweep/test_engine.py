@@ -15,6 +15,7 @@ from ftdesign.sweep import (
     run_sweep,
 )
 from ftdesign.sweep.engine import TIE_RTOL, TIE_RTOL_MAX
+from ftdesign.sweep.result import sweep_document
 
 
 def _explicit_components(lengths, q):
@@ -72,7 +73,7 @@ def test_progress_random_sampling_and_checkpoint_reuse(tmp_path):
 
 def test_sweep_result_records():
     res = run_sweep(SweepSpec(step=0.25, points=60, manifold_samples=36, backend="numpy"))
-    doc = res.to_dict("any")
+    doc = sweep_document(res, variant="any")
     assert doc["parameters"]["variant"] == "any"
     assert doc["best"] == res.best("any").to_dict()
     i = res.find((0.25, 0.25, 0.5))

@@ -12,7 +12,8 @@ from numpy.typing import NDArray
 from ..display import displayed
 from ..tolerances import ATOL_GRID
 
-__all__ = ["DesignResult", "SweepResult", "Variant", "VARIANTS", "FIELDS", "design_from_evaluation"]
+__all__ = ["DesignResult", "SweepResult", "Variant", "VARIANTS", "FIELDS", "design_from_evaluation",
+           "sweep_document"]
 
 Variant = Literal["same", "any"]
 #: ``"same"``: every case at the same end-effector location (Fig. 4, eq. 30 as published);
@@ -209,13 +210,25 @@ class SweepResult:
             raise ValueError(f"link_lengths {list(link_lengths)} are not on the sweep's grid")
         return i
 
-    def to_dict(self, variant: str | None = None) -> dict[str, Any]:
-        """The JSON document of the CLI: parameters, designs, best, seconds."""
-        v = self._variant(variant)
-        return {
-            "parameters": dict(self.parameters, variant=v),
-            "cases": list(self.labels),
-            "designs": [self.design(i, v).to_dict() for i in range(len(self))],
-            "best": self.best(v).to_dict(),
-            "seconds": round(float(self.seconds), 3),
-        }
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON document of the CLI for the run's variant (:func:`sweep_document`)."""
+        return sweep_document(self)
+
+
+def sweep_document(result: SweepResult, *, variant: str | None = None) -> dict[str, Any]:
+    """The JSON document of the CLI: parameters, designs, best, seconds.
+
+    Parameters
+    ----------
+    result : SweepResult
+    variant : {"same", "any"}, optional
+        Which objective the designs and the best design report; default the run's.
+    """
+    v = result._variant(variant)
+    return {
+        "parameters": dict(result.parameters, variant=v),
+        "cases": list(result.labels),
+        "designs": [result.design(i, v).to_dict() for i in range(len(result))],
+        "best": result.best(v).to_dict(),
+        "seconds": round(float(result.seconds), 3),
+    }

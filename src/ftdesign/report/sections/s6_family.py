@@ -22,7 +22,7 @@ from ...plotting.family import (
 )
 from ...sweep.engine import SweepSpec, run_sweep
 from ...tolerances import ATOL_EXACT_CONSTRUCTION, ATOL_GRID, ATOL_SWEEP_FAMILY
-from ..core import ReportContext, ResultRow, SectionResult
+from ..core import FigureRef, ReportContext, ResultRow, SectionResult
 
 SECTION_ID = "V.B"
 TITLE = "Beyond the paper: the optimal families as whole robots (the future work of Section V)"
@@ -169,73 +169,80 @@ def _settings(preset: str, seed: int, extra: dict | None = None) -> FamilySettin
     return FamilySettings.preset(preset, link_radius=LINK_RADIUS, seed=seed, **(extra or {}))
 
 
-def run(ctx: ReportContext) -> SectionResult:
-    cfg = SETTINGS[ctx.mode]
+def _planar_family(ctx: ReportContext, cfg: dict, ex: Any,
+                   ) -> tuple[list[ResultRow], Any, Any, FamilyStudy]:
+    """The Fig. 1(a) planar 3R family, equal probabilities: rows, p, family, study."""
     rows: list[ResultRow] = []
-    figures = []
-    total, done = 5, 0
-    with make_executor(cfg["workers"]) as ex:
-        # --- the Fig. 1(a) planar 3R family, equal probabilities -------------------------
-        p3 = np.asarray(FIG1_PROBABILITIES["equal"])
-        J3 = isotropic_jacobian(2, p3, 1.0)
-        fam3 = enumerate_family("planar", J3, p3)
-        rows.append(_count_row("Fig. 1(a) planar 3R family: distinct robots (2^(n-1) sign "
-                               "partitions; orders add none)", 4, len(fam3)))
-        rows.append(_local_row("Fig. 1(a) family", J3, p3, fam3.members))
-        st3 = study_family(fam3, p3, settings=_settings(cfg["planar"], ctx.seed), executor=ex)
-        rows += _findings("Fig. 1(a) family", st3)
-        done += 1
-        ctx.progress(done, total)
-        # --- the same family with physical joint limits ------------------------------------
-        lim = tuple((-np.radians(JOINT_LIMIT_DEG), np.radians(JOINT_LIMIT_DEG))
-                    for _ in range(3))
-        nl = cfg["limit_members"]
-        fam3l = fam3 if nl is None else fam3.select(range(len(fam3) - nl, len(fam3)))
-        st3l = study_family(fam3l, p3, settings=_settings(cfg["limits"], ctx.seed,
-                                                 {"joint_limits": lim}), executor=ex)
-        rows += _limit_rows(st3l)
-        done += 1
-        ctx.progress(done, total)
-        # --- the Fig. 2 positioning 4R family, equal probabilities -----------------------
-        p4 = np.asarray(FIG2_EQUAL)
-        J4 = isotropic_jacobian(3, p4, 1.0)
-        fam4 = enumerate_family("positioning", J4, p4)
-        rows.append(_count_row("Fig. 2(a) positioning 4R family: Gram classes (2^(n-1) sign "
-                               "partitions)", 8, fam4.counts["gram_classes"]))
-        rows.append(_count_row("Fig. 2(a) positioning 4R family: distinct robots (the classes "
-                               "pair up by the last sign: -v_4 lies on the same axis line)",
-                               4, len(fam4)))
-        rows.append(_local_row("Fig. 2(a) family", J4, p4, fam4.members))
-        keep = cfg["positioning_members"]
-        sub4 = fam4 if keep is None else fam4.select(range(keep))
-        st4 = study_family(sub4, p4, executor=ex,
-                           settings=_settings(cfg["positioning"], ctx.seed, cfg["spatial"]))
-        rows += _findings("Fig. 2(a) family" + ("" if keep is None else
-                                                f" (first {keep} members)"), st4)
-        done += 1
-        ctx.progress(done, total)
-        # --- the Section IV family: the level set of the best objective --------------------
-        step, points, samples, backend = cfg["sweep"]
-        res = run_sweep(SweepSpec(step=step, points=points, manifold_samples=samples,
-                                  backend=backend), executor=ex)
-        done += 1
-        ctx.progress(done, total)
-        fam_iv = level_set_family(res.link_lengths, res.objective("same"),
-                                  res.arrays["same_configurations"][:, 0])
-        l3 = np.array([m.design.link_lengths[2] for m in fam_iv.members])
-        gap = float(np.max(np.abs(l3 - FIG4_OPTIMAL_L3)))
-        rows.append(ResultRow(SECTION_ID, WHERE, f"Section IV level-set family (sweep step "
-                              f"{step:g}): every design within the family tolerance lies on "
-                              "l3 = 0.4", "l3 = 0.4 (Fig. 4)",
-                              f"{len(fam_iv)} designs, max |l3 - 0.4| = {gap:.1e}",
-                              f"abs {ATOL_GRID:g}", gap <= ATOL_GRID, gap))
-        p_iv = np.full(3, 1 / 3)
-        st_iv = study_family(fam_iv, p_iv, settings=_settings(cfg["level_set"], ctx.seed),
-                             executor=ex)
-        rows += _findings("Section IV family", st_iv)
-        done += 1
-        ctx.progress(done, total)
+    p3 = np.asarray(FIG1_PROBABILITIES["equal"])
+    J3 = isotropic_jacobian(2, p3, 1.0)
+    fam3 = enumerate_family("planar", J3, p3)
+    rows.append(_count_row("Fig. 1(a) planar 3R family: distinct robots (2^(n-1) sign "
+                           "partitions; orders add none)", 4, len(fam3)))
+    rows.append(_local_row("Fig. 1(a) family", J3, p3, fam3.members))
+    st3 = study_family(fam3, p3, settings=_settings(cfg["planar"], ctx.seed), executor=ex)
+    rows += _findings("Fig. 1(a) family", st3)
+    return rows, p3, fam3, st3
 
+
+def _limits_family(ctx: ReportContext, cfg: dict, ex: Any, fam3: Any,
+                   p3: Any) -> tuple[list[ResultRow], FamilyStudy]:
+    """The same family with physical joint limits."""
+    lim = tuple((-np.radians(JOINT_LIMIT_DEG), np.radians(JOINT_LIMIT_DEG))
+                for _ in range(3))
+    nl = cfg["limit_members"]
+    fam3l = fam3 if nl is None else fam3.select(range(len(fam3) - nl, len(fam3)))
+    settings = _settings(cfg["limits"], ctx.seed, {"joint_limits": lim})
+    st3l = study_family(fam3l, p3, settings=settings, executor=ex)
+    return _limit_rows(st3l), st3l
+
+
+def _positioning_family(ctx: ReportContext, cfg: dict, ex: Any,
+                        ) -> tuple[list[ResultRow], Any, FamilyStudy]:
+    """The Fig. 2 positioning 4R family, equal probabilities: rows, family, study."""
+    rows: list[ResultRow] = []
+    p4 = np.asarray(FIG2_EQUAL)
+    J4 = isotropic_jacobian(3, p4, 1.0)
+    fam4 = enumerate_family("positioning", J4, p4)
+    rows.append(_count_row("Fig. 2(a) positioning 4R family: Gram classes (2^(n-1) sign "
+                           "partitions)", 8, fam4.counts["gram_classes"]))
+    rows.append(_count_row("Fig. 2(a) positioning 4R family: distinct robots (the classes "
+                           "pair up by the last sign: -v_4 lies on the same axis line)",
+                           4, len(fam4)))
+    rows.append(_local_row("Fig. 2(a) family", J4, p4, fam4.members))
+    keep = cfg["positioning_members"]
+    sub4 = fam4 if keep is None else fam4.select(range(keep))
+    st4 = study_family(sub4, p4, executor=ex,
+                       settings=_settings(cfg["positioning"], ctx.seed, cfg["spatial"]))
+    rows += _findings("Fig. 2(a) family" + ("" if keep is None else
+                                            f" (first {keep} members)"), st4)
+    return rows, fam4, st4
+
+
+def _level_set_family(ctx: ReportContext, cfg: dict, ex: Any,
+                      res: Any) -> tuple[list[ResultRow], FamilyStudy]:
+    """The Section IV family: the level set of the best objective of the sweep ``res``."""
+    rows: list[ResultRow] = []
+    step = cfg["sweep"][0]
+    fam_iv = level_set_family(res.link_lengths, res.objective("same"),
+                              res.arrays["same_configurations"][:, 0])
+    l3 = np.array([m.design.link_lengths[2] for m in fam_iv.members])
+    gap = float(np.max(np.abs(l3 - FIG4_OPTIMAL_L3)))
+    rows.append(ResultRow(SECTION_ID, WHERE, f"Section IV level-set family (sweep step "
+                          f"{step:g}): every design within the family tolerance lies on "
+                          "l3 = 0.4", "l3 = 0.4 (Fig. 4)",
+                          f"{len(fam_iv)} designs, max |l3 - 0.4| = {gap:.1e}",
+                          f"abs {ATOL_GRID:g}", gap <= ATOL_GRID, gap))
+    p_iv = np.full(3, 1 / 3)
+    st_iv = study_family(fam_iv, p_iv, settings=_settings(cfg["level_set"], ctx.seed),
+                         executor=ex)
+    rows += _findings("Section IV family", st_iv)
+    return rows, st_iv
+
+
+def _figures(ctx: ReportContext, st3: FamilyStudy, st4: FamilyStudy,
+             st_iv: FamilyStudy) -> list[FigureRef]:
+    """The figures of the three families."""
+    figures = []
     fig = plot_pareto(st3).figure
     figures.append(ctx.save_figure(fig, "s6_family_fig1a_pareto",
                                    "The Fig. 1(a) planar 3R family (equal probabilities) at "
@@ -262,6 +269,46 @@ def run(ctx: ReportContext) -> SectionResult:
                                    "The Section IV family l = [x, 0.6 - x, 0.4]: measures "
                                    "against l1", where=WHERE))
 
+    return figures
+
+
+def run(ctx: ReportContext) -> SectionResult:
+    cfg = SETTINGS[ctx.mode]
+    total = 5
+    with make_executor(cfg["workers"]) as ex:
+        rows, p3, fam3, st3 = _planar_family(ctx, cfg, ex)
+        ctx.progress(1, total)
+        more, st3l = _limits_family(ctx, cfg, ex, fam3, p3)
+        rows += more
+        ctx.progress(2, total)
+        more, fam4, st4 = _positioning_family(ctx, cfg, ex)
+        rows += more
+        ctx.progress(3, total)
+        step, points, samples, backend = cfg["sweep"]
+        res = run_sweep(SweepSpec(step=step, points=points, manifold_samples=samples,
+                                  backend=backend), executor=ex)
+        ctx.progress(4, total)
+        more, st_iv = _level_set_family(ctx, cfg, ex, res)
+        rows += more
+        ctx.progress(5, total)
+    figures = _figures(ctx, st3, st4, st_iv)
+    text = _text(ctx, fam3=fam3, fam4=fam4, st3=st3, st3l=st3l, st4=st4, st_iv=st_iv,
+                 step=step, points=points, samples=samples)
+    params = {"mode": ctx.mode, "seed": ctx.seed, "link_radius": LINK_RADIUS,
+              "planar_preset": cfg["planar"], "positioning_preset": cfg["positioning"],
+              "positioning_members": cfg["positioning_members"] or len(fam4),
+              "sweep": list(cfg["sweep"]), "level_set_preset": cfg["level_set"],
+              "joint_limits_deg": JOINT_LIMIT_DEG, "limits_preset": cfg["limits"],
+              "seconds": {"fig1a": st3.seconds, "fig1a_limits": st3l.seconds,
+                          "fig2a": st4.seconds,
+                          "section4": st_iv.seconds}}
+    return SectionResult(SECTION_ID, TITLE, text=text, rows=rows, figures=figures,
+                         parameters=params)
+
+
+def _text(ctx: ReportContext, *, fam3: Any, fam4: Any, st3: FamilyStudy, st3l: FamilyStudy,
+          st4: FamilyStudy, st_iv: FamilyStudy, step: float, points: int,
+          samples: int) -> str:
     def line(name: str, st: FamilyStudy) -> str:
         parts = [("R", "expected_tolerant_area"), ("|FTW|", "ftw_area"),
                  ("collision-free fraction", "collision_free_fraction"),
@@ -293,7 +340,7 @@ def run(ctx: ReportContext) -> SectionResult:
         f"{_ratio(m.expected_tolerant_area, m.unlimited.expected_tolerant_area)}, "
         f"collision-free fraction {m.unlimited.collision_free_fraction:.2f} -> "
         f"{m.collision_free_fraction:.2f}" for m in st3l.measures)
-    text = f"""
+    return f"""
 Section V of the paper names as future work "the characterization of the families of
 optimal robots with respect to practical considerations such as joint limits and self
 collision, and how they affect the resulting workspace". Every locally optimal Jacobian J
@@ -349,13 +396,3 @@ half-width (a coarse search, stated in each member's record). Mode `{ctx.mode}`,
 {ctx.seed}; the sweep of the Section IV family used step {step:g}, {points} points,
 {samples} manifold samples per turn.
 """
-    params = {"mode": ctx.mode, "seed": ctx.seed, "link_radius": LINK_RADIUS,
-              "planar_preset": cfg["planar"], "positioning_preset": cfg["positioning"],
-              "positioning_members": cfg["positioning_members"] or len(fam4),
-              "sweep": list(cfg["sweep"]), "level_set_preset": cfg["level_set"],
-              "joint_limits_deg": JOINT_LIMIT_DEG, "limits_preset": cfg["limits"],
-              "seconds": {"fig1a": st3.seconds, "fig1a_limits": st3l.seconds,
-                          "fig2a": st4.seconds,
-                          "section4": st_iv.seconds}}
-    return SectionResult(SECTION_ID, TITLE, text=text, rows=rows, figures=figures,
-                         parameters=params)
