@@ -1,18 +1,15 @@
-"""The robot files that ``analyze`` and ``workspace`` read: ``--urdf``, ``--mjcf`` and
-``--xacro`` (with ``--xacro-arg``), each with ``--ee``; the options, their rules and the
-chain they load through :mod:`ftdesign.interop`."""
+"""The robot-file options of ``analyze``, ``workspace`` and ``task``: ``--urdf``, ``--mjcf``
+and ``--xacro`` (with ``--xacro-arg``), each with ``--ee``. Their rules and the loading are
+:func:`ftdesign.interop.arm.load_arm`'s, the one loader of every robot input."""
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable
 from typing import Any, TypeVar
 
 import click
 
-from ._common import UsageFailure
-
-__all__ = ["ROBOT_FILE_OPTIONS", "check_xacro_args", "load_robot_file", "require_ee",
-           "robot_file_options"]
+__all__ = ["ROBOT_FILE_OPTIONS", "robot_file_options"]
 
 #: The options that name a robot file, each read to the frame given by ``--ee``.
 ROBOT_FILE_OPTIONS = ("--urdf", "--mjcf", "--xacro")
@@ -47,39 +44,3 @@ def robot_file_options(subject: str) -> Callable[[_Command], _Command]:
         return command
 
     return decorate
-
-
-def require_ee(option: str, ee_frame: str | None) -> None:
-    """Refuse the robot file ``option`` (one of :data:`ROBOT_FILE_OPTIONS`) without ``--ee``."""
-    if not ee_frame:
-        what = ("SITE_OR_BODY (an MJCF site or body)" if option == "--mjcf"
-                else "FRAME (the end-effector frame)")
-        raise UsageFailure(f"{option} needs --ee {what}")
-
-
-def check_xacro_args(xacro_file: str | None, xacro_args: Iterable[str]) -> None:
-    """Refuse ``--xacro-arg`` without ``--xacro``."""
-    if xacro_args and xacro_file is None:
-        raise UsageFailure("--xacro-arg goes with --xacro FILE")
-
-
-def load_robot_file(option: str, path: str, ee_frame: str,
-                    xacro_args: Iterable[str] | Mapping[str, Any] = ()) -> Any:
-    """The chain from the robot file ``path`` of ``option`` to the frame ``ee_frame``.
-
-    ``xacro_args`` (``NAME:=VALUE`` strings or a mapping) go to a ``--xacro`` file.
-    """
-    if option == "--urdf":
-        from ..interop.urdf import load_urdf
-
-        return load_urdf(path, ee_frame)
-    if option == "--mjcf":
-        from ..interop.mjcf import load_mjcf
-
-        return load_mjcf(path, ee_frame)
-    if option != "--xacro":
-        raise ValueError(f"option must be one of {', '.join(ROBOT_FILE_OPTIONS)}, got {option!r}")
-    from ..interop.xacro import load_xacro
-
-    args = xacro_args if isinstance(xacro_args, Mapping) else list(xacro_args)
-    return load_xacro(path, ee_frame, args)

@@ -125,6 +125,7 @@ def design(robot: str, probabilities: tuple[str, ...], sigma: float | None,
     spatial -> full."""
     opts = _options(robot, probabilities, sigma, signs, order, failures, objective, seed,
                     starts, urdf, plot, mjcf, html)
+    _refuse_without_effect(robot, failures)
     limits = _velocity.velocity_limits(velocity_limits, len(opts.probabilities))
     doc = _runner(opts).run(opts)
     if limits is not None:
@@ -134,6 +135,19 @@ def design(robot: str, probabilities: tuple[str, ...], sigma: float | None,
         emit_json(doc)
     else:
         print_summary(doc)
+
+
+def _refuse_without_effect(robot: str, failures: int) -> None:
+    """--seed and --starts steer the randomized solvers; a planar or positioning design for
+    one failure is a closed form (eq. 15/29) that uses neither (issue 25 item 10)."""
+    ctx = click.get_current_context()
+    typed = [o for o, name in (("--seed", "seed"), ("--starts", "starts"))
+             if ctx.get_parameter_source(name) not in (click.core.ParameterSource.DEFAULT,
+                                                       None)]
+    if typed and robot != "spatial" and failures == 1:
+        raise UsageFailure(f"{typed[0]} has no effect here: a {robot} design for one failure "
+                           "is a closed form (eq. 15/29); it steers --robot spatial and "
+                           "--failures K > 1")
 
 
 def print_summary(doc: dict[str, Any]) -> None:

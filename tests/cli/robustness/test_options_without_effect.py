@@ -42,6 +42,10 @@ CASES = [
     (["analyze", "--jacobian", "{d}/J.csv", "--top", 2], "--top need a robot"),
     (["analyze", "--jacobian", "{d}/J.csv", "--starts", 2], "--starts need a robot"),
     (["sweep", "--step", 0.25, "--points", 20, "--seed", 4], "--seed seeds --sampling random"),
+    (["design", "--robot", "planar", "--probabilities", 1, 1, 1, "--seed", 2],
+     "--seed has no effect here: a planar design for one failure is a closed form"),
+    (["design", "--robot", "positioning", "--probabilities", 1, 1, 1, 1, "--starts", 2],
+     "--starts has no effect here"),
 ]
 
 
@@ -60,6 +64,8 @@ def test_refused(files, capsys, argv, message):
     ["analyze", "--jacobian", "{d}/J.csv", "--failures", 1],
     ["sweep", "--step", 0.25, "--points", 20, "--sampling", "random", "--seed", 4,
      "--workers", 1],
+    ["design", "--robot", "planar", "--probabilities", 1, 1, 1, 1, "--failures", 2,
+     "--starts", 2, "--seed", 1],
 ])
 def test_the_same_options_with_effect_are_taken(files, capsys, argv):
     code, _, err = run(capsys, [str(a).format(d=files) for a in argv])
