@@ -35,7 +35,7 @@ def held(a: float, lo: float, hi: float) -> tuple[float, bool]:
     return r, r <= hi + 1e-9
 
 
-def circles(c0, r0, c1, r1, slack=1e-9):
+def circles(c0, r0, c1, r1, *, slack=1e-9):
     """Intersections of two circles (0, 1 or 2 points, a tangent point twice)."""
     dx, dy = c1[0] - c0[0], c1[1] - c0[1]
     d = math.hypot(dx, dy)
