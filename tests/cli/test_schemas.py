@@ -36,7 +36,7 @@ def run_json(capsys, *args):
 
 def check(doc, command):
     """Validate ``doc`` and the meaning of the common keys."""
-    version = {"design": 2, "reproduce": 2, "workspace": 2}.get(command, 1)  # docs/json.md says what changed
+    version = {"analyze": 2, "design": 2, "reproduce": 2, "workspace": 2}.get(command, 1)  # docs/json.md says what changed
     assert doc["schema"] == schema_id(command) == f"ftdesign/{command}/{version}"
     jsonschema.Draft202012Validator(load_schema(command)).validate(doc)
     validate(doc)  # the package helper agrees
@@ -234,7 +234,7 @@ def design_doc():
     (lambda d: d.__setitem__("probabilities", [0.2, 1.3, 0.5]), "greater than the maximum"),
     (lambda d: d.pop("link_lengths"), "'link_lengths' is a required property"),
     (lambda d: d.__setitem__("exact", True), "should not be valid"),
-    (lambda d: d.__setitem__("schema", "ftdesign/analyze/1"), "robot"),
+    (lambda d: d.__setitem__("schema", "ftdesign/analyze/2"), "robot"),
     (lambda d: d["objective"].__setitem__("kind", "mean"), "is not one of"),
 ], ids=["objective-string", "missing-key", "old-key", "joint-0", "probability>1",
         "planar-without-link-lengths", "spatial-key-on-planar", "other-schema", "bad-kind"])

@@ -7,13 +7,9 @@ import json
 import numpy as np
 import pytest
 
+from ftdesign.measures import concatenate_rows, take_rows
 from ftdesign.probabilities import failure_set_weights
-from ftdesign.velocity import (
-    VelocityAnalysis,
-    analyze_velocity,
-    concatenate_velocity,
-    guaranteed_speed,
-)
+from ftdesign.velocity import VelocityAnalysis, analyze_velocity, guaranteed_speed
 
 
 def test_weighted_like_eq3():
@@ -89,7 +85,7 @@ def test_samples_and_chunks():
     whole = analyze_velocity(J, 1.5, probabilities=np.arange(1.0, 7.0) / 10)
     parts = [analyze_velocity(J[a:b], 1.5, probabilities=np.arange(1.0, 7.0) / 10)
              for a, b in ((0, 4), (4, 5), (5, 9))]
-    joined = concatenate_velocity(parts)
+    joined = concatenate_rows(parts)
     for name in ("guaranteed_speed", "limiting_directions", "fault_tolerance_velocity",
                  "worst_case_velocity", "jacobian"):
         np.testing.assert_array_equal(getattr(joined, name), getattr(whole, name))
@@ -98,7 +94,8 @@ def test_samples_and_chunks():
                        "limiting_direction"]
     one = whole.sample(7).to_dict()
     assert all(d[k] == one[k] for k in d)
-    with pytest.raises(ValueError, match="same limits"):
-        concatenate_velocity([parts[0], analyze_velocity(J[:2], 1.0)])
+    picked = take_rows(whole, [2, 7])
+    np.testing.assert_array_equal(picked.guaranteed_speed, whole.guaranteed_speed[[2, 7]])
+    np.testing.assert_array_equal(picked.jacobian, J[[2, 7]])
     with pytest.raises(ValueError, match="flat stack"):
         whole.sample(0).sample_columns()

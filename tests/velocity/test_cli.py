@@ -11,6 +11,7 @@ from click.testing import CliRunner
 
 from ftdesign.cli.main import cli
 from ftdesign.velocity import analyze_velocity
+from tests._extras import needs_example_robots
 
 jsonschema = pytest.importorskip("jsonschema", reason="needs pip install ftdesign[test]")
 
@@ -52,3 +53,44 @@ def test_design_refusals(limits, message):
     assert res.exit_code == 2
     assert len(res.output.strip().splitlines()) == 1
     assert __import__("re").search(message, res.output)
+
+
+def test_analyze_jacobian_velocity_keys(tmp_path):
+    path = tmp_path / "J.json"
+    path.write_text("[[1, 0, 1], [0, 1, 1]]")
+    doc = json.loads(invoke("analyze", "--jacobian", path, "--velocity-limits", 1, 1, 2,
+                            "--json").output)
+    validate(doc)
+    assert doc["schema"] == "ftdesign/analyze/2"
+    np.testing.assert_allclose(doc["guaranteed_speed"], [np.sqrt(0.5), np.sqrt(0.5), 1.0])
+    assert doc["fault_tolerance_velocity"] == pytest.approx((2 * np.sqrt(0.5) + 1) / 3)
+    assert doc["worst_case_velocity"] == pytest.approx(np.sqrt(0.5))
+    assert len(doc["limiting_direction"]) == 2
+    assert len(doc["guaranteed_speed"]) == len(doc["failure_sets"])
+    res = invoke("analyze", "--jacobian", path, "--velocity-limits", "file")
+    assert res.exit_code == 2 and "needs a robot file" in res.output
+
+
+@needs_example_robots
+def test_analyze_robot_velocity_keys(panda_urdf):
+    args = ("analyze", "--urdf", panda_urdf, "--ee", "panda_hand_tcp", "--task", "position",
+            "--samples", 40, "--velocity-limits", "file", "--json")
+    streamed = json.loads(invoke(*args).output)
+    whole = json.loads(invoke(*args, "--optimize-pose", 0.4, 0.1, 0.5, "--starts", 1).output)
+    for doc in (streamed, whole):
+        validate(doc)
+        assert doc["velocity_limits"]["upper"] == [2.175] * 4 + [2.61] * 3
+        assert set(doc["summary"]) >= {"fault_tolerance_velocity", "worst_case_velocity"}
+    assert streamed["samples"] == whole["samples"]
+    assert streamed["summary"] == {k: v for k, v in whole["summary"].items()}
+    q = np.array([s["q"] for s in streamed["samples"]])
+    from ftdesign.interop.urdf import load_urdf
+
+    chain = load_urdf(panda_urdf, "panda_hand_tcp")
+    a = analyze_velocity(chain.jacobian(q)[:, :3], chain.velocity_limits)
+    np.testing.assert_allclose([s["guaranteed_speed"] for s in streamed["samples"]],
+                               a.guaranteed_speed, rtol=1e-12, atol=1e-15)
+    assert streamed["summary"]["fault_tolerance_velocity"]["median"] == pytest.approx(
+        float(np.median(a.fault_tolerance_velocity)))
+    text = invoke(*args[:-1]).output
+    assert "F_v (speed)" in text

@@ -432,6 +432,8 @@ def _sample_lines(a: WorkspaceAnalysis) -> Iterator[str]:
                "worst_case": m.worst_case, "worst_case_possible": m.worst_case_possible,
                "post_failure_sigma_min": m.post_failure_sigma_min, "bound": m.bound,
                "position": a.positions}
+    if a.velocity is not None:
+        columns.update(a.velocity.sample_columns())
     keys = list(a.sample_dict(0))  # the record's own keys, in its order
     lists = [_jsonable_column(np.asarray(columns[k])) for k in keys]
     dumps = json.JSONEncoder(allow_nan=False).encode

@@ -285,9 +285,12 @@ class WorkspaceAnalysis:
         End-effector world poses.
     task : TaskSpace
     joint_names : tuple of str
+    velocity : VelocityAnalysis or None
+        The velocity measures of the same task Jacobians under joint velocity limits
+        (:func:`ftdesign.velocity.analyze_velocity`), when they were asked for.
 
-    ``configurations``, ``poses`` and the per-configuration fields of ``analysis`` follow
-    the rows: :func:`ftdesign.measures.take_rows` and
+    ``configurations``, ``poses`` and the per-configuration fields of ``analysis`` (and of
+    ``velocity``) follow the rows: :func:`ftdesign.measures.take_rows` and
     :func:`ftdesign.measures.concatenate_rows` select and join configurations.
     """
 
@@ -296,6 +299,7 @@ class WorkspaceAnalysis:
     poses: NDArray[np.float64] = per_row()
     task: TaskSpace
     joint_names: tuple[str, ...]
+    velocity: Any = None  # VelocityAnalysis | None
 
     def __len__(self) -> int:
         """Number ``N`` of configurations."""
@@ -317,15 +321,20 @@ class WorkspaceAnalysis:
     def sample_dict(self, i: int) -> dict[str, Any]:
         """Sample ``i`` (0-based): ``q``, ``fault_tolerance``, ``worst_case``,
         ``worst_case_possible``, ``post_failure_sigma_min`` (in the order of
-        ``failure_sets``), ``bound`` and ``position``."""
+        ``failure_sets``), ``bound`` and ``position``; with :attr:`velocity`, also
+        ``guaranteed_speed``, ``fault_tolerance_velocity``, ``worst_case_velocity`` and
+        ``limiting_direction``."""
         a = self.analysis
-        return {"q": self.configurations[i].tolist(),
-                "fault_tolerance": float(a.fault_tolerance[i]),
-                "worst_case": float(a.worst_case[i]),
-                "worst_case_possible": float(a.worst_case_possible[i]),
-                "post_failure_sigma_min": a.post_failure_sigma_min[i].tolist(),
-                "bound": float(a.bound[i]),
-                "position": self.positions[i].tolist()}
+        out = {"q": self.configurations[i].tolist(),
+               "fault_tolerance": float(a.fault_tolerance[i]),
+               "worst_case": float(a.worst_case[i]),
+               "worst_case_possible": float(a.worst_case_possible[i]),
+               "post_failure_sigma_min": a.post_failure_sigma_min[i].tolist(),
+               "bound": float(a.bound[i]),
+               "position": self.positions[i].tolist()}
+        if self.velocity is not None:
+            out.update(self.velocity.sample_dict(i))
+        return out
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dictionary; joints numbered from 1.

@@ -50,6 +50,7 @@ class AnalyzeOptions:
     scheduler: str | None = None
     backend: str = "auto"
     strict_limits: bool = False
+    velocity_limits: tuple[str, ...] | None = None
     given: frozenset[str] = field(default_factory=frozenset)
 
     @classmethod

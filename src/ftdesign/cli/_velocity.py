@@ -11,7 +11,8 @@ from numpy.typing import ArrayLike, NDArray
 from ._common import UsageFailure
 from ._options import floats
 
-__all__ = ["OPTION_HELP", "velocity_keys", "velocity_limits"]
+__all__ = ["OPTION_HELP", "print_velocity", "velocity_keys", "velocity_limits", "velocity_summary",
+           "with_velocity"]
 
 #: Help text of ``--velocity-limits``.
 OPTION_HELP = ("Joint velocity limits V1 ... Vn (rad/s revolute, m/s prismatic; each joint "
@@ -55,3 +56,36 @@ def velocity_keys(J: ArrayLike, limits: ArrayLike, probabilities: ArrayLike | No
 
     return analyze_velocity(J, limits, probabilities=probabilities,
                             failures=failures).to_dict()
+
+
+def with_velocity(a: Any, limits: ArrayLike, probabilities: ArrayLike, failures: int) -> Any:
+    """A workspace analysis (a chunk of one) with its :attr:`velocity` measures."""
+    from dataclasses import replace
+
+    from ..velocity import analyze_velocity
+
+    return replace(a, velocity=analyze_velocity(a.analysis.jacobian, limits,
+                                                probabilities=probabilities,
+                                                failures=failures))
+
+
+def velocity_summary(fault_tolerance_velocity: ArrayLike, worst_case_velocity: ArrayLike
+                     ) -> dict[str, Any]:
+    """The distributions of ``F_v`` and of its worst case over the samples, beside ``F`` in
+    the ``summary`` (:class:`ftdesign.analysis.MeasureStats`)."""
+    from ..analysis import MeasureStats
+
+    return {"fault_tolerance_velocity": MeasureStats.of(fault_tolerance_velocity).to_dict(),
+            "worst_case_velocity": MeasureStats.of(worst_case_velocity).to_dict()}
+
+
+def print_velocity(out: Any, doc: dict[str, Any]) -> None:
+    """The velocity lines of a printed Jacobian analysis or design (nothing without
+    ``--velocity-limits``)."""
+    if doc.get("fault_tolerance_velocity") is None:
+        return
+    speeds = ", ".join(f"{r:.6g}" for r in doc["guaranteed_speed"])
+    out.print(f"guaranteed speed per failure set: {speeds}", soft_wrap=True)
+    out.print(f"F_v = {doc['fault_tolerance_velocity']:.6g}, worst case "
+              f"{doc['worst_case_velocity']:.6g} (velocity limits "
+              f"{doc['velocity_limits']['upper']})", soft_wrap=True)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -10,6 +11,7 @@ import click
 import numpy as np
 
 from ..kinematics.task import TASK_PRESETS
+from . import _velocity
 from ._analyze_options import AnalyzeOptions
 from ._common import (
     UsageFailure,
@@ -98,6 +100,8 @@ DEFAULT_SAMPLES = 2000
               show_default=True,
               help="Kernels of the measures: compiled (numba, extra 'fast') or numpy; the "
                    "same values to 1e-10 relative.")
+@click.option("--velocity-limits", "velocity_limits", cls=VariadicOption,
+              metavar="V1 ... Vn | file", help=_velocity.OPTION_HELP)
 def analyze(**options: Any) -> None:
     """Fault tolerance of a Jacobian (Section II): post-failure sigma_min for every failure
     set, the measure F of eq. (3), the worst case and the reduced manipulabilities.
@@ -130,7 +134,10 @@ def analyze(**options: Any) -> None:
 
     J = load_jacobian(opts.jacobian_file)
     p = floats(opts.probabilities, "--probabilities")
+    limits = _velocity.velocity_limits(opts.velocity_limits, J.shape[-1])
     doc = document("analyze", analyze_jacobian(J, p, opts.failures, opts.backend).to_dict())
+    if limits is not None:
+        doc.update(_velocity.velocity_keys(J, limits, p, opts.failures))
     if opts.as_json:
         emit_json(doc)
         return
@@ -162,6 +169,7 @@ def _print_jacobian_analysis(doc: dict) -> None:
     out.print(f"worst case        = {doc['worst_case']:.6g} (all failure sets)")
     out.print(f"worst possible    = {doc['worst_case_possible']:.6g} (failure sets that can "
               f"occur, weight > 0)")
+    _velocity.print_velocity(out, doc)
 
 
 # --------------------------------------------------------------------------- robot path
@@ -308,6 +316,7 @@ def _analyze_robot(opts: AnalyzeOptions) -> None:
             ("along_configurations",) if opts.configurations_file is not None else ()))
     resolve_backend(opts.backend)  # the fast extra is named before the long part
     arm, p_source = _load_arm(opts)
+    limits = _velocity.velocity_limits(opts.velocity_limits, arm.n, arm.chain)
     target = floats(opts.optimize_pose, "--optimize-pose")
     if target is not None:  # fail before the long part
         pose_target(target)
@@ -321,14 +330,20 @@ def _analyze_robot(opts: AnalyzeOptions) -> None:
         names={"failures": "--failures", "configurations": "--configurations",
                "samples": "--samples"})
     inputs = _inputs(opts, arm, p_source, q_source)
+    if limits is not None:
+        inputs["velocity_limits"] = {"lower": (-limits).tolist(), "upper": limits.tolist()}
     with progress_bar("Jacobians", enabled=None if not opts.as_json else False) as cb:
         chunks = analyze_request(request, workers=opts.workers, scheduler=opts.scheduler,
                                  backend=opts.backend, progress=cb)
+        velocity = None if limits is None else (limits, request.probabilities,
+                                                  request.failures)
         if not whole:
-            _analyze_robot_in_chunks(opts, chunks, inputs)
+            _analyze_robot_in_chunks(opts, chunks, inputs, velocity)
             return
         a = concatenate([c for _, c in chunks])
     chain, p, k = arm.chain, request.probabilities, request.failures
+    if velocity is not None:
+        a = _velocity.with_velocity(a, *velocity)
     opt = None
     if target is not None:
         opt = optimize_at_pose(chain, target, task=arm.task, probabilities=p,
@@ -349,8 +364,13 @@ def _analyze_robot(opts: AnalyzeOptions) -> None:
             writer = ColumnWriter(opts.out_file, len(a))
             writer.add(0, a)
             outputs["columns"] = str(writer.close())
-    summary = summarize(a, threshold=opts.threshold, top=opts.top)
-    doc = document("analyze", inputs, {**a.to_dict(), "summary": summary.to_dict()}, outputs)
+    # the velocity keys stay out of the best samples, as in the chunked summary
+    summary = summarize(replace(a, velocity=None), threshold=opts.threshold,
+                        top=opts.top).to_dict()
+    if a.velocity is not None:
+        summary.update(_velocity.velocity_summary(a.velocity.fault_tolerance_velocity,
+                                                  a.velocity.worst_case_velocity))
+    doc = document("analyze", inputs, {**a.to_dict(), "summary": summary}, outputs)
     if opts.as_json:
         emit_json(doc)
         return
@@ -384,14 +404,17 @@ def _inputs(opts: AnalyzeOptions, arm: Any, p_source: dict, q_source: dict) -> d
     return {"robot": robot_doc, "probability_source": p_source, "configurations": q_source}
 
 
-def _analyze_robot_in_chunks(opts: AnalyzeOptions, chunks: Any, inputs: dict) -> None:
-    """Summary, streamed --json and --out of a chunked analysis (bounded memory)."""
+def _analyze_robot_in_chunks(opts: AnalyzeOptions, chunks: Any, inputs: dict,
+                             velocity: tuple | None = None) -> None:
+    """Summary, streamed --json and --out of a chunked analysis (bounded memory); with
+    ``velocity`` (limits, probabilities, k) each chunk gets its velocity measures."""
     import sys
 
     from ..analysis.large import ColumnWriter, SummaryAccumulator, write_json_document
 
     acc = SummaryAccumulator(opts.top)
     writer = None
+    speeds: list[tuple[np.ndarray, np.ndarray]] = []  # F_v and its worst case, per chunk
 
     def consumed() -> Any:
         nonlocal writer
@@ -402,10 +425,17 @@ def _analyze_robot_in_chunks(opts: AnalyzeOptions, chunks: Any, inputs: dict) ->
                     if writer is None:
                         writer = ColumnWriter(opts.out_file, inputs["configurations"]["count"])
                     writer.add(start, a)
+            if velocity is not None:
+                a = _velocity.with_velocity(a, *velocity)
+                speeds.append((a.velocity.fault_tolerance_velocity,
+                               a.velocity.worst_case_velocity))
             yield a
 
     def tail() -> dict:
         out: dict[str, Any] = {"summary": acc.summary_dict(opts.threshold)}
+        if speeds:
+            out["summary"].update(_velocity.velocity_summary(
+                np.concatenate([f for f, _ in speeds]), np.concatenate([w for _, w in speeds])))
         if writer is not None:
             with _writing(opts.out_file):
                 out["columns"] = str(writer.close())
@@ -478,6 +508,9 @@ def _print_robot_analysis(doc: dict) -> None:
             ("worst_case_possible", "worst case, p > 0")]
     if k == 1:
         rows.append(("efficiency", "F / bound"))
+    if "fault_tolerance_velocity" in s:  # --velocity-limits
+        rows += [("fault_tolerance_velocity", "F_v (speed)"),
+                 ("worst_case_velocity", "worst speed")]
     for key, label in rows:
         st.add_row(label, *(_num(s[key][c], ".4g") for c in ("min", "p05", "median", "p95",
                                                                "max", "mean")))

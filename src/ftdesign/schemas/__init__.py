@@ -39,8 +39,8 @@ COMMANDS = ("analyze", "design", "family", "feasibility-7r", "jacobian", "reprod
 
 #: Version of each command's document layout; an entry grows when a key of that document
 #: changes meaning or shape, or a key is added (``docs/json.md`` says what changed).
-VERSIONS = {command: SCHEMA_VERSION for command in COMMANDS} | {"design": 2, "reproduce": 2,
-                                                                "workspace": 2}
+VERSIONS = {command: SCHEMA_VERSION for command in COMMANDS} | {
+    "analyze": 2, "design": 2, "reproduce": 2, "workspace": 2}
 
 
 def schema_id(command: str) -> str:

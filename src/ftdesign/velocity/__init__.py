@@ -18,7 +18,7 @@ zonotope, the *post-failure velocity polytope* ``P_S = {J_{-S} qdot}``. This pac
 See docs/velocity.md for the definitions.
 """
 
-from .analysis import VelocityAnalysis, analyze_velocity, concatenate_velocity
+from .analysis import VelocityAnalysis, analyze_velocity
 from .jump import VelocityJump, velocity_jump
 from .polytope import (
     VelocityPolytope,
@@ -34,7 +34,6 @@ __all__ = [
     "VelocityJump",
     "VelocityPolytope",
     "analyze_velocity",
-    "concatenate_velocity",
     "guaranteed_speed",
     "polygon_vertices",
     "polytope_slice",

@@ -18,11 +18,11 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..checks import check_failures, check_jacobian, check_velocity_limits
 from ..display import displayed
-from ..measures import min_over_possible_sets
+from ..measures import min_over_possible_sets, per_row
 from ..probabilities import failure_set_weights, failure_sets, probabilities_or_equal
 from .speed import speed_and_direction
 
-__all__ = ["SAMPLE_KEYS", "VelocityAnalysis", "analyze_velocity", "concatenate_velocity"]
+__all__ = ["SAMPLE_KEYS", "VelocityAnalysis", "analyze_velocity"]
 
 #: The keys of one sample of a stack (:meth:`VelocityAnalysis.sample_dict`), in order.
 SAMPLE_KEYS = ("guaranteed_speed", "fault_tolerance_velocity", "worst_case_velocity",
@@ -59,20 +59,23 @@ class VelocityAnalysis:
         ``min_S r_S`` over all failure sets.
 
     The guaranteed speed of the intact arm (:attr:`speed_before_failure`) is computed when
-    first read.
+    first read. The per-Jacobian fields follow the rows of a flat stack:
+    :func:`ftdesign.measures.take_rows` and :func:`ftdesign.measures.concatenate_rows` select
+    and join them (also when the record is a field of another, as in
+    :class:`ftdesign.analysis.WorkspaceAnalysis`).
     """
 
-    jacobian: NDArray[np.float64]
+    jacobian: NDArray[np.float64] = per_row()
     lower: NDArray[np.float64]
     upper: NDArray[np.float64]
     probabilities: NDArray[np.float64]
     failures: int
     failure_sets: NDArray[np.intp]
     set_weights: NDArray[np.float64]
-    guaranteed_speed: NDArray[np.float64]
-    limiting_directions: NDArray[np.float64]
-    fault_tolerance_velocity: NDArray[np.float64]
-    worst_case_velocity: NDArray[np.float64]
+    guaranteed_speed: NDArray[np.float64] = per_row()
+    limiting_directions: NDArray[np.float64] = per_row()
+    fault_tolerance_velocity: NDArray[np.float64] = per_row()
+    worst_case_velocity: NDArray[np.float64] = per_row()
 
     @cached_property
     def speed_before_failure(self) -> NDArray[np.float64]:
@@ -221,31 +224,3 @@ def analyze_velocity(J: ArrayLike, upper: ArrayLike, lower: ArrayLike | None = N
     )
 
 
-
-def concatenate_velocity(parts: list[VelocityAnalysis]) -> VelocityAnalysis:
-    """One analysis of the flat stacks of ``parts`` (same limits, probabilities and ``k``),
-    in order: the chunks of a workspace analysed piece by piece."""
-    if not parts:
-        raise ValueError("concatenate_velocity needs at least one analysis")
-    first = parts[0]
-    for a in parts[1:]:
-        if (a.failures != first.failures or not np.array_equal(a.upper, first.upper)
-                or not np.array_equal(a.lower, first.lower)
-                or not np.array_equal(a.probabilities, first.probabilities)):
-            raise ValueError("concatenate_velocity needs analyses of the same limits, "
-                             "probabilities and number of failures")
-    for a in parts:
-        if len(a.shape) != 1:
-            raise ValueError(f"concatenate_velocity joins flat stacks, got shape {a.shape}")
-
-    def cat(name: str) -> NDArray[np.float64]:
-        return np.concatenate([getattr(a, name) for a in parts])
-
-    return VelocityAnalysis(
-        jacobian=cat("jacobian"), lower=first.lower, upper=first.upper,
-        probabilities=first.probabilities, failures=first.failures,
-        failure_sets=first.failure_sets, set_weights=first.set_weights,
-        guaranteed_speed=cat("guaranteed_speed"), limiting_directions=cat("limiting_directions"),
-        fault_tolerance_velocity=cat("fault_tolerance_velocity"),
-        worst_case_velocity=cat("worst_case_velocity"),
-    )
