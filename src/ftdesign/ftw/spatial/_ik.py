@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from ._kinematics import ScrewChain
 
-__all__ = ["IK_ITERATIONS", "reachable"]
+__all__ = ["IK_ITERATIONS", "reachable", "solve"]
 
 #: Levenberg-Marquardt iterations per start.
 IK_ITERATIONS = 30
@@ -60,7 +60,8 @@ def _dls_step(J: NDArray[np.float64], e: NDArray[np.float64],
 
 def _solve_block(sc: ScrewChain, x: NDArray[np.float64], q: NDArray[np.float64],
                  free: NDArray[np.bool_], lo: NDArray[np.float64], hi: NDArray[np.float64],
-                 tol: float, scale: float, iterations: int) -> NDArray[np.bool_]:
+                 tol: float, scale: float, iterations: int
+                 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     q = np.clip(q, lo, hi)
     p, J = sc.positions_and_jacobians(q)
     J[:, :, ~free] = 0.0
@@ -97,7 +98,42 @@ def _solve_block(sc: ScrewChain, x: NDArray[np.float64], q: NDArray[np.float64],
         bad = act[~better]
         mu[bad] = mu[bad] * 4.0
         live[act] = (slow[act] < _STALL_ITERATIONS) & ~stationary
-    return err <= tol
+    return q, err
+
+
+def solve(sc: ScrewChain, targets: NDArray[np.float64], starts: NDArray[np.float64],
+          free: NDArray[np.bool_], lower: NDArray[np.float64], upper: NDArray[np.float64],
+          tol: float, *, iterations: int = IK_ITERATIONS
+          ) -> tuple[NDArray[np.bool_], NDArray[np.float64], NDArray[np.float64]]:
+    """Like :func:`reachable`, with the configurations found.
+
+    Returns
+    -------
+    ok : ndarray of bool, shape (k,)
+    q : ndarray, shape (k, n)
+        A witness inside the bounds where ``ok`` (its end effector within ``tol`` of the
+        target); elsewhere the best configuration of the last start tried (NaN if none).
+    err : ndarray, shape (k,)
+        ``|f(q) - x|`` (inf where no start was tried).
+    """
+    targets = np.asarray(targets, float)
+    starts = np.asarray(starts, float)
+    k, s, n = starts.shape
+    lo = np.where(free, lower, -np.inf)
+    hi = np.where(free, upper, np.inf)
+    scale = float(sc.reach_radii()[sc.revolute].max(initial=0.0)) or 1.0
+    ok = np.zeros(k, bool)
+    q = np.full((k, n), np.nan)
+    err = np.full(k, np.inf)
+    for j in range(s):
+        todo = np.flatnonzero(~ok & np.all(np.isfinite(starts[:, j]), axis=1))
+        for a in range(0, todo.size, _BLOCK):
+            rows = todo[a:a + _BLOCK]
+            qb, eb = _solve_block(sc, targets[rows], starts[rows, j].copy(), free, lo, hi,
+                                  tol, scale, iterations)
+            q[rows], err[rows] = qb, eb
+            ok[rows] = eb <= tol
+    return ok, q, err
 
 
 def reachable(sc: ScrewChain, targets: NDArray[np.float64], starts: NDArray[np.float64],
@@ -132,17 +168,4 @@ def reachable(sc: ScrewChain, targets: NDArray[np.float64], starts: NDArray[np.f
     ...           np.full(2, -np.inf), np.full(2, np.inf), 1e-9).tolist()
     [True, False]
     """
-    targets = np.asarray(targets, float)
-    starts = np.asarray(starts, float)
-    k, s, n = starts.shape
-    lo = np.where(free, lower, -np.inf)
-    hi = np.where(free, upper, np.inf)
-    scale = float(sc.reach_radii()[sc.revolute].max(initial=0.0)) or 1.0
-    out = np.zeros(k, bool)
-    for j in range(s):
-        todo = np.flatnonzero(~out & np.all(np.isfinite(starts[:, j]), axis=1))
-        for a in range(0, todo.size, _BLOCK):
-            rows = todo[a:a + _BLOCK]
-            out[rows] = _solve_block(sc, targets[rows], starts[rows, j].copy(), free, lo, hi,
-                                     tol, scale, iterations)
-    return out
+    return solve(sc, targets, starts, free, lower, upper, tol, iterations=iterations)[0]
