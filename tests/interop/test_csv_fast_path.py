@@ -68,3 +68,15 @@ def test_a_large_table_round_trips_exactly(tmp_path):
     path = tmp_path / "q.csv"
     np.savetxt(path, q, delimiter=",", fmt="%.17g")
     np.testing.assert_array_equal(matrix.load_matrix(path), q)
+
+
+@pytest.mark.parametrize("data", [b"\xff\xfe1,2\n", b"1,2\n3,\xe94\n", b"1,2\r3,4\r", b"\x1c1,2#\n"])
+def test_raw_bytes_agree_with_the_csv_reader(tmp_path, monkeypatch, data):
+    path = tmp_path / "m.csv"
+    path.write_bytes(data)
+    fast, slow = _outcome(path, True, monkeypatch), _outcome(path, False, monkeypatch)
+    assert fast[0] == slow[0]
+    if fast[0] == "ok":
+        np.testing.assert_array_equal(fast[1], slow[1])
+    else:
+        assert fast[1] == slow[1]

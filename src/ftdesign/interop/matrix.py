@@ -7,7 +7,6 @@ content, or :class:`FileNotFoundError` for a missing file.
 from __future__ import annotations
 
 import csv
-import io
 import json
 import os
 import re
@@ -52,7 +51,9 @@ def _read_json_matrix(path: Path, key: str | None) -> Any:
 
 #: A ``#`` with something other than blanks before it on its line (only a line's first cell
 #: may open a comment): such a file is left to :func:`_read_csv_matrix`, which refuses it.
-_HASH_AFTER_CONTENT = re.compile(r"[^\s#][^\n#]*#")
+#: On the file's bytes: any non-ASCII byte counts as content (so a file this lets through
+#: has, before each ``#``, only characters that ``str.strip`` removes too).
+_HASH_AFTER_CONTENT = re.compile(rb"[^\s#][^\n#]*#")
 
 
 def _read_csv_fast(path: Path) -> NDArray[np.float64] | None:
@@ -64,15 +65,15 @@ def _read_csv_fast(path: Path) -> NDArray[np.float64] | None:
     accepts, ragged rows, no rows) is left to that reader, which gives its values or its
     message naming the line.
     """
-    text = path.read_text(encoding="utf-8-sig")  # universal newlines, as the csv reader
-    if "#" in text and _HASH_AFTER_CONTENT.search(text):
+    raw = path.read_bytes()
+    if b"#" in raw and _HASH_AFTER_CONTENT.search(raw):
         return None
-    try:
+    try:  # the file in text mode: universal newlines, as the csv reader reads it
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)  # "input contained no data"
-            arr = np.loadtxt(io.StringIO(text), dtype=float, delimiter=",", comments="#",
-                             ndmin=2)
-    except ValueError:
+            arr = np.loadtxt(path, dtype=float, delimiter=",", comments="#", ndmin=2,
+                             encoding="utf-8-sig")
+    except ValueError:  # UnicodeDecodeError included: the csv reader says what is wrong
         return None
     return arr if arr.size else None
 
