@@ -87,7 +87,7 @@ def test_plot_writes_the_three_figures(capsys, tmp_path, path_csv):
 
 
 @pytest.mark.parametrize(("args", "message"), [
-    (["--dh", "{dh}"], "spatial arms are not supported yet"),
+    (["--links", "1", "1", "1", "1", "1"], "3 or 4 joints"),
     (["--links", "1", "1"], "3 or 4 joints"),
     (["--links", *LINKS, "--mtbf", "1", "2", "3"], "--mtbf needs --duration"),
     (["--links", *LINKS, "--duration", "3"], "--duration goes with --mtbf or --failure-rates"),
@@ -111,3 +111,27 @@ def test_a_path_of_the_wrong_shape_is_refused(capsys, tmp_path):
     np.savetxt(f, np.zeros((4, 5)), delimiter=",")
     assert main(["task", "--links", *LINKS, "--path", str(f)]) == 2
     assert "2 coordinates" in capsys.readouterr().err
+
+
+def test_place_moves_the_path_and_never_loses(capsys, path_csv):
+    f, _ = path_csv
+    doc = run_json(capsys, "--links", *LINKS, "--path", str(f), "--max-step", "15",
+                   "--self-motion-samples", "48", "--place", "--starts", "1", "--seed", "3")
+    pl = doc["placement"]
+    assert pl["probability"] >= pl["baseline"] - 1e-12
+    assert doc["probability_of_completion"] == pytest.approx(pl["probability"], abs=1e-12)
+    X = np.array(doc["waypoints"])
+    np.testing.assert_allclose(X.mean(axis=0), pl["centre"], atol=1e-12)
+    np.testing.assert_allclose(forward_points([1, 0.8, 0.5], np.array(doc["trajectory"])), X,
+                               atol=1e-9)
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["--seed", "1"], "--seed goes with --place"),
+    (["--starts", "2"], "--starts goes with --place"),
+    (["--place", "--trajectory", "q.csv"], "give either --trajectory or --place"),
+])
+def test_placement_options_without_effect_are_refused(capsys, path_csv, args, message):
+    f, _ = path_csv
+    assert main(["task", "--links", *LINKS, "--path", str(f), *args]) == 2
+    assert message in capsys.readouterr().err

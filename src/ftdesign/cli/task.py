@@ -57,6 +57,13 @@ CONVERGENCE_FRACTIONS = (0.25, 0.5, 1.0, 2.0)
 @click.option("--locked-samples", type=click.IntRange(min=2), default=72, show_default=True,
               metavar="N", help="Self-motion samples of a locked 4R arm (a 3R arm locked is "
                                 "exact).")
+@click.option("--place", is_flag=True,
+              help="Search the rigid placement of the path (turn and move it in the plane) "
+                   "that maximizes the planned P; seeded, multi-start.")
+@click.option("--starts", type=click.IntRange(min=0), default=None, metavar="N",
+              help="With --place: random starts besides the given placement [default: 8].")
+@click.option("--seed", type=click.IntRange(min=0), default=None,
+              help="With --place: seed of the random starts [default: 0].")
 @click.option("--plot", "plot_dir", type=OutputPath(folder=True),
               help="Write the path coloured by sum_i w_i S_i(k), the strip chart of S_i(k) "
                    "and P against the self-motion samples here (PNG).")
@@ -69,6 +76,13 @@ def task(**opts: Any) -> None:
     the others still track the rest of it continuously (steps at most --max-step, inside
     C)? S_i(k) for every joint and waypoint; with --trajectory that trajectory is
     evaluated, without it the command plans. See docs/task.md."""
+    if not opts["place"]:
+        for option in ("starts", "seed"):
+            if opts[option] is not None:
+                raise UsageFailure(f"--{option} goes with --place")
+    elif opts["trajectory_file"] is not None:
+        raise UsageFailure("--place moves the path, so it plans: give either --trajectory or "
+                           "--place")
     if opts["plot_dir"] is not None:
         check_figure_paths(opts["plot_dir"], TASK_FIGURES)
     arm, source = _arm(opts)
@@ -85,11 +99,16 @@ def task(**opts: Any) -> None:
                            f"{opts['max_step']:g}")
     kw = {"max_step": max_step, "samples": opts["samples"],
           "locked_samples": opts["locked_samples"]}
+    place = {} if not opts["place"] else {
+        "place": True, "starts": 8 if opts["starts"] is None else opts["starts"],
+        "seed": opts["seed"] or 0}
     try:
         with progress_bar("task") as progress:
-            result = task_completion(arm, path, trajectory=trajectory, progress=progress, **kw)
+            result = task_completion(arm, path, trajectory=trajectory, progress=progress,
+                                     **kw, **place)
     except ValueError as exc:
         raise UsageFailure(str(exc)) from None
+    path = result.path if result.path is not None else path
     doc = _document(arm, path, result, source, opts)
     if opts["plot_dir"] is not None:
         doc["plots"] = _plots(arm, path, result, opts["plot_dir"], kw)
@@ -251,6 +270,12 @@ def _summary(doc: dict[str, Any]) -> None:
     if "plan_probability" in doc:
         con.print(f"the plan reaches {doc['plan_probability']:.4f} "
                   f"(+{doc['plan_gain']:.4f})")
+    if "placement" in doc:
+        pl = doc["placement"]
+        con.print(f"placement: centroid to ({pl['centre'][0]:.4g}, {pl['centre'][1]:.4g}), "
+                  f"turned {pl['rotation']:.1f} deg: P {pl['baseline']:.4f} -> "
+                  f"{pl['probability']:.4f} (+{pl['gain']:.4f}; {len(pl['starts'])} starts, "
+                  f"{pl['evaluations']} coarse plans, seed {pl['seed']})")
     if "mission" in doc:
         m = doc["mission"]
         con.print(f"P(success) = {m['success']:.6f}: no failure {m['no_failure']:.6f}, "
