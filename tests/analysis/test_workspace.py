@@ -213,3 +213,49 @@ def test_binned_maximum_errors_and_degenerate_extent():
     assert np.nanmax(g) == 2.0 and xe[0] < 0 < xe[-1]
     with pytest.raises(ValueError, match=r"points must have shape \(N, 2\)"):
         binned_maximum(np.zeros((3, 3)), np.zeros(3))
+
+
+def test_an_arm_carries_its_task_and_probabilities():
+    """analyze_configurations(arm, q): the Arm's task rows and probabilities, the same
+    numbers as the bare chain with them; an Arm with a second task or set of probabilities
+    is refused, and so is a planar arm that has no chain."""
+    from ftdesign.arm import arm_from_chain, arm_from_links
+
+    chain = planar([0.3, 0.3, 0.4])
+    q = sample_configurations(chain, 30, seed=4)
+    p = [0.2, 0.5, 0.3]
+    arm = arm_from_chain(chain, task="planar", probabilities=p)
+    via_arm = analyze_configurations(arm, q)
+    via_chain = analyze_configurations(chain, q, task="planar", probabilities=p)
+    assert via_arm.task == via_chain.task
+    for name in ("fault_tolerance", "post_failure_sigma_min", "bound", "weights"):
+        assert_allclose(getattr(via_arm.analysis, name), getattr(via_chain.analysis, name),
+                        atol=0)
+    with pytest.raises(TypeError, match="an Arm carries its task rows and probabilities"):
+        analyze_configurations(arm, q, task="planar")
+    with pytest.raises(TypeError, match="an Arm carries"):
+        analyze_configurations(arm, q, probabilities=p)
+    with pytest.raises(ValueError, match="needs a kinematic chain"):
+        analyze_configurations(arm_from_links([0.3, 0.3, 0.4]), q)
+
+
+def test_rows_and_concatenation_are_field_generic():
+    """take_rows / concatenate_rows follow every per-row field of the record and of the
+    FaultToleranceAnalysis it holds, and keep the rest."""
+    from ftdesign.measures import concatenate_rows, take_rows
+
+    chain = planar([0.3, 0.3, 0.4])
+    q = sample_configurations(chain, 12, seed=6)
+    a = analyze_configurations(chain, q, task="planar", probabilities=[0.2, 0.5, 0.3])
+    idx = np.array([7, 2, 9])
+    r = take_rows(a, idx)
+    assert_allclose(r.configurations, q[idx], atol=0)
+    assert_allclose(r.poses, a.poses[idx], atol=0)
+    assert_allclose(r.analysis.jacobian, a.analysis.jacobian[idx], atol=0)
+    assert_allclose(r.analysis.bound, a.analysis.bound[idx], atol=0)  # recomputed, same
+    assert r.analysis.probabilities is a.analysis.probabilities and r.task is a.task
+    whole = concatenate_rows([take_rows(a, np.arange(5)), take_rows(a, np.arange(5, 12))])
+    for name in ("fault_tolerance", "worst_case", "singular_values", "post_failure_sigma_min",
+                 "worst_case_possible", "efficiency"):
+        assert_allclose(getattr(whole.analysis, name), getattr(a.analysis, name), atol=0)
+    assert_allclose(whole.configurations, q, atol=0)
