@@ -28,7 +28,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..checks import check_count, check_failures, check_transform, check_vector
+from ..checks import (
+    check_count,
+    check_failures,
+    check_transform,
+    check_vector,
+    check_velocity_limits,
+)
 from ..exceptions import warn_not_converged
 from ..kinematics.chain import KinematicChain, check_configurations
 from ..kinematics.task import TaskSpace, task_jacobian, task_space
@@ -98,6 +104,9 @@ class PoseOptimization:
         How many starts reached the target and were optimized.
     failures : int
         Number ``k`` of simultaneous failures.
+    fault_tolerance_velocity, start_fault_tolerance_velocity : float or None
+        With ``velocity_limits``: the velocity-limited ``F_v`` (:mod:`ftdesign.velocity`)
+        that was maximized, at ``configuration`` and at ``start``; None otherwise.
     """
 
     target: NDArray[np.float64]
@@ -114,6 +123,8 @@ class PoseOptimization:
     starts_at_target: int
     failures: int = 1
     worst_case_possible: float = float("nan")
+    fault_tolerance_velocity: float | None = None
+    start_fault_tolerance_velocity: float | None = None
 
     @property
     def gain(self) -> float:
@@ -130,7 +141,13 @@ class PoseOptimization:
         ``configuration``, ``fault_tolerance``, ``start_configuration``,
         ``start_fault_tolerance``, ``gain``, ``worst_case``, ``worst_case_possible``,
         ``post_failure_sigma_min``, ``bound``, ``efficiency``, ``position_error``,
-        ``orientation_error`` and ``starts_at_target``."""
+        ``orientation_error`` and ``starts_at_target``; when ``F_v`` was maximized also
+        ``objective`` (``"fault_tolerance_velocity"``), ``fault_tolerance_velocity`` and
+        ``start_fault_tolerance_velocity``."""
+        velocity = {} if self.fault_tolerance_velocity is None else {
+            "objective": "fault_tolerance_velocity",
+            "fault_tolerance_velocity": self.fault_tolerance_velocity,
+            "start_fault_tolerance_velocity": self.start_fault_tolerance_velocity}
         return {
             "target": np.asarray(self.target, dtype=float).tolist(),
             "constraint": self.constraint,
@@ -148,6 +165,7 @@ class PoseOptimization:
             "position_error": self.position_error,
             "orientation_error": self.orientation_error,
             "starts_at_target": self.starts_at_target,
+            **velocity,
         }
 
 
@@ -267,8 +285,10 @@ class _Problem:
     def __init__(self, chain: KinematicChain, task: TaskSpace, p: NDArray[np.float64],
                  target: NDArray[np.float64], constraint: str,
                  lo: NDArray[np.float64], hi: NDArray[np.float64],
-                 probe: NDArray[np.float64], failures: int = 1):
+                 probe: NDArray[np.float64], failures: int = 1,
+                 velocity_limits: NDArray[np.float64] | None = None):
         self.chain, self.task, self.p, self.k = chain, task, p, failures
+        self.velocity_limits = velocity_limits
         self.target, self.constraint = target, constraint
         self.lo, self.hi = lo, hi
         rows = 3 if constraint == "position" else 6
@@ -287,11 +307,23 @@ class _Problem:
     def fault_tolerance(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
         return fault_tolerance(self.task_jacobians(q), self.p, self.k)
 
+    def velocity_fault_tolerance(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
+        from ..velocity import analyze_velocity
+
+        return analyze_velocity(self.task_jacobians(q), self.velocity_limits,
+                                probabilities=self.p, failures=self.k).fault_tolerance_velocity
+
+    def goal(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
+        """What is maximized: ``F``, or ``F_v`` with velocity limits."""
+        if self.velocity_limits is None:
+            return self.fault_tolerance(q)
+        return self.velocity_fault_tolerance(q)
+
     def objective(self, q: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
         n = len(q)
         h = STEP_GRADIENT
         stack = np.concatenate([q[None], q + h * np.eye(n), q - h * np.eye(n)])
-        F = self.fault_tolerance(stack)
+        F = self.goal(stack)
         return -float(F[0]), -(F[1 : n + 1] - F[n + 1 :]) / (2 * h)
 
     def full_residual(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -343,7 +375,7 @@ class _Problem:
         q = self.project(np.asarray(res.x, dtype=float))
         if not self.at_target(q, 10.0):
             return q0, bool(res.success)
-        F = self.fault_tolerance(np.array([q, q0]))
+        F = self.goal(np.array([q, q0]))
         return (q if F[0] >= F[1] else q0), bool(res.success)
 
 
@@ -357,6 +389,7 @@ def optimize_at_pose(
     starts: int = 16,
     seed: int | np.random.Generator | None = 0,
     failures: int = 1,
+    velocity_limits: ArrayLike | None = None,
 ) -> PoseOptimization:
     """Maximize the fault tolerance along the self-motion manifold at a pose.
 
@@ -377,6 +410,9 @@ def optimize_at_pose(
     seed : int or numpy.random.Generator
     failures : int
         Number ``k`` of simultaneous failures whose ``F`` is maximized, ``1 <= k <= n - m``.
+    velocity_limits : float or array_like, shape (n,), optional
+        Joint velocity limits ``+-V_j`` (rad/s, m/s): maximize the velocity-limited
+        ``F_v`` of :func:`ftdesign.velocity.analyze_velocity` instead of ``F``.
 
     Returns
     -------
@@ -400,6 +436,8 @@ def optimize_at_pose(
                          f"joints; fault tolerance needs fewer task rows than joints")
     p = probabilities_or_equal(probabilities, chain.n)
     k = check_failures(failures, chain.n, task.m)
+    v = None if velocity_limits is None else check_velocity_limits(
+        velocity_limits, None, chain.n, name="velocity_limits")[1]
     T, constraint = pose_target(target)
     rng = np.random.default_rng(seed)
     lo = np.asarray(chain.lower, dtype=float)
@@ -419,7 +457,7 @@ def optimize_at_pose(
             s_lo[i], s_hi[i] = first[i] - half, first[i] + half
     draws = s_lo + (s_hi - s_lo) * rng.random((starts + PROBE_CONFIGURATIONS, chain.n))
     candidates = [first, *draws[: starts]]
-    prob = _Problem(chain, task, p, T, constraint, lo, hi, draws[starts:], k)
+    prob = _Problem(chain, task, p, T, constraint, lo, hi, draws[starts:], k, v)
     landed = [q for q in (prob.project(c) for c in candidates) if prob.at_target(q)]
     if not landed:
         best_err = min(float(np.linalg.norm(prob.full_residual(prob.project(c))[:3]))
@@ -435,7 +473,7 @@ def optimize_at_pose(
         warn_not_converged("optimize_at_pose", f"SLSQP converged from none of the "
                            f"{len(landed)} starts at the target (at most {MAX_ITER_SLSQP} "
                            f"iterations each); the best configuration found is returned")
-    F_all = prob.fault_tolerance(np.array(optimized))
+    F_all = prob.goal(np.array(optimized))
     q_best = optimized[int(np.argmax(F_all))]
     start = landed[0]
     out = prob.measures(np.array([q_best, start]))
@@ -451,4 +489,7 @@ def optimize_at_pose(
         orientation_error=float(np.linalg.norm(e[3:])) if constraint == "pose" else 0.0,
         starts_at_target=len(landed), failures=k,
         worst_case_possible=float(out.worst_case_possible[0]),
+        **({} if v is None else dict(zip(
+            ("fault_tolerance_velocity", "start_fault_tolerance_velocity"),
+            prob.velocity_fault_tolerance(np.array([q_best, start])).tolist(), strict=True))),
     )

@@ -51,6 +51,7 @@ class AnalyzeOptions:
     backend: str = "auto"
     strict_limits: bool = False
     velocity_limits: tuple[str, ...] | None = None
+    pose_objective: str = "sigma"
     given: frozenset[str] = field(default_factory=frozenset)
 
     @classmethod
@@ -75,6 +76,12 @@ class AnalyzeOptions:
         """Refuse the robot-path options that would do nothing (issue 25 item 10)."""
         if self.task_mask is not None and "task" in self.given:
             raise UsageFailure("give either --task or --task-mask, not both")
+        if self.optimize_pose is None and "pose_objective" in self.given:
+            raise UsageFailure("--pose-objective chooses what --optimize-pose maximizes; give "
+                               "--optimize-pose too")
+        if self.pose_objective == "velocity" and self.velocity_limits is None:
+            raise UsageFailure("--pose-objective velocity maximizes F_v: give "
+                               "--velocity-limits V1 ... Vn or file")
         if self.optimize_pose is None and "starts" in self.given:
             raise UsageFailure("--starts counts the optimizer starts of --optimize-pose; give "
                                "--optimize-pose too")
@@ -108,6 +115,6 @@ class AnalyzeOptions:
                       "--workers": self.workers, "--scheduler": self.scheduler,
                       "--strict-limits": self.strict_limits or None}
         typed = {"--task": "task", "--length-scale": "length_scale", "--seed": "seed",
-                 "--starts": "starts", "--top": "top"}
+                 "--starts": "starts", "--top": "top", "--pose-objective": "pose_objective"}
         return ([k for k, v in robot_only.items() if v is not None]
                 + [o for o, name in typed.items() if name in self.given])

@@ -102,6 +102,10 @@ DEFAULT_SAMPLES = 2000
                    "same values to 1e-10 relative.")
 @click.option("--velocity-limits", "velocity_limits", cls=VariadicOption,
               metavar="V1 ... Vn | file", help=_velocity.OPTION_HELP)
+@click.option("--pose-objective", "pose_objective", type=click.Choice(["sigma", "velocity"]),
+              default="sigma", show_default=True,
+              help="What --optimize-pose maximizes: F of eq. (3) (sigma), or the "
+                   "velocity-limited F_v (velocity; needs --velocity-limits).")
 def analyze(**options: Any) -> None:
     """Fault tolerance of a Jacobian (Section II): post-failure sigma_min for every failure
     set, the measure F of eq. (3), the worst case and the reduced manipulabilities.
@@ -348,7 +352,9 @@ def _analyze_robot(opts: AnalyzeOptions) -> None:
     if target is not None:
         opt = optimize_at_pose(chain, target, task=arm.task, probabilities=p,
                                q0=closest_configuration(a.configurations, a.positions, target),
-                               starts=opts.starts, seed=opts.seed, failures=k)
+                               starts=opts.starts, seed=opts.seed, failures=k,
+                               velocity_limits=limits if opts.pose_objective == "velocity"
+                               else None)
     outputs: dict[str, Any] = {}
     if opt is not None:
         outputs["optimization"] = opt.to_dict()
@@ -548,6 +554,9 @@ def _print_robot_analysis(doc: dict) -> None:
         out.print(f"optimized at {o['constraint']} target: F = {o['fault_tolerance']:.4g} "
                   f"(start {o['start_fault_tolerance']:.4g}, gain {o['gain']:.4g}), "
                   f"q = [{q}]", markup=False)
+        if "fault_tolerance_velocity" in o:
+            out.print(f"  maximized F_v = {o['fault_tolerance_velocity']:.4g} (start "
+                      f"{o['start_fault_tolerance_velocity']:.4g})", markup=False)
     for f in doc.get("figures", []):
         out.print(f"figure: {f}", markup=False)
     if doc.get("html"):

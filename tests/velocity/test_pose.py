@@ -1,0 +1,59 @@
+"""optimize_at_pose maximizing the velocity-limited F_v (``--pose-objective velocity``)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from tests._extras import needs_example_robots
+
+
+@pytest.fixture(scope="module")
+def panda(panda_urdf):
+    from ftdesign.interop.urdf import load_urdf
+
+    return load_urdf(panda_urdf, "panda_hand_tcp")
+
+
+@needs_example_robots
+@pytest.mark.filterwarnings("ignore:optimize_at_pose stopped without converging")
+def test_optimize_at_pose_maximizes_f_v(panda):
+    from ftdesign.analysis import optimize_at_pose
+    from ftdesign.kinematics import task_jacobian, task_space
+    from ftdesign.velocity import analyze_velocity
+
+    v = panda.velocity_limits
+    target = (0.4, 0.1, 0.5)
+    by_v = optimize_at_pose(panda, target, task="position", starts=2, seed=1, velocity_limits=v)
+    by_f = optimize_at_pose(panda, target, task="position", starts=2, seed=1)
+    J = task_jacobian(panda.jacobian(np.array([by_v.configuration, by_v.start,
+                                               by_f.configuration])), task_space("position"))
+    Fv = analyze_velocity(J, v).fault_tolerance_velocity
+    assert by_v.fault_tolerance_velocity == pytest.approx(Fv[0], rel=1e-12)
+    assert by_v.start_fault_tolerance_velocity == pytest.approx(Fv[1], rel=1e-12)
+    assert Fv[0] >= Fv[1]
+    assert Fv[0] >= Fv[2] - 1e-6  # F_v where it was maximized beats F_v where F was
+    assert by_f.fault_tolerance_velocity is None and "objective" not in by_f.to_dict()
+    d = by_v.to_dict()
+    assert d["objective"] == "fault_tolerance_velocity" and by_v.position_error < 1e-8
+
+
+@needs_example_robots
+def test_cli_pose_objective(panda_urdf):
+    from ftdesign.cli.main import cli
+    from ftdesign.schemas import validate
+
+    res = CliRunner().invoke(cli, ["analyze", "--urdf", panda_urdf, "--ee", "panda_hand_tcp",
+                                   "--task", "position", "--samples", "30", "--velocity-limits",
+                                   "file", "--optimize-pose", "0.4", "0.1", "0.5", "--starts",
+                                   "1", "--pose-objective", "velocity", "--json"])
+    assert res.exit_code == 0, res.output
+    doc = json.loads(res.output)
+    pytest.importorskip("jsonschema", reason="needs pip install ftdesign[test]")
+    validate(doc)
+    o = doc["optimization"]
+    assert o["objective"] == "fault_tolerance_velocity"
+    assert o["fault_tolerance_velocity"] >= o["start_fault_tolerance_velocity"]
