@@ -34,12 +34,20 @@ SAMPLE_KEYS = ("guaranteed_speed", "fault_tolerance_velocity", "worst_case_veloc
 class VelocityAnalysis:
     """Velocity-limited fault tolerance of one Jacobian or of a stack of them.
 
+    The guaranteed speed of the intact arm (:attr:`speed_before_failure`) is computed when
+    first read. The per-Jacobian fields follow the rows of a flat stack
+    (:func:`ftdesign.measures.take_rows` and :func:`ftdesign.measures.concatenate_rows`
+    select and join them, also when the record is a field of another, as in
+    :class:`ftdesign.analysis.WorkspaceAnalysis`).
+
     Attributes
     ----------
     jacobian : ndarray, shape (..., m, n)
         Task Jacobian(s).
-    lower, upper : ndarray, shape (n,)
-        Joint velocity limits (rad/s, m/s), ``lower <= 0 <= upper``.
+    lower : ndarray, shape (n,)
+        Smallest joint velocities (rad/s, m/s), ``<= 0``.
+    upper : ndarray, shape (n,)
+        Largest joint velocities, ``>= 0``.
     probabilities : ndarray, shape (n,)
         Joint failure probabilities (all equal when none were given).
     failures : int
@@ -58,11 +66,6 @@ class VelocityAnalysis:
     worst_case_velocity : ndarray, shape (...)
         ``min_S r_S`` over all failure sets.
 
-    The guaranteed speed of the intact arm (:attr:`speed_before_failure`) is computed when
-    first read. The per-Jacobian fields follow the rows of a flat stack:
-    :func:`ftdesign.measures.take_rows` and :func:`ftdesign.measures.concatenate_rows` select
-    and join them (also when the record is a field of another, as in
-    :class:`ftdesign.analysis.WorkspaceAnalysis`).
     """
 
     jacobian: NDArray[np.float64] = per_row()

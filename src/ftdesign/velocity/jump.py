@@ -42,8 +42,10 @@ class VelocityJump:
     jacobian : ndarray, shape (m, n)
     joint_velocity : ndarray, shape (n,)
         ``qdot`` before the failure.
-    lower, upper : ndarray, shape (n,)
-        Joint velocity limits.
+    lower : ndarray, shape (n,)
+        Smallest joint velocities (``<= 0``).
+    upper : ndarray, shape (n,)
+        Largest joint velocities (``>= 0``).
     failure_sets : ndarray of int, shape (s, k)
         0-based joint indices of each failure set.
     immediate_jump : ndarray, shape (s,)

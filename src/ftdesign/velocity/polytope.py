@@ -44,8 +44,10 @@ class VelocityPolytope:
         The columns that move (after a failure: ``J_{-S}``).
     joints : tuple of int
         0-based joint index of each column.
-    lower, upper : ndarray, shape (n',)
-        Their velocity limits (rad/s, m/s).
+    lower : ndarray, shape (n',)
+        Their smallest velocities (rad/s, m/s).
+    upper : ndarray, shape (n',)
+        Their largest velocities.
     centre : ndarray, shape (m,)
         ``J (upper + lower) / 2``.
     generators : ndarray, shape (m, n')
