@@ -313,6 +313,20 @@ ATOL_COMPLETION_STEP = 1e-9
 #: relative to the arm's reach).
 RTOL_COMPLETION_TRACK = 1e-6
 
+#: Task completion, spatial arms: every configuration of a recovery counted in the lower
+#: bound reaches its waypoint to this, checked by the chain's own forward kinematics
+#: (metres for positions, radians of rotation angle for poses).
+ATOL_COMPLETION_FK = 1e-6
+
+#: Task completion, spatial arms: the inverse kinematics stops once the task error is at
+#: most this (metres / radians), far inside :data:`ATOL_COMPLETION_FK`.
+ATOL_COMPLETION_IK = 1e-10
+
+#: Task completion, spatial arms: a waypoint is proven out of the locked arm's reach only
+#: when it lies beyond the reach bound by more than this times (1 + the bound, in metres),
+#: which covers the rounding of the forward kinematics the bound is built from.
+RTOL_COMPLETION_REACH = 1e-9
+
 # --- Velocity polytopes and the guaranteed speed (ftdesign.velocity) ---------------------
 
 #: A guaranteed speed below this times the polytope's extent ``sum_j ||J_j||

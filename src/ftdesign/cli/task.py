@@ -22,10 +22,14 @@ CONVERGENCE_FRACTIONS = (0.25, 0.5, 1.0, 2.0)
 @click.option("--links", cls=VariadicOption,
               help="Planar arm: link lengths L1 ... Ln (n = 3 or 4).")
 @click.option("--dh", "dh_file", type=click.Path(dir_okay=False),
-              help="Spatial arm: a DH table (not supported yet: refused with a message).")
-@robot_file_options("Spatial arm (not supported yet)")
+              help="Spatial arm: a DH table.")
+@robot_file_options("Spatial arm")
 @click.option("--design", "design_file", type=click.Path(dir_okay=False),
               help="The JSON document of 'ftdesign design' (planar).")
+@click.option("--task", "task_rows", type=click.Choice(["position", "full"]),
+              default="position", show_default=True,
+              help="Spatial arms: track positions (x y z) or poses (x y z and a rotation "
+                   "vector, radians). Planar arms track planar points.")
 @click.option("--path", "path_file", type=click.Path(dir_okay=False), required=True,
               help="The waypoints, one per row (x y; a third column is the duration of the "
                    "segment to the next row): .csv, .json or .npy.")
@@ -50,10 +54,10 @@ CONVERGENCE_FRACTIONS = (0.25, 0.5, 1.0, 2.0)
 @click.option("--max-step", type=float, default=10.0, show_default=True, metavar="DEG",
               help="Largest joint step between consecutive waypoints, degrees; 180 is no "
                    "bound.")
-@click.option("--self-motion-samples", "samples", type=click.IntRange(min=2), default=720,
-              show_default=True, metavar="N",
-              help="Self-motion samples per waypoint of the healthy arm (each with both "
-                   "elbow branches).")
+@click.option("--self-motion-samples", "samples", type=click.IntRange(min=2), default=None,
+              metavar="N",
+              help="Self-motion samples per waypoint of the healthy arm (planar: each with "
+                   "both elbow branches) [default: 720 planar, 32 spatial].")
 @click.option("--locked-samples", type=click.IntRange(min=2), default=72, show_default=True,
               metavar="N", help="Self-motion samples of a locked 4R arm (a 3R arm locked is "
                                 "exact).")
@@ -86,6 +90,9 @@ def task(**opts: Any) -> None:
     if opts["plot_dir"] is not None:
         check_figure_paths(opts["plot_dir"], TASK_FIGURES)
     arm, source = _arm(opts)
+    if not arm.is_planar and opts["plot_dir"] is not None:
+        raise UsageFailure("--plot draws planar arms' figures; a spatial arm's are not "
+                           "drawn yet")
     path = _path(opts["path_file"], arm)
     trajectory = _trajectory(opts["trajectory_file"], arm, path)
 
@@ -99,6 +106,10 @@ def task(**opts: Any) -> None:
                            f"{opts['max_step']:g}")
     kw = {"max_step": max_step, "samples": opts["samples"],
           "locked_samples": opts["locked_samples"]}
+    if opts["samples"] is None and arm.is_planar:
+        kw["samples"] = 720
+    if not arm.is_planar and not opts.get("place"):
+        kw["seed"] = opts.get("seed") or 0
     place = {} if not opts["place"] else {
         "place": True, "starts": 8 if opts["starts"] is None else opts["starts"],
         "seed": opts["seed"] or 0}
@@ -133,7 +144,8 @@ def _arm(opts: dict[str, Any]) -> tuple[Any, dict[str, Any]]:
     if opts["duration"] is not None and not (opts["mtbf"] or opts["failure_rates"]):
         raise UsageFailure("--duration goes with --mtbf or --failure-rates")
     try:
-        arm = load_arm(robot, joint_limits=floats(opts["joint_limits"], "--joint-limits"),
+        arm = load_arm(robot, task=opts["task_rows"],
+                       joint_limits=floats(opts["joint_limits"], "--joint-limits"),
                        artificial_limits=floats(opts["artificial_limits"],
                                                 "--artificial-limits"),
                        probabilities=floats(opts["probabilities"], "--probabilities"))
@@ -175,7 +187,7 @@ def _path(path_file: str, arm: Any) -> Any:
     from ..completion import check_path
     from ..interop.matrix import load_matrix
 
-    dim = 2 if arm.is_planar else 3
+    dim = 2 if arm.is_planar else (6 if len(arm.task.rows) == 6 else 3)
     try:
         return check_path(load_matrix(path_file), dim=dim, name=f"--path {path_file}")
     except ValueError as exc:
@@ -267,6 +279,10 @@ def _summary(doc: dict[str, Any]) -> None:
     con.print(table)
     con.print(f"P(complete) = {doc['probability_of_completion']:.4f}  (max step "
               f"{doc['max_step'][0]:g} deg, {doc['samples']} self-motion samples per waypoint)")
+    if "probability_upper" in doc:
+        con.print(f"spatial arm: P(complete) lies in [{doc['probability_lower']:.4f}, "
+                  f"{doc['probability_upper']:.4f}] (lower: recoveries found and verified; "
+                  "upper: locks proven lost only)")
     if "plan_probability" in doc:
         con.print(f"the plan reaches {doc['plan_probability']:.4f} "
                   f"(+{doc['plan_gain']:.4f})")

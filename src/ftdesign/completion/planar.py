@@ -44,8 +44,9 @@ __all__ = [
 
 TWO_PI = 2.0 * np.pi
 
-#: Why a locked arm cannot finish, by status code (0 means it can).
-REASONS = ("completed", "out of reach", "joint limit", "step too large")
+#: Why a locked arm cannot finish, by status code (0 means it can). ``"not found"`` is
+#: the spatial lower bound's: its search found no recovery, which proves nothing.
+REASONS = ("completed", "out of reach", "joint limit", "step too large", "not found")
 
 #: Bytes one batch of the post-lock search may use for its step tests.
 _BATCH_BYTES = 1 << 26

@@ -47,6 +47,16 @@ class TaskCompletion:
         Samples of a locked arm's self-motion (4R), None when exact (3R).
     settings : dict
         Further inputs for the JSON record (limits, seed, ...).
+    probability_upper : float or None
+        Spatial arms: an upper bound of P(complete), from S_i(k) that is 0 only where a
+        later waypoint is proven out of the locked arm's reach; :attr:`probability` is then
+        the lower bound (S_i(k) = 1 only for a recovery found and verified). None for
+        planar arms, whose P is exact on the waypoints (3R) or on the samples (4R).
+    recoverable_upper : ndarray of bool, shape (K, n), or None
+        Spatial arms: the S_i(k) of the upper bound.
+    recoveries : dict or None
+        Spatial arms: ``{(i, k): ndarray (K - k, n)}``, the verified recovery of each
+        (joint, waypoint) counted in the lower bound, from ``q_k`` to the last waypoint.
     """
 
     mode: str
@@ -61,6 +71,10 @@ class TaskCompletion:
     samples: int = 0
     locked_samples: int | None = None
     settings: dict[str, Any] = field(default_factory=dict)
+    probability_upper: float | None = None
+    recoverable_upper: NDArray[np.bool_] | None = None
+    recoveries: dict[tuple[int, int], NDArray[np.float64]] | None = field(default=None,
+                                                                            repr=False)
 
     @property
     def per_joint(self) -> NDArray[np.float64]:
@@ -79,9 +93,12 @@ class TaskCompletion:
         """Each (joint, waypoint) whose lock ends the task, 1-based as in the JSON."""
         out = []
         for k, i in np.argwhere(~self.recoverable):
-            out.append({"joint": int(i) + 1, "waypoint": int(k) + 1,
-                        "first_unreachable": int(self.first_failed[k, i]) + 1,
-                        "reason": REASONS[int(self.reasons[k, i])]})
+            row = {"joint": int(i) + 1, "waypoint": int(k) + 1,
+                   "first_unreachable": int(self.first_failed[k, i]) + 1,
+                   "reason": REASONS[int(self.reasons[k, i])]}
+            if self.recoverable_upper is not None:
+                row["proven"] = not bool(self.recoverable_upper[k, i])
+            out.append(row)
         return out
 
     def to_dict(self) -> dict[str, Any]:
@@ -98,8 +115,18 @@ class TaskCompletion:
             "samples": int(self.samples),
             "locked_samples": self.locked_samples,
             "failures": self.failures(),
+            **self._bounds(),
             **self.settings,
         }
+
+    def _bounds(self) -> dict[str, Any]:
+        """The spatial keys: both bounds, and ``recoverable`` as lower/upper."""
+        if self.probability_upper is None or self.recoverable_upper is None:
+            return {}
+        return {"probability_lower": float(self.probability),
+                "probability_upper": float(self.probability_upper),
+                "recoverable": {"lower": self.recoverable.astype(int).tolist(),
+                                "upper": self.recoverable_upper.astype(int).tolist()}}
 
     def __repr__(self) -> str:
         K, n = self.recoverable.shape

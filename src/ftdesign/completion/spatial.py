@@ -1,0 +1,644 @@
+"""Spatial arms tracking a path after a joint locks: a verified lower bound of S_i(k) and a
+proven upper bound (``docs/task.md``, "Spatial arms").
+
+A spatial arm is a :class:`~ftdesign.kinematics.chain.KinematicChain`; its task is the
+end-effector position (``x y z``) or pose (``x y z`` and a rotation vector, radians).
+
+**Lower bound.** With joint ``i`` frozen at ``q_i(k)``, the other joints are moved from
+``q_k`` through waypoints ``k + 1 ... K - 1`` by damped least squares on the reduced
+Jacobian (the free joints' columns, the task rows), each Newton step projected onto the
+box of the step bound around the previous waypoint's configuration and the physical
+limits C (a joint that the step would push out of the box is clamped there and its column
+dropped for the rest of that step). Where the direct solve fails, the same box is kept and
+the target is approached in substeps. Every configuration of a recovery is then checked
+again by the chain's own forward kinematics (to :data:`ATOL_COMPLETION_FK`), the step
+bound and C; ``S_i(k) = 1`` only for a recovery that passes. A miss of the search proves
+nothing, so P from these S is a lower bound.
+
+**Upper bound.** Choose a point ``a_j`` on every joint axis (for a revolute joint a point
+of its axis is fixed in both links it joins). With ``p`` the end-effector point,
+``p - a_0 = sum_j (a_{j+1} - a_j)`` (``a_n = p``), and every segment ``a_{j+1} - a_j`` is
+fixed in link ``j``: its length is a constant for a revolute joint ``j`` and, for a
+prismatic one, at most its length at the ends of the joint's range. So the end effector
+stays in the shell ``r_in <= |p - a_0| <= r_out``, ``r_out`` the sum of the segment lengths
+and ``r_in`` the longest one minus the others (the triangle inequality). With joint ``i``
+frozen at ``c`` links ``i - 1`` and ``i`` are one body: segments ``i - 1`` and ``i`` merge
+into ``a_{i+1} - a_{i-1}``, of a constant length that depends on ``c`` (when joint ``i - 1``
+is revolute; else the sum of the two lengths is kept), and for ``i = 0`` the centre moves
+to ``a_1``, now fixed. A later waypoint outside that shell (by more than
+:data:`RTOL_COMPLETION_REACH`) is proven out of reach. The points are found from the
+chain's Jacobian and forward kinematics alone: at a reference configuration ``r`` each
+revolute column ``[v; w]`` gives the foot ``p + w x v`` of the perpendicular from ``p`` to
+the axis, the ``a_j`` slide along their axes to shorten the sum, and a point fixed in link
+``j - 1`` is carried to a configuration ``q`` (equal to ``r`` in joints ``j ...``) by
+``T(q) T(r)^-1``, ``T`` the end-effector pose.
+
+**Steps.** A revolute joint whose range C covers a whole turn steps by the wrapped
+difference; limited and prismatic joints by the plain difference. A revolute step bound
+of pi or more is no bound.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .._compiled import numba_available, use_backend
+from ..kinematics.chain import KinematicChain
+from ..progress import no_progress
+from ..tolerances import (
+    ATOL_COMPLETION_FK,
+    ATOL_COMPLETION_IK,
+    ATOL_COMPLETION_STEP,
+    RTOL_COMPLETION_REACH,
+)
+
+__all__ = [
+    "NOT_FOUND",
+    "ReachBound",
+    "SpatialTracking",
+    "locked_reach",
+    "reach_bound",
+    "search_recoveries",
+    "targets_from_path",
+    "verify_recovery",
+]
+
+TWO_PI = 2.0 * np.pi
+
+Progress = Callable[[int, int], None]
+
+#: Status code of a lock whose recovery the search did not find (nothing is proven).
+NOT_FOUND = 4
+
+#: Largest change of any joint in one Newton step (radians or metres): a trust region.
+_MAX_NEWTON_STEP = 0.5
+
+#: Damping of the least-squares steps (squared, in the units of ``J J^T``).
+_DAMPING = 1e-8
+
+#: A solve counts as converged below this task error; the verification is looser.
+_ACCEPT = 1e-8
+
+
+@dataclass(frozen=True, eq=False)
+class SpatialTracking:
+    """A spatial arm and how it may move along a path (checked by the caller).
+
+    Attributes
+    ----------
+    chain : KinematicChain
+    full : bool
+        Whether the task is the pose (6 rows) rather than the position (3 rows).
+    revolute : ndarray of bool, shape (n,)
+    lower, upper : ndarray, shape (n,)
+        Physical limits C (``-inf``/``inf`` where unlimited), radians or metres.
+    lower_pre, upper_pre : ndarray, shape (n,)
+        The limits before a failure: A where given, else C.
+    max_step : ndarray, shape (n,)
+        Largest step of each joint between consecutive waypoints (``inf``: no bound).
+    samples : int
+        Self-motion samples per waypoint of the plan.
+    seed : int
+        Seed of the plan's random choices.
+    iterations : int
+        Newton iterations of one solve.
+    substeps : int
+        Substeps of a waypoint the direct solve missed.
+    """
+
+    chain: KinematicChain
+    full: bool
+    revolute: NDArray[np.bool_]
+    lower: NDArray[np.float64]
+    upper: NDArray[np.float64]
+    lower_pre: NDArray[np.float64]
+    upper_pre: NDArray[np.float64]
+    max_step: NDArray[np.float64]
+    samples: int = 32
+    seed: int = 0
+    iterations: int = 10
+    substeps: int = 4
+
+    @property
+    def n(self) -> int:
+        return int(self.revolute.size)
+
+    @property
+    def rows(self) -> NDArray[np.intp]:
+        """The task rows of ``[v; omega]``."""
+        return np.arange(6 if self.full else 3)
+
+    def wrapped(self, lower: NDArray[np.float64], upper: NDArray[np.float64]
+                ) -> NDArray[np.bool_]:
+        """Joints whose steps are wrapped: revolute ones whose range covers a turn."""
+        return self.revolute & ((upper - lower) >= TWO_PI)
+
+
+# --- kinematics ------------------------------------------------------------------------------
+
+def kinematics(chain: KinematicChain, q: NDArray[np.float64]
+               ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Jacobians ``(B, 6, n)`` and end-effector poses ``(B, 4, 4)`` of ``q (B, n)``."""
+    both = getattr(chain, "jacobians_and_poses", None)
+    if both is not None:
+        J, T = both(q)
+    else:
+        J, T = chain.jacobian(q), chain.forward_kinematics(q)
+    return np.asarray(J, dtype=float), np.asarray(T, dtype=float)
+
+
+def _rotvec_matrices(r: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Rotation matrices ``(B, 3, 3)`` of rotation vectors ``(B, 3)`` (Rodrigues)."""
+    theta = np.linalg.norm(r, axis=-1)
+    safe = np.where(theta > 0, theta, 1.0)
+    k = r / safe[:, None]
+    K = np.zeros(r.shape[:-1] + (3, 3))
+    K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -k[:, 2], k[:, 1], -k[:, 0]
+    K = K - np.swapaxes(K, -1, -2)
+    s, c = np.sin(theta)[:, None, None], np.cos(theta)[:, None, None]
+    return np.eye(3) + s * K + (1.0 - c) * (K @ K)
+
+
+def targets_from_path(waypoints: ArrayLike, *, full: bool) -> NDArray[np.float64]:
+    """Target poses ``(K, 4, 4)`` of waypoints ``(K, 3)`` (positions; the rotation is unused)
+    or ``(K, 6)`` (``x y z`` and a rotation vector, radians)."""
+    X = np.asarray(waypoints, dtype=float)
+    T = np.tile(np.eye(4), (X.shape[0], 1, 1))
+    T[:, :3, 3] = X[:, :3]
+    if full:
+        T[:, :3, :3] = _rotvec_matrices(X[:, 3:6])
+    return T
+
+
+def _task_error(T: NDArray[np.float64], target: NDArray[np.float64], full: bool
+                ) -> NDArray[np.float64]:
+    """Error rows ``(B, m)``: target minus reached position, and for poses the world-frame
+    rotation ``1/2 sum_c r_c x t_c`` that takes the reached frame toward the target."""
+    e = target[..., :3, 3] - T[..., :3, 3]
+    if not full:
+        return e
+    w = 0.5 * np.cross(T[..., :3, :3], target[..., :3, :3], axis=-2).sum(axis=-1)
+    return np.concatenate([e, w], axis=-1)
+
+
+def _pose_distance(T: NDArray[np.float64], target: NDArray[np.float64], full: bool
+                   ) -> NDArray[np.float64]:
+    """Position error (metres), and for poses the larger of it and the rotation angle."""
+    d = np.linalg.norm(T[..., :3, 3] - target[..., :3, 3], axis=-1)
+    if not full:
+        return d
+    f = np.linalg.norm(T[..., :3, :3] - target[..., :3, :3], axis=(-2, -1))
+    angle = 2.0 * np.arcsin(np.clip(f / (2.0 * np.sqrt(2.0)), 0.0, 1.0))
+    return np.maximum(d, angle)
+
+
+def _solve(track: SpatialTracking, q0: NDArray[np.float64], lo: NDArray[np.float64],
+           hi: NDArray[np.float64], target: NDArray[np.float64], iterations: int
+           ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """Projected damped least squares from ``q0 (B, n)`` toward ``target (B, 4, 4)``
+    inside the boxes ``[lo, hi] (B, n)`` (a frozen joint has ``lo = hi``).
+
+    Returns the configurations and whether each converged (task error below
+    ``_ACCEPT``)."""
+    q = np.clip(q0, lo, hi)
+    B, n = q.shape
+    done = np.zeros(B, dtype=bool)
+    rows = track.rows
+    eye = np.eye(rows.size)
+    for it in range(iterations + 1):
+        act = np.flatnonzero(~done)
+        if act.size == 0:
+            break
+        J, T = kinematics(track.chain, q[act])
+        e = _task_error(T, target[act], track.full)
+        err = np.abs(e).max(axis=1)
+        conv = err <= ATOL_COMPLETION_IK
+        done[act[conv]] = True
+        keep = ~conv
+        if it == iterations or not keep.any():
+            done[act[keep & (err <= _ACCEPT)]] = True
+            break
+        act, J, e = act[keep], J[keep][:, rows, :], e[keep]
+        qa, la, ha = q[act], lo[act], hi[act]
+        free = ha > la
+        dq = np.zeros_like(qa)
+        for _pass in range(3):  # clamp joints the step pushes out of the box, re-solve
+            Jf = J * free[:, None, :]
+            resid = e - np.einsum("bmn,bn->bm", J, np.where(free, 0.0, dq))
+            A = Jf @ np.swapaxes(Jf, 1, 2) + _DAMPING * eye
+            y = np.linalg.solve(A, resid[..., None])[..., 0]
+            step = np.einsum("bmn,bm->bn", Jf, y)
+            dq = np.where(free, step, dq)
+            new = qa + dq
+            out = free & ((new < la) | (new > ha))
+            if not out.any():
+                break
+            dq = np.where(out, np.clip(new, la, ha) - qa, dq)
+            free = free & ~out
+        big = np.abs(dq).max(axis=1, keepdims=True)
+        dq = dq * np.minimum(1.0, _MAX_NEWTON_STEP / np.maximum(big, 1e-300))
+        q[act] = np.clip(qa + dq, la, ha)
+    return q, done
+
+
+def _step_box(track: SpatialTracking, q: NDArray[np.float64], locked: NDArray[np.intp],
+              lower: NDArray[np.float64], upper: NDArray[np.float64]
+              ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The box a step from ``q (B, n)`` may reach: the step bound around ``q``, inside the
+    limits (wrapped joints are not held by them); joint ``locked[b]`` frozen (``-1``:
+    none)."""
+    wrapped = track.wrapped(lower, upper)
+    lo = np.where(wrapped, q - track.max_step, np.maximum(lower, q - track.max_step))
+    hi = np.where(wrapped, q + track.max_step, np.minimum(upper, q + track.max_step))
+    b = np.flatnonzero(locked >= 0)
+    lo[b, locked[b]] = q[b, locked[b]]
+    hi[b, locked[b]] = q[b, locked[b]]
+    return lo, hi
+
+
+def _interpolated(start: NDArray[np.float64], end: NDArray[np.float64], s: float,
+                  full: bool) -> NDArray[np.float64]:
+    """Poses a fraction ``s`` of the way from ``start (B, 4, 4)`` to ``end (B, 4, 4)``."""
+    out = end.copy()
+    out[:, :3, 3] = (1.0 - s) * start[:, :3, 3] + s * end[:, :3, 3]
+    if full:
+        rel = np.swapaxes(start[:, :3, :3], 1, 2) @ end[:, :3, :3]
+        out[:, :3, :3] = start[:, :3, :3] @ _rotvec_matrices(s * _log_rotations(rel))
+    return out
+
+
+def _log_rotations(R: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Rotation vectors ``(B, 3)`` of rotations ``(B, 3, 3)`` (angles below pi)."""
+    c = np.clip((np.trace(R, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0)
+    theta = np.arccos(c)
+    axis = np.stack([R[:, 2, 1] - R[:, 1, 2], R[:, 0, 2] - R[:, 2, 0],
+                     R[:, 1, 0] - R[:, 0, 1]], axis=-1)
+    s = np.sin(theta)
+    scale = np.where(s > 1e-12, theta / (2.0 * np.where(s > 1e-12, s, 1.0)), 0.5)
+    return axis * scale[:, None]
+
+
+def advance(track: SpatialTracking, q: NDArray[np.float64], locked: NDArray[np.intp],
+            target: NDArray[np.float64], lower: NDArray[np.float64],
+            upper: NDArray[np.float64], *, start: NDArray[np.float64] | None = None
+            ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """One waypoint further: configurations within the step bound of ``q (B, n)`` and the
+    limits, joint ``locked[b]`` frozen (``-1``: none), reaching ``target (4, 4)`` or
+    ``(B, 4, 4)``; and which were found.
+
+    The solve starts at ``start (B, n)`` (default ``q``): a direct solve first; where it
+    misses, the target is approached in :attr:`SpatialTracking.substeps` substeps from the
+    start, inside the same box."""
+    lo, hi = _step_box(track, q, locked, lower, upper)
+    goal = np.broadcast_to(target, (q.shape[0], 4, 4))
+    first = q if start is None else start
+    new, ok = _solve(track, first, lo, hi, goal, track.iterations)
+    miss = np.flatnonzero(~ok)
+    if miss.size:
+        cur = np.clip(first[miss], lo[miss], hi[miss])
+        _, start = kinematics(track.chain, cur)
+        for s in range(1, track.substeps + 1):
+            sub = _interpolated(start, goal[miss], s / track.substeps, track.full)
+            cur, got = _solve(track, cur, lo[miss], hi[miss], sub, track.iterations)
+        new[miss], ok[miss] = cur, got
+    return new, ok
+
+
+# --- the post-lock search (lower bound) ------------------------------------------------------
+
+def search_recoveries(track: SpatialTracking, targets: NDArray[np.float64],
+                      q0: ArrayLike, locked: ArrayLike, k: ArrayLike, *, keep: bool = True,
+                      diagnose: bool = True, bound: ReachBound | None = None,
+                      backend: str = "auto", progress: Progress = no_progress
+                      ) -> tuple[NDArray[np.int8], NDArray[np.intp],
+                                 NDArray[np.float64] | None]:
+    """For each lock (joint ``locked[b]`` at ``q0[b]`` on waypoint ``k[b]``), search and
+    verify a recovery through the later waypoints.
+
+    Parameters
+    ----------
+    track : SpatialTracking
+    targets : ndarray, shape (K, 4, 4)
+        The waypoints as poses (:func:`targets_from_path`).
+    q0 : array_like, shape (B, n)
+        Configurations when the joint locks (inside C).
+    locked : array_like of int, shape (B,)
+    k : array_like of int, shape (B,)
+        Waypoints, each in ``0 .. K - 2``.
+    keep : bool
+        Return the recoveries (they are verified either way).
+    diagnose : bool
+        Say why each failed lock failed (more solves); else every failure is
+        :data:`NOT_FOUND`.
+    bound : ReachBound, optional
+        Names a failure ``"out of reach"`` where the reach bound proves it.
+    backend : {"auto", "numba", "numpy"}
+        Route of the chain's kinematics (``"auto"``: compiled where the chain has it).
+    progress : callable, optional
+        ``progress(done, total)`` over the waypoints.
+
+    Returns
+    -------
+    status : ndarray of int8, shape (B,)
+        0 where a verified recovery exists; else 1 (out of reach, proven), 2 (a solution
+        only outside C was found), 3 (a solution inside C, but beyond the step bound) or
+        :data:`NOT_FOUND`.
+    first_failed : ndarray of intp, shape (B,)
+        The first waypoint the search could not reach, ``-1`` where it finished.
+    recoveries : ndarray, shape (B, K, n), or None
+        Row ``j`` of item ``b`` is its configuration at waypoint ``j >= k[b]`` (NaN before).
+    """
+    q0 = np.asarray(q0, dtype=float).reshape(-1, track.n)
+    locked = np.asarray(locked, dtype=np.intp).reshape(-1)
+    k = np.asarray(k, dtype=np.intp).reshape(-1)
+    B, K = q0.shape[0], targets.shape[0]
+    status = np.zeros(B, dtype=np.int8)
+    first = np.full(B, -1, dtype=np.intp)
+    rec = np.full((B, K, track.n), np.nan) if keep else None
+    if B == 0:
+        return status, first, rec
+    cur = q0.copy()
+    if keep:
+        rec[np.arange(B), k] = q0
+    alive = np.ones(B, dtype=bool)
+    with use_backend(kinematics_backend(backend)):
+        j0 = int(k.min()) + 1
+        for j in range(j0, K):
+            progress(j - j0, K - j0)
+            act = np.flatnonzero(alive & (k < j))
+            if act.size == 0:
+                continue
+            new, ok = advance(track, cur[act], locked[act], targets[j], track.lower,
+                              track.upper)
+            if keep:
+                rec[act[ok], j] = new[ok]
+            cur[act[ok]] = new[ok]
+            dead = act[~ok]
+            first[dead] = j
+            alive[dead] = False
+        status[~alive] = NOT_FOUND
+        lost = np.flatnonzero(~alive)
+        if diagnose and lost.size:
+            status[lost] = _diagnose(track, cur[lost], locked[lost], targets[first[lost]],
+                                     bound)
+        fin = np.flatnonzero(alive)
+        if fin.size:
+            bad, where = _verify_batch(track, targets, q0[fin], locked[fin], k[fin],
+                                       None if rec is None else rec[fin])
+            status[fin[bad]] = NOT_FOUND
+            first[fin[bad]] = where[bad]
+    return status, first, rec
+
+
+def _diagnose(track, q, locked, target, bound):
+    """Why the search stopped at ``target (B, 4, 4)``, for locks at ``q (B, n)``: proven
+    out of reach (1), a solution only outside C (2), one inside C beyond the step bound
+    (3), or none found (:data:`NOT_FOUND`)."""
+    B = q.shape[0]
+    why = np.full(B, NOT_FOUND, dtype=np.int8)
+    if bound is not None:
+        for i in np.unique(locked):
+            at = np.flatnonzero(locked == i)
+            centre, r_out, r_in = locked_reach(bound, track.chain, int(i), q[at, i])
+            d = np.linalg.norm(target[at, :3, 3] - centre, axis=1)
+            why[at[_outside(d, r_out, r_in)]] = 1
+    rest = np.flatnonzero(why == NOT_FOUND)
+    if rest.size == 0:
+        return why
+    inf = np.full(track.n, np.inf)
+    unbounded = replace(track, max_step=inf)
+    for code, (lo_lim, hi_lim) in ((3, (track.lower, track.upper)), (2, (-inf, inf))):
+        _, ok = advance(unbounded, q[rest], locked[rest], target[rest], lo_lim, hi_lim)
+        why[rest[ok]] = code
+        rest = rest[~ok]
+        if rest.size == 0:
+            break
+    return why
+
+
+def _held_steps(track: SpatialTracking, q: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Absolute steps between consecutive rows ``(..., R, n) -> (..., R - 1, n)``."""
+    d = np.diff(q, axis=-2)
+    wrapped = track.wrapped(track.lower, track.upper)
+    return np.abs(np.where(wrapped, (d + np.pi) % TWO_PI - np.pi, d))
+
+
+def verify_recovery(track: SpatialTracking, targets: NDArray[np.float64], q0: ArrayLike,
+                    i: int, k: int, recovery: ArrayLike) -> int:
+    """Check a recovery by the chain's own forward kinematics; the first failing waypoint.
+
+    Parameters
+    ----------
+    recovery : array_like, shape (K - k, n)
+        Configurations from the lock (row 0, equal to ``q0``) to the last waypoint.
+
+    Returns
+    -------
+    int
+        ``-1`` when every row reaches its waypoint to :data:`ATOL_COMPLETION_FK`, keeps
+        joint ``i`` at ``q0[i]``, lies inside C and steps at most the bound; else the first
+        waypoint that fails.
+    """
+    q = np.asarray(recovery, dtype=float)
+    q0 = np.asarray(q0, dtype=float)
+    K = targets.shape[0]
+    if q.shape != (K - k, track.n) or not np.all(np.isfinite(q)):
+        return k + 1
+    T = np.asarray(track.chain.forward_kinematics(q), dtype=float)
+    ok = _pose_distance(T, targets[k:], track.full) <= ATOL_COMPLETION_FK
+    ok[0] = bool(np.all(q[0] == q0))
+    ok &= q[:, i] == q0[i]
+    wrapped = track.wrapped(track.lower, track.upper)
+    inside = (q >= track.lower - ATOL_COMPLETION_STEP) & (q <= track.upper + ATOL_COMPLETION_STEP)
+    ok &= np.all(inside | wrapped, axis=1)
+    steps = _held_steps(track, q) <= track.max_step + ATOL_COMPLETION_STEP
+    ok[1:] &= steps.all(axis=1)
+    bad = np.flatnonzero(~ok)
+    return -1 if bad.size == 0 else k + int(bad[0])
+
+
+def _verify_batch(track, targets, q0, locked, k, rec):
+    """Re-check finished searches (see :func:`verify_recovery`): which fail, and where."""
+    B = q0.shape[0]
+    bad = np.zeros(B, dtype=bool)
+    where = np.full(B, -1, dtype=np.intp)
+    if rec is None:
+        return bad, where
+    for b in range(B):
+        f = verify_recovery(track, targets, q0[b], int(locked[b]), int(k[b]),
+                            rec[b, k[b]:])
+        if f >= 0:
+            bad[b], where[b] = True, f
+    return bad, where
+
+
+def kinematics_backend(backend: str = "auto") -> str:
+    """The kinematics route of the searches: ``"auto"`` takes the compiled one for every
+    batch size where numba is installed (the searches evaluate many small batches)."""
+    if backend == "auto":
+        return "numba" if numba_available() else "numpy"
+    return backend
+
+
+# --- the reach bound (upper bound) -----------------------------------------------------------
+
+@dataclass(frozen=True, eq=False)
+class ReachBound:
+    """Points on the joint axes at a reference configuration, for the reach shells.
+
+    Attributes
+    ----------
+    reference : ndarray, shape (n,)
+        The configuration ``r`` the points are taken at.
+    pose_inverse : ndarray, shape (4, 4)
+        ``T(r)^-1``.
+    points : ndarray, shape (n + 1, 3)
+        ``a_0 ... a_{n-1}`` and the end-effector point, world frame, at ``r``.
+    longest, shortest : ndarray, shape (n,)
+        Bounds of the length of segment ``a_{j+1} - a_j`` over the joint's range.
+    revolute : ndarray of bool, shape (n,)
+    """
+
+    reference: NDArray[np.float64]
+    pose_inverse: NDArray[np.float64]
+    points: NDArray[np.float64]
+    longest: NDArray[np.float64]
+    shortest: NDArray[np.float64]
+    revolute: NDArray[np.bool_]
+
+    @property
+    def radius(self) -> float:
+        """The healthy arm's reach ``r_out`` (``inf`` with an unlimited prismatic joint)."""
+        return float(self.longest.sum())
+
+
+def reach_bound(chain: KinematicChain, lower: ArrayLike, upper: ArrayLike) -> ReachBound:
+    """The axis points of the reach shells of ``chain`` (see the module notes).
+
+    Parameters
+    ----------
+    chain : KinematicChain
+    lower, upper : array_like, shape (n,)
+        C (a prismatic joint's segment is bounded over this range).
+
+    Returns
+    -------
+    ReachBound
+
+    Examples
+    --------
+    >>> from ftdesign.kinematics import DHLink, DHRobot
+    >>> from ftdesign.interop.dh import dh_chain
+    >>> b = reach_bound(dh_chain(DHRobot((DHLink(1.0, 0.0, 0.0),) * 3)), [-9] * 3, [9] * 3)
+    >>> round(b.radius, 9)
+    3.0
+    """
+    from scipy.optimize import minimize
+
+    lo = np.asarray(lower, dtype=float)
+    hi = np.asarray(upper, dtype=float)
+    n = chain.n
+    revolute = np.array([t == "revolute" for t in chain.joint_types])
+    ref = np.where(np.isfinite(lo) & np.isfinite(hi), 0.5 * (lo + hi),
+                   np.clip(0.0, lo, hi))
+    J, T = kinematics(chain, ref[None])
+    J, T = J[0], T[0]
+    tip = T[:3, 3]
+    w = J[3:].T
+    v = J[:3].T
+    feet = tip + np.cross(w, v)
+    unit = w / np.maximum(np.linalg.norm(w, axis=1, keepdims=True), 1e-300)
+
+    def nodes(t):
+        pts = np.empty((n + 1, 3))
+        pts[n] = tip
+        for j in range(n - 1, -1, -1):
+            pts[j] = feet[j] + t[j] * unit[j] if revolute[j] else pts[j + 1]
+        return pts
+
+    def total(t):
+        seg = np.diff(nodes(t), axis=0)
+        return float(np.sqrt((seg * seg).sum(axis=1) + 1e-18).sum())
+
+    res = minimize(total, np.zeros(n), method="Powell")
+    t = res.x if np.isfinite(res.fun) and res.fun <= total(np.zeros(n)) else np.zeros(n)
+    pts = nodes(t)
+    seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    travel = np.maximum(np.abs(lo - ref), np.abs(hi - ref))
+    longest = np.where(revolute, seg, travel)
+    shortest = np.where(revolute, seg, 0.0)
+    return ReachBound(ref, np.linalg.inv(T), pts, longest, shortest, revolute)
+
+
+def locked_reach(bound: ReachBound, chain: KinematicChain, i: int, c: ArrayLike
+                 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """The reach shell of the arm with joint ``i`` frozen at each of ``c (B,)``.
+
+    Returns
+    -------
+    centre : ndarray, shape (B, 3)
+    r_out, r_in : ndarray, shape (B,)
+        The end effector stays within ``r_in <= |p - centre| <= r_out``.
+    """
+    c = np.asarray(c, dtype=float).reshape(-1)
+    B, n = c.size, bound.revolute.size
+    q = np.tile(bound.reference, (B, 1))
+    q[:, i] = c
+    M = np.asarray(chain.forward_kinematics(q), dtype=float) @ bound.pose_inverse
+    nxt = bound.points[i + 1]
+    moved = M[:, :3, :3] @ nxt + M[:, :3, 3]
+    lengths = np.tile(bound.longest, (B, 1))
+    short = np.tile(bound.shortest, (B, 1))
+    if i == 0:
+        centre = moved
+        lengths, short = lengths[:, 1:], short[:, 1:]
+    else:
+        centre = np.tile(bound.points[0], (B, 1))
+        if bound.revolute[i - 1]:
+            merged = np.linalg.norm(moved - bound.points[i - 1], axis=1)
+            merged_short = merged
+        else:
+            merged = lengths[:, i - 1] + lengths[:, i]
+            merged_short = np.zeros(B)
+        keep = [j for j in range(n) if j not in (i - 1, i)]
+        lengths = np.column_stack([lengths[:, keep], merged])
+        short = np.column_stack([short[:, keep], merged_short])
+    r_out = lengths.sum(axis=1)
+    r_in = np.maximum(0.0, (short - (r_out[:, None] - lengths)).max(axis=1, initial=0.0))
+    return centre, r_out, r_in
+
+
+def proven_out(bound: ReachBound, centre: NDArray[np.float64], r_out: NDArray[np.float64],
+               r_in: NDArray[np.float64], points: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """Whether each of ``points (P, 3)`` lies outside each shell ``(B,)``, ``(B, P)``, by
+    more than the rounding margin."""
+    d = np.linalg.norm(points[None, :, :] - centre[:, None, :], axis=-1)
+    return _outside(d, r_out[:, None], r_in[:, None])
+
+
+def _outside(d, r_out, r_in):
+    """Whether distances ``d`` from a shell's centre lie outside it by more than the
+    rounding margin."""
+    margin = RTOL_COMPLETION_REACH * (1.0 + np.where(np.isfinite(r_out), r_out, 0.0))
+    return (d > r_out + margin) | (d < r_in - margin)
+
+
+def upper_recoverable(track: SpatialTracking, bound: ReachBound, targets: NDArray[np.float64],
+                      q: NDArray[np.float64]) -> tuple[NDArray[np.bool_], NDArray[np.intp]]:
+    """S_i(k) of the upper bound along a trajectory ``q (K, n)``, and the first waypoint
+    proven out of reach (``-1``), both ``(K, n)``."""
+    K, n = q.shape
+    S = np.ones((K, n), dtype=bool)
+    first = np.full((K, n), -1, dtype=np.intp)
+    later = np.arange(K)[None, :] > np.arange(K)[:, None]
+    for i in range(n):
+        centre, r_out, r_in = locked_reach(bound, track.chain, i, q[:, i])
+        out = proven_out(bound, centre, r_out, r_in, targets[:, :3, 3]) & later
+        lost = out.any(axis=1)
+        S[:, i] = ~lost
+        first[lost, i] = np.argmax(out[lost], axis=1)
+    return S, first
