@@ -23,7 +23,7 @@ from .save import save_figures
 __all__ = ["plot_completion_convergence", "plot_recoverable", "plot_task_path", "task_figures"]
 
 #: Colours of the strip chart, by status: finishes, out of reach, joint limit, step.
-_STATUS_COLOURS = ("#2ca02c", "#d62728", "#9467bd", "#ff7f0e")
+_STATUS_COLOURS = ("#2ca02c", "#d62728", "#9467bd", "#ff7f0e", "#7f7f7f")
 
 
 def _axes(ax: Any, size: tuple[float, float]) -> Any:
@@ -76,7 +76,8 @@ def plot_recoverable(result: TaskCompletion, ax: Any = None) -> Any:
     ax = _axes(ax, (7.5, 1.2 + 0.45 * n))
     status = np.where(result.recoverable, 0, result.reasons).T
     cmap = ListedColormap(_STATUS_COLOURS)
-    ax.imshow(status, aspect="auto", cmap=cmap, vmin=-0.5, vmax=3.5, interpolation="nearest",
+    ax.imshow(status, aspect="auto", cmap=cmap, vmin=-0.5, vmax=len(_STATUS_COLOURS) - 0.5,
+              interpolation="nearest",
               extent=[0.5, K + 0.5, n + 0.5, 0.5])
     ax.set_yticks(range(1, n + 1),
                   [f"joint {i + 1} ({f:.2f})" for i, f in enumerate(result.per_joint)])
