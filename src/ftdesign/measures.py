@@ -565,6 +565,16 @@ def _relative(sv_post: NDArray[np.float64], sv: NDArray[np.float64]) -> NDArray[
 class FaultToleranceAnalysis:
     """Fault-tolerance analysis of one Jacobian, or of a stack of them.
 
+    The null-space basis (:attr:`null_space`), the normalized joint weights
+    (:attr:`weights`), the optimal bound (:attr:`bound`), and the post-failure singular
+    values with the reduced and relative manipulabilities built from them, are computed
+    when first read: a large stack (a workspace) that needs only ``sigma_min`` never
+    holds the ``(..., s, m)`` array.
+
+    For a stack, the fields that follow its rows (``jacobian``, ``singular_values``,
+    ``post_failure_sigma_min``, ``fault_tolerance``, ``worst_case``) are declared with
+    :func:`per_row`: :func:`take_rows` and :func:`concatenate_rows` select and join rows.
+
     Attributes
     ----------
     jacobian : ndarray, shape (..., m, n)
@@ -588,16 +598,6 @@ class FaultToleranceAnalysis:
     relative_manipulability : ndarray, shape (..., s)
     backend : str
         Backend of the post-failure values (see the module docstring).
-
-    The null-space basis (:attr:`null_space`), the normalized joint weights
-    (:attr:`weights`), the optimal bound (:attr:`bound`), and the post-failure singular
-    values with the reduced and relative manipulabilities built from them, are computed
-    when first read: a large stack (a workspace) that needs only ``sigma_min`` never
-    holds the ``(..., s, m)`` array.
-
-    For a stack, the fields that follow its rows (``jacobian``, ``singular_values``,
-    ``post_failure_sigma_min``, ``fault_tolerance``, ``worst_case``) are declared with
-    :func:`per_row`: :func:`take_rows` and :func:`concatenate_rows` select and join rows.
     """
 
     jacobian: NDArray[np.float64] = per_row()

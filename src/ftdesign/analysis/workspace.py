@@ -271,6 +271,10 @@ class WorkspaceSummary:
 class WorkspaceAnalysis:
     """Fault tolerance of a chain at a set of configurations, for ``k`` simultaneous failures.
 
+    ``configurations``, ``poses`` and the per-configuration fields of ``analysis`` (and of
+    ``velocity``) follow the rows: :func:`ftdesign.measures.take_rows` and
+    :func:`ftdesign.measures.concatenate_rows` select and join configurations.
+
     Attributes
     ----------
     analysis : FaultToleranceAnalysis
@@ -288,10 +292,6 @@ class WorkspaceAnalysis:
     velocity : VelocityAnalysis or None
         The velocity measures of the same task Jacobians under joint velocity limits
         (:func:`ftdesign.velocity.analyze_velocity`), when they were asked for.
-
-    ``configurations``, ``poses`` and the per-configuration fields of ``analysis`` (and of
-    ``velocity``) follow the rows: :func:`ftdesign.measures.take_rows` and
-    :func:`ftdesign.measures.concatenate_rows` select and join configurations.
     """
 
     analysis: FaultToleranceAnalysis
