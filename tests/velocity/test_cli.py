@@ -94,3 +94,30 @@ def test_analyze_robot_velocity_keys(panda_urdf):
         float(np.median(a.fault_tolerance_velocity)))
     text = invoke(*args[:-1]).output
     assert "F_v (speed)" in text
+
+
+def test_design_with_two_failures():
+    res = invoke("design", "--robot", "planar", "--probabilities", 1, 1, 1, 1, "--failures", 2,
+                 "--velocity-limits", 1, 1, 1, 1, "--json")
+    doc = json.loads(res.output)
+    validate(doc)
+    assert len(doc["guaranteed_speed"]) == len(doc["failure_sets"]) == 6
+    a = analyze_velocity(doc["jacobian"], 1.0, failures=2)
+    np.testing.assert_allclose(doc["guaranteed_speed"], a.guaranteed_speed, rtol=1e-12)
+
+
+@needs_example_robots
+def test_analyze_full_task_length_scale(panda_urdf, tmp_path):
+    from ftdesign.interop.urdf import load_urdf
+    from ftdesign.kinematics import task_jacobian, task_space
+
+    doc = json.loads(invoke("analyze", "--urdf", panda_urdf, "--ee", "panda_hand_tcp",
+                            "--samples", 5, "--length-scale", 0.5, "--velocity-limits", 2, 2,
+                            2, 2, 3, 3, 3, "--json").output)
+    validate(doc)
+    chain = load_urdf(panda_urdf, "panda_hand_tcp")
+    q = np.array([s["q"] for s in doc["samples"]])
+    J = task_jacobian(chain.jacobian(q), task_space("full", length_scale=0.5))
+    a = analyze_velocity(J, [2, 2, 2, 2, 3, 3, 3])
+    np.testing.assert_allclose([s["guaranteed_speed"] for s in doc["samples"]],
+                               a.guaranteed_speed, rtol=1e-12, atol=1e-15)
