@@ -142,7 +142,9 @@ def arm_from_chain(
         physical_limits = np.stack([np.asarray(chain.lower, dtype=float),
                                     np.asarray(chain.upper, dtype=float)], axis=-1)
     C, A = _limits(physical_limits, artificial_limits, types)
-    return Arm(kind="spatial", link_lengths=None, chain=chain, task=task_space(task),
+    # a TaskSpace is kept as it is: task_space(TaskSpace) would reset its length scale to 1
+    task = task if isinstance(task, TaskSpace) else task_space(task)
+    return Arm(kind="spatial", link_lengths=None, chain=chain, task=task,
                physical_limits=C, artificial_limits=A,
                probabilities=_probabilities(probabilities, n), joint_types=types,
                source=source or ArmSource())
