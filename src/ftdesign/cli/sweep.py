@@ -70,15 +70,17 @@ def sweep(robot: str, joints: int, step: float, points: int, manifold_samples: i
     if sampling != "random" and _typed("seed"):
         raise UsageFailure("--seed seeds --sampling random; the sunflower sampling has no "
                            "random numbers")
-    from ..interop.arm import check_user_limits
+    limits = None
+    typed_limits = floats(joint_limits, "--joint-limits")
+    if typed_limits is not None:  # interop (xml, urllib, ...) is imported only then
+        from ..interop.arm import check_user_limits
 
-    try:  # planar revolute joints: degrees, joints numbered from 1 in messages
-        limits = check_user_limits(floats(joint_limits, "--joint-limits"),
-                                   ("revolute",) * joints)
-    except ValueError as exc:
-        raise UsageFailure(str(exc)) from None
-    if limits is not None:
-        limits = tuple((float(lo), float(hi)) for lo, hi in limits)
+        try:  # planar revolute joints: degrees, joints numbered from 1 in messages
+            checked = check_user_limits(typed_limits, ("revolute",) * joints)
+        except ValueError as exc:
+            raise UsageFailure(str(exc)) from None
+        if checked is not None:
+            limits = tuple((float(lo), float(hi)) for lo, hi in checked)
     probs = floats(probabilities, "--probabilities")
     if probs is not None:
         if len(probs) % joints:
