@@ -276,3 +276,43 @@ def test_a_path_inside_the_ftw_is_always_finished_without_a_step_bound():
     assert np.all((res.trajectory >= A[:, 0] - 1e-9) & (res.trajectory <= A[:, 1] + 1e-9))
     assert res.probability == pytest.approx(1.0, abs=1e-12)
     assert res.recoverable.all()
+
+
+def _plan_value_by_brute_force(t, path, w):
+    """Every sample scored with a full post-lock search, then one dynamic programme."""
+    from ftdesign.completion.plan import _best_paths, _neighbours
+    from ftdesign.completion.planar import prefailure_samples, track_after_lock
+
+    X = path.waypoints
+    pairs = [prefailure_samples(t, x) for x in X]
+    samples = np.stack([p[0] for p in pairs])
+    valid = np.stack([p[1] for p in pairs])
+    reward = np.zeros(valid.shape)
+    kk, ss = np.nonzero(valid[:-1])
+    for i in range(t.n):
+        st_, _ = track_after_lock(t, X, i, samples[kk, ss], kk, backend="numpy")
+        reward[kk, ss] += w[i] * path.segment_weights[kk] * (st_ == 0)
+    V, _ = _best_paths(t, samples, valid, reward, _neighbours(t), backend="numpy")
+    return V[-1].max()
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.integers(0, 10_000), st.sampled_from([4.0, 8.0, 20.0, 180.0]))
+def test_branch_and_bound_finds_the_exact_optimum(seed, step_deg):
+    """The plan prunes samples that cannot beat the best trajectory found; its value is the
+    optimum of scoring every sample fully, on both routes."""
+    rng = np.random.default_rng(seed)
+    t, path, w = _random_case(seed, K=40, step_deg=step_deg, samples=60)
+    w = rng.dirichlet(np.ones(3))
+    try:
+        expected = _plan_value_by_brute_force(t, path, w)
+    except ValueError:
+        return
+    if not np.isfinite(expected):
+        return
+    from ftdesign._compiled import numba_available
+
+    for backend in ("numpy", "numba") if numba_available() else ("numpy",):
+        plan = plan_trajectory(t, path, w, backend=backend)
+        assert plan.probability == pytest.approx(expected, abs=1e-12)
+        assert plan.settings["plan_value"] == pytest.approx(expected, abs=1e-12)

@@ -45,7 +45,7 @@ def _step_fine(new, old, limited, max_step, tol):  # pragma: no cover - compiled
 
 @njit(cache=True, nogil=True, inline="always")
 def _item(b, lengths, lower, upper, limited, max_step, bounded, points, i, q0, k, tails,
-          cos_tol, step_tol, status, first):  # pragma: no cover - compiled
+          horizon, cos_tol, step_tol, status, first):  # pragma: no cover - compiled
     n = lengths.shape[0]
     m = n - 1
     T = tails.shape[0]
@@ -87,7 +87,7 @@ def _item(b, lengths, lower, upper, limited, max_step, bounded, points, i, q0, k
         prev[0, f], _ = _held(q0[b, f], lower[f], upper[f], limited[f], step_tol)
     n_prev = 1
     K = points.shape[0]
-    for wp in range(k[b] + 1, K):
+    for wp in range(k[b] + 1, min(K, k[b] + 1 + horizon)):
         n_cur = 0
         exists = False
         inside_any = False
@@ -144,27 +144,28 @@ def _item(b, lengths, lower, upper, limited, max_step, bounded, points, i, q0, k
 
 @njit(cache=True, nogil=True)
 def _serial(lengths, lower, upper, limited, max_step, bounded, points, i, q0, k, tails,
-            cos_tol, step_tol, status, first):  # pragma: no cover - compiled
+            horizon, cos_tol, step_tol, status, first):  # pragma: no cover - compiled
     for b in range(q0.shape[0]):
         _item(b, lengths, lower, upper, limited, max_step, bounded, points, i, q0, k, tails,
-              cos_tol, step_tol, status, first)
+              horizon, cos_tol, step_tol, status, first)
 
 
 @njit(cache=True, nogil=True, parallel=True)
 def _parallel(lengths, lower, upper, limited, max_step, bounded, points, i, q0, k, tails,
-              cos_tol, step_tol, status, first):  # pragma: no cover - compiled
+              horizon, cos_tol, step_tol, status, first):  # pragma: no cover - compiled
     for b in prange(q0.shape[0]):
         _item(b, lengths, lower, upper, limited, max_step, bounded, points, i, q0, k, tails,
-              cos_tol, step_tol, status, first)
+              horizon, cos_tol, step_tol, status, first)
 
 
 def track_after_lock(lengths: NDArray[np.float64], lower: NDArray[np.float64],
                      upper: NDArray[np.float64], max_step: float, points: NDArray[np.float64],
                      i: int, q0: NDArray[np.float64], k: NDArray[np.intp],
-                     tails: NDArray[np.float64], cos_tol: float, step_tol: float
-                     ) -> tuple[NDArray[np.int8], NDArray[np.intp]]:
+                     tails: NDArray[np.float64], cos_tol: float, step_tol: float,
+                     horizon: int | None = None) -> tuple[NDArray[np.int8], NDArray[np.intp]]:
     """Status (0: finishes, 1: out of reach, 2: joint limit, 3: step) and first failed
-    waypoint (-1) of each lock ``(q0[b], k[b])`` of joint ``i``; see the module notes."""
+    waypoint (-1) of each lock ``(q0[b], k[b])`` of joint ``i``; see the module notes.
+    With a ``horizon``, a lock walks at most that many waypoints (0: it survived them)."""
     B = q0.shape[0]
     status = np.zeros(B, dtype=np.int8)
     first = np.full(B, -1, dtype=np.intp)
@@ -175,8 +176,9 @@ def track_after_lock(lengths: NDArray[np.float64], lower: NDArray[np.float64],
             bool(max_step < math.pi), np.ascontiguousarray(points, dtype=np.float64), int(i),
             np.ascontiguousarray(q0, dtype=np.float64),
             np.ascontiguousarray(k, dtype=np.intp),
-            np.ascontiguousarray(tails, dtype=np.float64), float(cos_tol), float(step_tol),
-            status, first)
+            np.ascontiguousarray(tails, dtype=np.float64),
+            int(points.shape[0] if horizon is None else horizon), float(cos_tol),
+            float(step_tol), status, first)
     with kernel_threads(B) as parallel:
         (_parallel if parallel else _serial)(*args)
     return status, first
@@ -237,4 +239,80 @@ def best_paths(samples: NDArray[np.float64], valid: NDArray[np.bool_],
     _best_paths_kernel(np.ascontiguousarray(samples), np.ascontiguousarray(valid),
                        np.ascontiguousarray(reward, dtype=np.float64), table, limited,
                        float(max_step), bounded, float(step_tol), bool(reverse), V, parent)
+    return V, parent
+
+
+@njit(cache=True, nogil=True)
+def _edge_masks_kernel(samples, valid, nbr, limited, max_step, step_tol, into,
+                       out_of):  # pragma: no cover - compiled
+    K, S, _ = samples.shape
+    W = nbr.shape[1]
+    for k in range(K):
+        for s in range(S):
+            if not valid[k, s]:
+                continue
+            for w in range(W):
+                p = nbr[s, w]
+                if k >= 1 and valid[k - 1, p] and _step_fine(
+                        samples[k, s], samples[k - 1, p], limited, max_step, step_tol):
+                    into[k, s, w] = True
+                if k <= K - 2 and valid[k + 1, p] and _step_fine(
+                        samples[k + 1, p], samples[k, s], limited, max_step, step_tol):
+                    out_of[k, s, w] = True
+
+
+def edge_masks(samples: NDArray[np.float64], valid: NDArray[np.bool_], nbr: NDArray[np.intp],
+               limited: NDArray[np.bool_], max_step: float, step_tol: float
+               ) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """The step tests of the layered graph, once: ``into[k, s, w]`` when sample
+    ``nbr[s, w]`` of waypoint ``k - 1`` may step to sample ``s`` of waypoint ``k``, and
+    ``out_of[k, s, w]`` when ``s`` of ``k`` may step to ``nbr[s, w]`` of ``k + 1``."""
+    K, S, _ = samples.shape
+    into = np.zeros((K, S, nbr.shape[1]), dtype=np.bool_)
+    out_of = np.zeros_like(into)
+    _edge_masks_kernel(np.ascontiguousarray(samples), np.ascontiguousarray(valid),
+                       np.ascontiguousarray(nbr), limited, float(max_step), float(step_tol),
+                       into, out_of)
+    return into, out_of
+
+
+@njit(cache=True, nogil=True)
+def _masked_paths_kernel(valid, reward, nbr, mask, reverse, V, parent):  # pragma: no cover
+    K, S = valid.shape
+    W = nbr.shape[1]
+    for step in range(K):
+        k = K - 1 - step if reverse else step
+        if step == 0:
+            for s in range(S):
+                V[k, s] = reward[k, s] if valid[k, s] else -np.inf
+            continue
+        prev = k + 1 if reverse else k - 1
+        for s in range(S):
+            V[k, s] = -np.inf
+            if not valid[k, s]:
+                continue
+            best = -np.inf
+            arg = -1
+            for w in range(W):
+                if mask[k, s, w]:
+                    p = nbr[s, w]
+                    if V[prev, p] > best:
+                        best = V[prev, p]
+                        arg = p
+            if arg >= 0:
+                V[k, s] = reward[k, s] + best
+                parent[k, s] = arg
+
+
+def masked_paths(valid: NDArray[np.bool_], reward: NDArray[np.float64], nbr: NDArray[np.intp],
+                 mask: NDArray[np.bool_], reverse: bool
+                 ) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
+    """:func:`best_paths` on the edges of :func:`edge_masks` (``into`` forwards,
+    ``out_of`` in reverse): the same values without testing a step again."""
+    K, S = valid.shape
+    V = np.full((K, S), -np.inf)
+    parent = np.full((K, S), -1, dtype=np.intp)
+    _masked_paths_kernel(np.ascontiguousarray(valid), np.ascontiguousarray(reward,
+                                                                            dtype=np.float64),
+                         np.ascontiguousarray(nbr), mask, bool(reverse), V, parent)
     return V, parent

@@ -257,30 +257,18 @@ def plan_trajectory(track: PlanarTracking, path: TaskPath, weights: ArrayLike, *
     pairs = [prefailure_samples(track, x) for x in X]
     samples = np.stack([p[0] for p in pairs])
     valid = np.stack([p[1] for p in pairs])
-    nbr = _neighbours(track)
+    graph = _Layers(track, samples, valid, backend)
     zero = np.zeros(valid.shape)
-    fwd, _ = _best_paths(track, samples, valid, zero, nbr, backend=backend)
-    bwd, _ = _best_paths(track, samples, valid, zero, nbr, reverse=True, backend=backend)
+    fwd, _ = graph.paths(zero, valid)
+    bwd, _ = graph.paths(zero, valid, reverse=True)
     alive = np.isfinite(fwd) & np.isfinite(bwd)
     if not alive[-1].any():
         broken = int(np.argmax(~np.isfinite(fwd).any(axis=1)))
         raise ValueError(f"no trajectory through {track.samples} self-motion samples reaches "
                          f"waypoint {broken + 1} from the start inside the limits within a "
                          f"step of {np.degrees(track.max_step):.4g} deg")
-    reward = np.zeros(valid.shape)
-    kk, ss = np.nonzero(alive[:-1])
-    todo = [i for i in range(n) if w[i] > 0]
-    for done, i in enumerate(todo):
-        progress(done, len(todo))
-        st, _ = track_after_lock(track, X, i, samples[kk, ss], kk, backend=backend)
-        reward[kk, ss] += w[i] * path.segment_weights[kk] * (st == 0)
-    progress(len(todo), len(todo))
-    V, parent = _best_paths(track, samples, alive, reward, nbr, backend=backend)
-    node = int(np.argmax(V[-1]))
-    chosen = np.empty(K, dtype=np.intp)
-    for k in range(K - 1, -1, -1):
-        chosen[k] = node
-        node = int(parent[k, node])
+    chosen, value = _branch_and_bound(track, path, samples, alive, w, graph, progress,
+                                      backend)
     rep = samples[np.arange(K), chosen]
     limited = (track.upper_pre - track.lower_pre) < TWO_PI
     S, first, why = _recoverable(track, path, rep, backend)
@@ -288,5 +276,102 @@ def plan_trajectory(track: PlanarTracking, path: TaskPath, weights: ArrayLike, *
     return TaskCompletion("plan", P, _continuous(rep, limited), S, first, why, w,
                           path.segment_weights, track.max_step, samples=track.samples,
                           locked_samples=None if n == 3 else track.locked_samples,
-                          settings={"plan_value": float(np.clip(V[-1].max(), 0.0, 1.0)) if K > 1
+                          settings={"plan_value": float(np.clip(value, 0.0, 1.0)) if K > 1
                                     else 1.0})
+
+
+#: First horizon (waypoints walked) of the branch and bound; it grows fourfold per round.
+HORIZON_START = 8
+
+#: Values closer than this count as equal in the branch and bound.
+ATOL_PLAN_VALUE = 1e-12
+
+
+class _Layers:
+    """The layered graph of the samples: best paths forwards and backwards (the step tests
+    done once when the compiled route runs)."""
+
+    def __init__(self, track, samples, valid, backend):
+        self.track, self.samples, self.backend = track, samples, backend
+        self.nbr = _neighbours(track)
+        K, S, _ = samples.shape
+        self.masks = None
+        if self.nbr is not None and resolve_backend(backend, batch=K * S) == "numba":
+            from .._compiled import completion as compiled
+
+            limited = (track.upper_pre - track.lower_pre) < TWO_PI
+            self.masks = compiled.edge_masks(samples, valid, self.nbr, limited,
+                                             track.max_step, ATOL_COMPLETION_STEP)
+
+    def paths(self, reward, valid, reverse=False):
+        if self.masks is None:
+            return _best_paths(self.track, self.samples, valid, reward, self.nbr,
+                               reverse=reverse, backend=self.backend)
+        from .._compiled import completion as compiled
+
+        return compiled.masked_paths(valid, reward, self.nbr, self.masks[1 if reverse else 0],
+                                     reverse)
+
+
+def _backtrack(V, parent):
+    K = V.shape[0]
+    node = int(np.argmax(V[-1]))
+    chosen = np.empty(K, dtype=np.intp)
+    for k in range(K - 1, -1, -1):
+        chosen[k] = node
+        node = int(parent[k, node])
+    return chosen
+
+
+def _branch_and_bound(track, path, samples, alive, w, graph, progress, backend):
+    """The samples of the trajectory with the largest P, and that P.
+
+    A sample's reward needs S_i at it, a search over the rest of the path. A search cut
+    after h waypoints decides a lost lock exactly (it failed within them) and gives an upper
+    bound otherwise (it survived them). With these bounds, the best path through each sample
+    (forward plus backward values) bounds every trajectory through it; a sample whose bound
+    cannot beat the best trajectory evaluated exactly so far is searched no further. The
+    horizon grows fourfold per round until it reaches the end, so the answer is the exact
+    optimum over the samples.
+    """
+    X, tau = path.waypoints, path.segment_weights
+    K = path.size
+    if K == 1:
+        return np.array([int(np.argmax(alive[0]))]), 1.0
+    kk, ss = np.nonzero(alive[:-1])
+    todo = [i for i in range(track.n) if w[i] > 0]
+    upper = np.ones((track.n, kk.size), dtype=bool)
+    exact = np.zeros(kk.size, dtype=bool)
+    searched = np.ones(kk.size, dtype=bool)
+    best, best_value = None, -np.inf
+    horizon, rounds = HORIZON_START, int(np.ceil(np.log(max(K, 2)) / np.log(4))) + 2
+    for r in range(rounds + 1):
+        progress(min(r, rounds), rounds)
+        idx = np.flatnonzero(searched & ~exact)
+        for i in todo:
+            sub = idx[upper[i, idx]]
+            if sub.size:
+                st, _ = track_after_lock(track, X, i, samples[kk[sub], ss[sub]], kk[sub],
+                                         horizon=horizon, backend=backend)
+                upper[i, sub] = st == 0
+        exact[idx] |= kk[idx] + horizon >= K - 1
+        reward = np.zeros(alive.shape)
+        reward[kk, ss] = tau[kk] * (w[todo] @ upper[todo])
+        V, parent = graph.paths(reward, alive)
+        chosen = _backtrack(V, parent)
+        on = alive[:-1][np.arange(K - 1), chosen[:-1]]
+        value = V[-1].max()
+        if on.all():  # the path's own value with exact S (it is a lower bound)
+            q = samples[np.arange(K), chosen]
+            S, _, _ = _recoverable(track, path, q, backend)
+            exact_value = _probability(S, path, w)
+            if exact_value > best_value:
+                best, best_value = chosen, exact_value
+        if value <= best_value + ATOL_PLAN_VALUE or horizon >= K:
+            break
+        back, _ = graph.paths(reward, alive, reverse=True)
+        through = V + back - reward
+        searched = through[kk, ss] > best_value + ATOL_PLAN_VALUE
+        horizon *= 4
+    progress(rounds, rounds)
+    return best, best_value

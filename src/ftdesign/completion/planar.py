@@ -279,8 +279,8 @@ def _locked_configs(track: PlanarTracking, i: int, chain, target, tails):
 
 
 def track_after_lock(track: PlanarTracking, points: NDArray[np.float64], i: int,
-                     q0: ArrayLike, k: ArrayLike, *, backend: str = "auto"
-                     ) -> tuple[NDArray[np.int8], NDArray[np.intp]]:
+                     q0: ArrayLike, k: ArrayLike, *, horizon: int | None = None,
+                     backend: str = "auto") -> tuple[NDArray[np.int8], NDArray[np.intp]]:
     """Whether the arm, at ``q0`` on waypoint ``k`` when joint ``i`` locks, can finish.
 
     The locked arm must reach waypoints ``k + 1 ... K - 1`` in order, inside C, with every
@@ -298,6 +298,10 @@ def track_after_lock(track: PlanarTracking, points: NDArray[np.float64], i: int,
         Held configurations when the joint locks (inside C).
     k : array_like, shape (B,)
         Their waypoints, each in ``0 .. K - 2``.
+    horizon : int, optional
+        Walk at most this many waypoints after ``k``: a lock that fails within them is
+        lost (status > 0, exact); status 0 then means it survived them, an upper bound of
+        S unless ``k + horizon >= K - 1``. Default: to the end.
     backend : {"auto", "numba", "numpy"}
         The compiled search (``fast`` extra) or the batched numpy one; both decide alike
         (``tests/completion/test_compiled.py``).
@@ -325,7 +329,7 @@ def track_after_lock(track: PlanarTracking, points: NDArray[np.float64], i: int,
         order = np.argsort(np.arange(B) % 64, kind="stable")
         st, ff = compiled.track_after_lock(
             track.lengths, track.lower, track.upper, track.max_step, points, i, q0[order],
-            k[order], tails, ATOL_COMPLETION_COS, ATOL_COMPLETION_STEP)
+            k[order], tails, ATOL_COMPLETION_COS, ATOL_COMPLETION_STEP, horizon)
         status[order], first[order] = st, ff
         return status, first
     P = 2 * tails.shape[0]
@@ -333,12 +337,13 @@ def track_after_lock(track: PlanarTracking, points: NDArray[np.float64], i: int,
     order = np.argsort(k, kind="stable")
     for s in range(0, B, chunk):
         idx = order[s:s + chunk]
-        st, ff = _track_batch(track, points, i, q0[idx], k[idx], tails)
+        st, ff = _track_batch(track, points, i, q0[idx], k[idx], tails,
+                              points.shape[0] if horizon is None else int(horizon))
         status[idx], first[idx] = st, ff
     return status, first
 
 
-def _track_batch(track, points, i, q0, k, tails):
+def _track_batch(track, points, i, q0, k, tails, horizon):
     B, n = q0.shape
     K = points.shape[0]
     limited = (track.upper - track.lower) < TWO_PI
@@ -351,15 +356,15 @@ def _track_batch(track, points, i, q0, k, tails):
     status = np.zeros(B, dtype=np.int8)
     first = np.full(B, -1, dtype=np.intp)
     alive = np.ones(B, dtype=bool)
-    for j in range(int(k.min()) + 1, K):
+    for j in range(int(k.min()) + 1, min(K, int(k.max()) + 1 + horizon)):
         start = k == j - 1
         if start.any():
             prev[start] = rep0[start, None, :]
             mask[start] = False
             mask[start, 0] = True
-        act = np.flatnonzero(alive & (k < j))
+        act = np.flatnonzero(alive & (k < j) & (j <= k + horizon))
         if act.size == 0:
-            if not (alive & (k >= j)).any():
+            if not (alive & (k + horizon >= j)).any():
                 break
             continue
         sub = tuple(a[act] for a in chain[:4]) + (chain[4], chain[5][act])
