@@ -46,7 +46,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._compiled import numba_available, use_backend
+from .._compiled import numba_available, resolve_backend, use_backend
 from ..kinematics.chain import KinematicChain
 from ..progress import no_progress
 from ..tolerances import (
@@ -209,19 +209,29 @@ def _solve(track: SpatialTracking, q0: NDArray[np.float64], lo: NDArray[np.float
     done = np.zeros(B, dtype=bool)
     rows = track.rows
     eye = np.eye(rows.size)
+    compiled = resolve_backend("auto", batch=B) == "numba"
+    if compiled:
+        from .._compiled.completion_spatial import dls_steps
     for it in range(iterations + 1):
         act = np.flatnonzero(~done)
         if act.size == 0:
             break
         J, T = kinematics(track.chain, q[act])
-        e = _task_error(T, target[act], track.full)
-        err = np.abs(e).max(axis=1)
+        if compiled:
+            stepped, err = dls_steps(J, T, target[act], q[act], lo[act], hi[act], track.full,
+                                     _DAMPING, _MAX_NEWTON_STEP)
+        else:
+            e = _task_error(T, target[act], track.full)
+            err = np.abs(e).max(axis=1)
         conv = err <= ATOL_COMPLETION_IK
         done[act[conv]] = True
         keep = ~conv
         if it == iterations or not keep.any():
             done[act[keep & (err <= _ACCEPT)]] = True
             break
+        if compiled:
+            q[act[keep]] = stepped[keep]
+            continue
         act, J, e = act[keep], J[keep][:, rows, :], e[keep]
         qa, la, ha = q[act], lo[act], hi[act]
         free = ha > la
@@ -330,7 +340,8 @@ def search_recoveries(track: SpatialTracking, targets: NDArray[np.float64],
     k : array_like of int, shape (B,)
         Waypoints, each in ``0 .. K - 2``.
     keep : bool
-        Return the recoveries (they are verified either way).
+        Return the recoveries. Either way every step of a recovery is verified as it is
+        found (:func:`verify_recovery`'s checks): a step that fails ends the search.
     diagnose : bool
         Say why each failed lock failed (more solves); else every failure is
         :data:`NOT_FOUND`.
@@ -374,6 +385,8 @@ def search_recoveries(track: SpatialTracking, targets: NDArray[np.float64],
                 continue
             new, ok = advance(track, cur[act], locked[act], targets[j], track.lower,
                               track.upper)
+            ok[ok] = _verified_steps(track, cur[act[ok]], new[ok], locked[act[ok]],
+                                     targets[j])
             if keep:
                 rec[act[ok], j] = new[ok]
             cur[act[ok]] = new[ok]
@@ -385,12 +398,6 @@ def search_recoveries(track: SpatialTracking, targets: NDArray[np.float64],
         if diagnose and lost.size:
             status[lost] = _diagnose(track, cur[lost], locked[lost], targets[first[lost]],
                                      bound)
-        fin = np.flatnonzero(alive)
-        if fin.size:
-            bad, where = _verify_batch(track, targets, q0[fin], locked[fin], k[fin],
-                                       None if rec is None else rec[fin])
-            status[fin[bad]] = NOT_FOUND
-            first[fin[bad]] = where[bad]
     return status, first, rec
 
 
@@ -461,19 +468,25 @@ def verify_recovery(track: SpatialTracking, targets: NDArray[np.float64], q0: Ar
     return -1 if bad.size == 0 else k + int(bad[0])
 
 
-def _verify_batch(track, targets, q0, locked, k, rec):
-    """Re-check finished searches (see :func:`verify_recovery`): which fail, and where."""
-    B = q0.shape[0]
-    bad = np.zeros(B, dtype=bool)
-    where = np.full(B, -1, dtype=np.intp)
-    if rec is None:
-        return bad, where
-    for b in range(B):
-        f = verify_recovery(track, targets, q0[b], int(locked[b]), int(k[b]),
-                            rec[b, k[b]:])
-        if f >= 0:
-            bad[b], where[b] = True, f
-    return bad, where
+def _verified_steps(track: SpatialTracking, prev: NDArray[np.float64],
+                    new: NDArray[np.float64], locked: NDArray[np.intp],
+                    target: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """Whether each step ``prev -> new (B, n)`` of a recovery passes the checks of
+    :func:`verify_recovery`: the chain's own forward kinematics puts ``new`` on ``target``
+    to :data:`ATOL_COMPLETION_FK`, the locked joint has not moved, ``new`` lies inside C and
+    every joint steps within the bound."""
+    if new.shape[0] == 0:
+        return np.zeros(0, dtype=bool)
+    T = np.asarray(track.chain.forward_kinematics(new), dtype=float)
+    ok = _pose_distance(T, target, track.full) <= ATOL_COMPLETION_FK
+    b = np.arange(new.shape[0])
+    ok &= new[b, locked] == prev[b, locked]
+    wrapped = track.wrapped(track.lower, track.upper)
+    inside = (new >= track.lower - ATOL_COMPLETION_STEP) & (
+        new <= track.upper + ATOL_COMPLETION_STEP)
+    ok &= np.all(inside | wrapped, axis=1)
+    steps = _held_steps(track, np.stack([prev, new], axis=1))[:, 0]
+    return ok & np.all(steps <= track.max_step + ATOL_COMPLETION_STEP, axis=1)
 
 
 def kinematics_backend(backend: str = "auto") -> str:
