@@ -31,6 +31,7 @@ from ..progress import no_progress
 from ..tolerances import ATOL_COMPLETION_FK, ATOL_COMPLETION_STEP, RTOL_COMPLETION_TRACK
 from .path import TaskPath
 from .plan import _probability as probability_from
+from .reach import reach_bound, upper_recoverable
 from .result import TaskCompletion
 from .spatial import (
     TWO_PI,
@@ -41,10 +42,8 @@ from .spatial import (
     advance,
     kinematics,
     kinematics_backend,
-    reach_bound,
     search_recoveries,
     targets_from_path,
-    upper_recoverable,
     use_backend,
 )
 
@@ -215,7 +214,7 @@ def evaluate_spatial(track: SpatialTracking, path: TaskPath, trajectory: ArrayLi
     why[kk, ii] = status
     recoveries = {(int(i), int(k)): rec[b, k:].copy()
                   for b, (i, k) in enumerate(zip(ii, kk, strict=True)) if status[b] == 0}
-    S_up, _ = upper_recoverable(track, bound, targets, q)
+    S_up, _ = upper_recoverable(track.chain, bound, targets, q)
     return TaskCompletion("evaluate", probability_from(S, path, w), _continuous(track, q), S,
                           first, why, w, path.segment_weights, _step_value(track),
                           probability_upper=probability_from(S_up, path, w),
