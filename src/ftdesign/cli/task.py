@@ -71,6 +71,11 @@ CONVERGENCE_FRACTIONS = (0.25, 0.5, 1.0, 2.0)
 @click.option("--plot", "plot_dir", type=OutputPath(folder=True),
               help="Write the path coloured by sum_i w_i S_i(k), the strip chart of S_i(k) "
                    "and P against the self-motion samples here (PNG).")
+@click.option("--html", "html_file", type=OutputPath(),
+              help="Write an interactive 3-D page: the arm following the trajectory along "
+                   "the path (waypoints coloured by sum_i w_i S_i(k)), with a control that "
+                   "locks a joint at the current waypoint and plays the recovery motion or "
+                   "shows where the task is lost.")
 @click.option("--json", "as_json", is_flag=True, help="Print the JSON document on stdout.")
 def task(**opts: Any) -> None:
     """Probability of finishing a path after one joint locks, and the trajectory that
@@ -123,6 +128,10 @@ def task(**opts: Any) -> None:
     doc = _document(arm, path, result, source, opts)
     if opts["plot_dir"] is not None:
         doc["plots"] = _plots(arm, path, result, opts["plot_dir"], kw)
+    if opts["html_file"] is not None:
+        from ..viewer.task import write_task_html
+
+        doc["html"] = str(write_task_html(opts["html_file"], arm, result, path))
     if opts["as_json"]:
         emit_json(doc)
         return
@@ -303,5 +312,5 @@ def _summary(doc: dict[str, Any]) -> None:
         counts = Counter((f["joint"], f["reason"]) for f in lost)
         con.print("locks that end the task: " + "; ".join(
             f"joint {j}: {c} x {r}" for (j, r), c in sorted(counts.items())))
-    for p in doc.get("plots", []):
+    for p in [*doc.get("plots", []), *([doc["html"]] if "html" in doc else [])]:
         con.print(f"wrote {p}")

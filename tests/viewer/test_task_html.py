@@ -1,0 +1,186 @@
+"""The task page (``viewer.task``, ``ftdesign task --html``): the embedded recoveries finish
+the path with the joint frozen, a long path embeds a stride of them, and in headless
+Chromium the freeze control plays the recovery of a recovered lock (its frames reach the
+waypoints) and shows the first lost waypoint and the reason of a lost one."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from ftdesign.arm import arm_from_links
+from ftdesign.cli.main import main
+from ftdesign.completion import check_path, forward_points, task_completion
+from ftdesign.viewer.task import recovery_table, task_page_data, write_task_html
+from tests.viewer.test_ftw_html import assert_self_contained
+from tests.viewer.test_page import _canvas_box, _crop
+
+LINKS = [1.0, 0.8, 0.5]
+LIMITS_DEG = [[-170, 170], [-150, 150], [-150, 150]]
+MAX_STEP_DEG = 15.0
+
+
+def seam(K):
+    s = np.linspace(0.0, 1.0, K)
+    return np.stack([2.0 - 2.5 * s, 0.3 + 1.2 * np.sin(np.pi * s)], axis=1)
+
+
+@pytest.fixture(scope="module")
+def case():
+    arm = arm_from_links(LINKS, probabilities=[0.2, 0.3, 0.5],
+                         physical_limits=np.radians(LIMITS_DEG))
+    path = check_path(seam(30), dim=2)
+    result = task_completion(arm, path, max_step=np.radians(MAX_STEP_DEG), samples=90,
+                             backend="numpy")
+    S = result.recoverable[:-1]
+    assert S.any() and not S.all()  # the page has both kinds of lock to show
+    return arm, path, result
+
+
+def test_embedded_recoveries_finish_the_path(case):
+    arm, path, result = case
+    data = task_page_data(arm, result)
+    K, n = result.recoverable.shape
+    assert data["stride"] == 1
+    embedded = {(r["joint"], r["waypoint"]): np.array(r["rows"]) for r in data["recoveries"]}
+    assert set(embedded) == {(int(i), int(k)) for k, i in np.argwhere(result.recoverable[:-1])}
+    q = np.array(data["trajectory"])
+    np.testing.assert_allclose(forward_points(LINKS, q), path.waypoints, atol=1e-5)
+    for (i, k), rows in embedded.items():
+        assert rows.shape == (K - k, n)
+        np.testing.assert_allclose(rows[0], q[k], atol=1e-6)
+        np.testing.assert_allclose(rows[:, i], q[k, i], atol=1e-6)  # frozen
+        np.testing.assert_allclose(forward_points(LINKS, rows), path.waypoints[k:], atol=1e-5)
+        assert np.abs(np.diff(rows, axis=0)).max() <= np.radians(MAX_STEP_DEG) + 1e-5
+        C = np.radians(LIMITS_DEG)
+        assert np.all((rows >= C[:, 0] - 1e-6) & (rows <= C[:, 1] + 1e-6))
+    assert data["first_failed"] == result.first_failed.tolist()
+    np.testing.assert_allclose(data["per_waypoint"], result.per_waypoint, atol=1e-6)
+
+
+def test_long_paths_embed_every_s_th_lock(case):
+    arm, _, result = case
+    full, _ = recovery_table(arm, result)
+    total = sum(len(r) for r in full.values())
+    budget = total // 3
+    some, stride = recovery_table(arm, result, max_rows=budget)
+    assert stride > 1 and sum(len(r) for r in some.values()) <= budget
+    assert set(some) == {key for key in full if key[1] % stride == 0}
+    for key, rows in some.items():
+        np.testing.assert_array_equal(rows, full[key])
+    # the smallest stride that fits: one less does not
+    rows_at = {k: sum(len(r) for (i, kk), r in full.items() if kk == k) for k in range(30)}
+    assert sum(v for k, v in rows_at.items() if k % (stride - 1) == 0) > budget
+    data = task_page_data(arm, result, max_recovery_rows=budget)
+    assert data["stride"] == stride and len(data["recoveries"]) == len(some)
+    with pytest.raises(ValueError, match="max_rows must be at least 1, got 0"):
+        recovery_table(arm, result, max_rows=0)
+
+
+def test_cli_writes_the_page(case, tmp_path, capsys):
+    path_file = tmp_path / "seam.csv"
+    np.savetxt(path_file, seam(30), delimiter=",")
+    page = tmp_path / "task.html"
+    code = main(["task", "--links", *map(str, LINKS), "--path", str(path_file),
+                 "--probabilities", "0.2", "0.3", "0.5", "--joint-limits",
+                 *[str(v) for pair in LIMITS_DEG for v in pair], "--max-step",
+                 str(MAX_STEP_DEG), "--self-motion-samples", "90", "--html", str(page),
+                 "--json"])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    doc = json.loads(out)
+    assert doc["html"] == str(page)
+    assert_self_contained(page)
+    text = page.read_text(encoding="utf-8")
+    block = text.split('id="ftdesign-task">', 1)[1].split("</script>", 1)[0]
+    data = json.loads(block)
+    assert data["recoverable"] == doc["recoverable"]
+    assert data["probability"] == pytest.approx(doc["probability_of_completion"])
+
+
+def test_cli_refuses_a_bad_page_path_before_computing(tmp_path, capsys):
+    (tmp_path / "taken").mkdir()
+    code = main(["task", "--links", "1", "1", "1", "--path", str(tmp_path / "missing.csv"),
+                 "--html", str(tmp_path / "taken")])
+    _, err = capsys.readouterr()
+    assert code == 2 and "--html" in err and "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1
+
+
+def _lock(browser, i, k):
+    return browser.evaluate(f"window.ftdesignTask.freeze({i}, {k})")
+
+
+def test_freeze_control_in_headless_chromium(browser, case, tmp_path):
+    arm, path, result = case
+    page = write_task_html(tmp_path / "task.html", arm, result)
+    browser.call("Runtime.enable")
+    browser.open_offline(page)
+    outside = [u for u in browser.requested_urls()
+               if not u.startswith(("file:", "blob:", "data:"))]
+    assert not outside, outside
+    browser.evaluate("window.ftdesignTask.pause()")
+    K = path.size
+    S = result.recoverable
+    k_ok = int(np.argwhere(S[:-1, 2])[K // 3][0])
+    i_lost, k_lost = (int(v) for v in np.argwhere(~S[:-1])[0][::-1])
+    state = browser.evaluate(f"window.ftdesignTask.seek({k_ok})")
+    assert state["mode"] == "trajectory"
+    box = _canvas_box(browser)
+    planned = _crop(browser.screenshot(tmp_path / "trajectory.png"), box)
+    assert float(np.std(planned)) > 0.02, "the WebGL canvas is blank"
+
+    # a recovered lock: the recovery plays, joint 3 frozen, its frames reach the waypoints
+    state = _lock(browser, 2, k_ok)
+    assert state["mode"] == "recovery" and state["joint"] == 2 and state["waypoint"] == k_ok
+    assert state["frames"] == K - k_ok
+    frozen = state["q"][2]
+    for k in (k_ok + 1, (k_ok + K) // 2, K - 1):
+        state = browser.evaluate(f"window.ftdesignTask.seek({k})")
+        assert state["mode"] == "recovery"
+        np.testing.assert_allclose(state["tip"][:2], path.waypoints[k], atol=1e-4)
+        assert state["q"][2] == pytest.approx(frozen, abs=1e-9)
+    recovered = _crop(browser.screenshot(tmp_path / "recovery.png"), box)
+    assert np.mean(np.any(np.abs(recovered - planned) > 0.1, axis=-1)) > 0.002
+
+    # a lost lock: the arm stays where it locked, the first lost waypoint and its reason
+    state = _lock(browser, i_lost, k_lost)
+    assert state["mode"] == "failed" and state["waypoint"] == k_lost
+    assert state["first_failed"] == int(result.first_failed[k_lost, i_lost])
+    from ftdesign.completion import REASONS
+
+    assert state["reason"] == REASONS[int(result.reasons[k_lost, i_lost])]
+    assert f"Waypoint {state['first_failed'] + 1} cannot be reached" in state["status"]
+    np.testing.assert_allclose(state["tip"][:2], path.waypoints[k_lost], atol=1e-4)
+    browser.screenshot(tmp_path / "lost.png")
+
+    # the panel's control does the same as the hook, at the current waypoint
+    browser.evaluate("window.ftdesignTask.resume()")
+    browser.evaluate(f"window.ftdesignTask.seek({k_ok})")
+    browser.evaluate("document.getElementById('joint').value = '2';"
+                     "document.getElementById('freeze').click()")
+    state = browser.evaluate("window.ftdesignTask.state()")
+    assert state["mode"] == "recovery" and state["waypoint"] == k_ok
+    assert browser.evaluate("document.getElementById('status').dataset.mode") == "recovery"
+    assert browser.evaluate("window.ftdesignTask.resume()")["mode"] == "trajectory"
+    errors = [e for e in browser.events if e.get("method") == "Runtime.exceptionThrown"
+              or (e.get("method") == "Runtime.consoleAPICalled"
+                  and e["params"].get("type") == "error")]
+    assert not errors, errors
+    print(f"\nscreenshots: {tmp_path / 'recovery.png'}, {tmp_path / 'lost.png'}")
+
+    # a long path's page: a lock applies at the last embedded waypoint (same browser)
+    full, _ = recovery_table(arm, result)
+    budget = sum(len(r) for r in full.values()) // 3
+    page = write_task_html(tmp_path / "strided.html", arm, result, max_recovery_rows=budget)
+    browser.open_offline(page)
+    stride = browser.evaluate("window.ftdesignTask.state().stride")
+    assert stride > 1
+    assert browser.evaluate("document.getElementById('stride-note') !== null")
+    k = stride + 1
+    state = _lock(browser, 2, k)
+    assert state["waypoint"] == stride
+    want = "recovery" if result.recoverable[stride, 2] else "failed"
+    assert state["mode"] == want
