@@ -109,6 +109,7 @@ RECORD_CELLS = [
     ("TaskEvaluation", "task_probability", "task points"),
     ("LimitOptimization", "value", "starts"),
     ("FamilyStudy", "recommended", "ranking by R"),
+    ("TaskCompletion", "probability", "completion fraction"),
 ]
 
 

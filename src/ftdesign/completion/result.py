@@ -8,11 +8,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..display import displayed
 from .planar import REASONS
 
 __all__ = ["TaskCompletion"]
 
 
+@displayed("task_completion")
 @dataclass(frozen=True, eq=False)
 class TaskCompletion:
     """Whether a task can still be finished after one joint locks, and how likely.
@@ -71,6 +73,8 @@ class TaskCompletion:
     samples: int = 0
     locked_samples: int | None = None
     settings: dict[str, Any] = field(default_factory=dict)
+    path: Any = None
+    placement: Any = None
     probability_upper: float | None = None
     recoverable_upper: NDArray[np.bool_] | None = None
     recoveries: dict[tuple[int, int], NDArray[np.float64]] | None = field(default=None,
@@ -117,6 +121,7 @@ class TaskCompletion:
             "failures": self.failures(),
             **self._bounds(),
             **self.settings,
+            **({} if self.placement is None else {"placement": self.placement.to_dict()}),
         }
 
     def _bounds(self) -> dict[str, Any]:
@@ -128,16 +133,3 @@ class TaskCompletion:
                 "recoverable": {"lower": self.recoverable.astype(int).tolist(),
                                 "upper": self.recoverable_upper.astype(int).tolist()}}
 
-    def __repr__(self) -> str:
-        K, n = self.recoverable.shape
-        return (f"TaskCompletion(mode={self.mode!r}, probability={self.probability:.4f}, "
-                f"waypoints={K}, joints={n})")
-
-    def _repr_html_(self) -> str:
-        rows = "".join(
-            f"<tr><td>{i + 1}</td><td>{w:.3f}</td><td>{f:.3f}</td></tr>"
-            for i, (w, f) in enumerate(zip(self.weights, self.per_joint, strict=True)))
-        return (f"<p><b>TaskCompletion</b> ({self.mode}): P(complete) = "
-                f"{self.probability:.4f} over {self.recoverable.shape[0]} waypoints</p>"
-                "<table><tr><th>joint</th><th>weight</th><th>completion</th></tr>"
-                f"{rows}</table>")

@@ -35,7 +35,8 @@ from ._html import CSS, histogram_svg, num, table
 
 __all__ = ["family_study_html", "ftw_html", "isotropic_html", "limit_optimization_html",
            "multifailure_html", "revolute_html",
-           "png_data_uri", "reliability_image", "sweep_html", "task_evaluation_html"]
+           "png_data_uri", "reliability_image", "sweep_html", "task_completion_html",
+           "task_evaluation_html"]
 
 #: Rows shown of a long table (best designs, task points, family members).
 ROWS_SHOWN = 10
@@ -175,6 +176,23 @@ def task_evaluation_html(e: Any) -> str:
     return _page(head, points)
 
 
+def task_completion_html(c: Any) -> str:
+    """HTML of a :class:`~ftdesign.completion.TaskCompletion`."""
+    K, n = c.recoverable.shape
+    rows = [[str(i + 1), num(w), num(f)] for i, (w, f) in enumerate(
+        zip(c.weights, c.per_joint, strict=True))]
+    joints = table("per joint", ["joint", "w", "completion fraction"], rows)
+    bounds = "" if c.probability_upper is None else (
+        f" (upper bound {num(c.probability_upper)})")
+    head = (f"<b>task completion</b> ({c.mode}): P(complete) = {num(c.probability)}{bounds} "
+            f"over {K} waypoints, max step {num(np.degrees(c.max_step))}&deg;, "
+            f"{len(c.failures())} of {(K - 1) * n} locks lost")
+    if c.placement is not None:
+        head += (f"; placement gains {num(c.placement.gain)} "
+                 f"(from {num(c.placement.baseline)})")
+    return _page(head, joints)
+
+
 def limit_optimization_html(o: Any) -> str:
     """HTML of a :class:`~ftdesign.ftw.LimitOptimization`."""
     rows = [[str(i), num(length), num(a[0]), num(a[1])] for i, (length, a) in enumerate(
@@ -243,6 +261,7 @@ HTML_BUILDERS = {
     "sweep_result": sweep_html,
     "failure_tolerant_workspace": ftw_html,
     "task_evaluation": task_evaluation_html,
+    "task_completion": task_completion_html,
     "limit_optimization": limit_optimization_html,
     "family_study": family_study_html,
     "multifailure_design": multifailure_html,

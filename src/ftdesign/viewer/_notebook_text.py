@@ -90,6 +90,13 @@ def task_evaluation_text(e: Any) -> str:
             f"guaranteed={int(np.sum(e.guaranteed))}/{k}, rho {_spread(e.rho)})")
 
 
+def task_completion_text(c: Any) -> str:
+    K, n = c.recoverable.shape
+    upper = "" if c.probability_upper is None else f", upper={_g(c.probability_upper)}"
+    return (f"TaskCompletion(mode={c.mode!r}, probability={_g(c.probability)}{upper}, "
+            f"waypoints={K}, joints={n}, lost={len(c.failures())}/{(K - 1) * n})")
+
+
 def limit_optimization_text(o: Any) -> str:
     return (f"LimitOptimization(objective={o.objective!r}, value={_g(o.value)}, "
             f"starts={len(o.start_values)}, worst start={_g(np.min(o.start_values))}, "
@@ -124,6 +131,7 @@ TEXT_BUILDERS = {
     "sweep_result": sweep_text,
     "failure_tolerant_workspace": ftw_text,
     "task_evaluation": task_evaluation_text,
+    "task_completion": task_completion_text,
     "limit_optimization": limit_optimization_text,
     "family_study": family_text,
     "multifailure_design": multifailure_text,
