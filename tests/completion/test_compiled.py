@@ -10,7 +10,6 @@ from hypothesis import strategies as st
 from ftdesign.completion import check_tracking
 from ftdesign.completion.plan import _best_paths, _neighbours
 from ftdesign.completion.planar import prefailure_samples, track_after_lock
-from ftdesign.tolerances import ATOL_COMPLETION_STEP
 
 pytest.importorskip("numba", reason="needs pip install ftdesign[fast]")
 
@@ -59,9 +58,3 @@ def test_layered_paths_compiled_equal_numpy(seed, step_deg, reverse):
     Va, _ = _best_paths(t, samples, valid, reward, nbr, reverse=reverse, backend="numba")
     Vb, _ = _best_paths(t, samples, valid, reward, nbr, reverse=reverse, backend="numpy")
     np.testing.assert_array_equal(Va, Vb)
-    from ftdesign._compiled import completion as compiled
-
-    limited = (t.upper_pre - t.lower_pre) < 2 * np.pi
-    masks = compiled.edge_masks(samples, valid, nbr, limited, t.max_step, ATOL_COMPLETION_STEP)
-    Vc, _ = compiled.masked_paths(valid, reward, nbr, masks[1 if reverse else 0], reverse)
-    np.testing.assert_array_equal(Vc, Vb)

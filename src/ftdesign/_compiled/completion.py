@@ -185,64 +185,6 @@ def track_after_lock(lengths: NDArray[np.float64], lower: NDArray[np.float64],
 
 
 @njit(cache=True, nogil=True)
-def _best_paths_kernel(samples, valid, reward, nbr, limited, max_step, bounded, step_tol,
-                       reverse, V, parent):  # pragma: no cover - compiled
-    K, S, _ = samples.shape
-    W = nbr.shape[1]
-    for step in range(K):
-        k = K - 1 - step if reverse else step
-        if step == 0:
-            for s in range(S):
-                V[k, s] = reward[k, s] if valid[k, s] else -np.inf
-            continue
-        prev = k + 1 if reverse else k - 1
-        if not bounded:
-            b = 0
-            for s in range(S):
-                if V[prev, s] > V[prev, b]:
-                    b = s
-            for s in range(S):
-                V[k, s] = reward[k, s] + V[prev, b] if valid[k, s] else -np.inf
-                parent[k, s] = b
-            continue
-        for s in range(S):
-            V[k, s] = -np.inf
-            if not valid[k, s]:
-                continue
-            best = -np.inf
-            arg = -1
-            for w in range(W):
-                p = nbr[s, w]
-                v = V[prev, p]
-                if not v > best:
-                    continue
-                if _step_fine(samples[k, s], samples[prev, p], limited, max_step, step_tol):
-                    best = v
-                    arg = p
-            if arg >= 0:
-                V[k, s] = reward[k, s] + best
-                parent[k, s] = arg
-
-
-def best_paths(samples: NDArray[np.float64], valid: NDArray[np.bool_],
-               reward: NDArray[np.float64], nbr: NDArray[np.intp] | None,
-               limited: NDArray[np.bool_], max_step: float, step_tol: float, reverse: bool
-               ) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
-    """Largest reward sums through the layers of samples, ``(K, S)`` values (``-inf``
-    where no path arrives) and best predecessors; as the numpy route of
-    :func:`ftdesign.completion.plan.plan_trajectory`."""
-    K, S, _ = samples.shape
-    V = np.full((K, S), -np.inf)
-    parent = np.full((K, S), -1, dtype=np.intp)
-    bounded = nbr is not None
-    table = np.zeros((S, 1), dtype=np.intp) if nbr is None else np.ascontiguousarray(nbr)
-    _best_paths_kernel(np.ascontiguousarray(samples), np.ascontiguousarray(valid),
-                       np.ascontiguousarray(reward, dtype=np.float64), table, limited,
-                       float(max_step), bounded, float(step_tol), bool(reverse), V, parent)
-    return V, parent
-
-
-@njit(cache=True, nogil=True)
 def _edge_masks_kernel(samples, valid, nbr, limited, max_step, step_tol, into,
                        out_of):  # pragma: no cover - compiled
     K, S, _ = samples.shape
@@ -307,8 +249,10 @@ def _masked_paths_kernel(valid, reward, nbr, mask, reverse, V, parent):  # pragm
 def masked_paths(valid: NDArray[np.bool_], reward: NDArray[np.float64], nbr: NDArray[np.intp],
                  mask: NDArray[np.bool_], reverse: bool
                  ) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
-    """:func:`best_paths` on the edges of :func:`edge_masks` (``into`` forwards,
-    ``out_of`` in reverse): the same values without testing a step again."""
+    """Largest reward sums through the layers of samples on the edges of
+    :func:`edge_masks` (``into`` forwards, ``out_of`` in reverse): ``(K, S)`` values
+    (``-inf`` where no path arrives) and best predecessors, as the numpy route of
+    :func:`ftdesign.completion.plan.plan_trajectory`."""
     K, S = valid.shape
     V = np.full((K, S), -np.inf)
     parent = np.full((K, S), -1, dtype=np.intp)

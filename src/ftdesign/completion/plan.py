@@ -196,11 +196,12 @@ def _best_paths(track, samples, valid, reward, nbr, reverse=False, backend="auto
     and each node's best predecessor ``(K, S)``."""
     K, S, _ = samples.shape
     limited = (track.upper_pre - track.lower_pre) < TWO_PI
-    if resolve_backend(backend, batch=K * S) == "numba":
+    if nbr is not None and resolve_backend(backend, batch=K * S) == "numba":
         from .._compiled import completion as compiled
 
-        return compiled.best_paths(samples, valid, reward, nbr, limited, track.max_step,
-                                   ATOL_COMPLETION_STEP, reverse)
+        masks = compiled.edge_masks(samples, valid, nbr, limited, track.max_step,
+                                    ATOL_COMPLETION_STEP)
+        return compiled.masked_paths(valid, reward, nbr, masks[1 if reverse else 0], reverse)
     order = range(K - 1, -1, -1) if reverse else range(K)
     V = np.full((K, S), -np.inf)
     parent = np.full((K, S), -1, dtype=np.intp)
