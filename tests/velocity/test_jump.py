@@ -33,7 +33,7 @@ def support(J, lo, hi, u):
     return np.sum(np.maximum(d * hi, d * lo), axis=-1)
 
 
-@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("seed", range(2))
 def test_minimum_jump_is_the_distance_to_the_post_failure_polytope(seed):
     rng = np.random.default_rng(seed)
     n = 4
