@@ -81,11 +81,11 @@ def arm_from_links(
 def arm_from_chain(
     chain: KinematicChain,
     *,
-    task: str | TaskSpace = "position",
     physical_limits: ArrayLike | None = None,
     artificial_limits: ArrayLike | None = None,
     probabilities: ArrayLike | None = None,
     source: ArmSource | None = None,
+    task: str | TaskSpace = "position",
 ) -> Arm:
     """A checked spatial arm from a kinematic chain.
 
@@ -93,19 +93,14 @@ def arm_from_chain(
     ----------
     chain : KinematicChain
         A DH, URDF, MJCF or design chain (:mod:`ftdesign.interop`).
-    task : str or TaskSpace
-        The task rows (:func:`~ftdesign.kinematics.task.task_space`), default the
-        end-effector position.
     physical_limits : array_like, shape (n, 2), optional
         C, radians for revolute and metres for prismatic joints (``-inf`` / ``inf``
         allowed). Default: the chain's ``lower`` and ``upper``.
-    artificial_limits : array_like, shape (n, 2), optional
-        A inside C (anywhere for a revolute joint whose C covers a whole turn). Default:
-        None, A = C.
-    probabilities : array_like, shape (n,), optional
-        Joint failure probabilities in [0, 1]. Default: None, equal.
-    source : ArmSource, optional
-        What the arm was read from (default: ``ArmSource("python")``).
+    artificial_limits, probabilities, source
+        As for :func:`arm_from_links` (A inside C, in the joints' units).
+    task : str or TaskSpace
+        The task rows (:func:`~ftdesign.kinematics.task.task_space`), default the
+        end-effector position.
 
     Returns
     -------
