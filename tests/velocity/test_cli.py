@@ -121,3 +121,13 @@ def test_analyze_full_task_length_scale(panda_urdf, tmp_path):
     a = analyze_velocity(J, [2, 2, 2, 2, 3, 3, 3])
     np.testing.assert_allclose([s["guaranteed_speed"] for s in doc["samples"]],
                                a.guaranteed_speed, rtol=1e-12, atol=1e-15)
+
+
+@needs_example_robots
+def test_analyze_plot_adds_the_velocity_figure(panda_urdf, tmp_path):
+    res = invoke("analyze", "--urdf", panda_urdf, "--ee", "panda_hand_tcp", "--task",
+                 "position", "--samples", 30, "--velocity-limits", "file", "--plot",
+                 tmp_path / "figs", "--json")
+    doc = json.loads(res.output)
+    assert any(f.endswith("velocity_against_sigma.png") for f in doc["figures"])
+    assert (tmp_path / "figs" / "velocity_against_sigma.png").stat().st_size > 0

@@ -182,6 +182,9 @@ def _print_jacobian_analysis(doc: dict) -> None:
 #: The figures of --plot, by file stem (``along_configurations`` with --configurations).
 ANALYZE_FIGURES = ("measure_histogram", "workspace_map", "post_failure_sigma_min")
 
+#: The figure --plot adds with --velocity-limits: F_v against F over the samples.
+VELOCITY_FIGURE = "velocity_against_sigma"
+
 
 def _load_arm(opts: AnalyzeOptions) -> tuple[Any, dict]:
     """The checked arm (chain, task rows, probabilities) and ``probability_source``."""
@@ -317,7 +320,8 @@ def _analyze_robot(opts: AnalyzeOptions) -> None:
         raise UsageFailure(f"--threshold must be a non-negative number, got {t}")
     if opts.plot_dir is not None:  # every output is checked before the long part
         check_figure_paths(opts.plot_dir, ANALYZE_FIGURES + (
-            ("along_configurations",) if opts.configurations_file is not None else ()))
+            ("along_configurations",) if opts.configurations_file is not None else ()) + (
+            (VELOCITY_FIGURE,) if opts.velocity_limits is not None else ()))
     resolve_backend(opts.backend)  # the fast extra is named before the long part
     arm, p_source = _load_arm(opts)
     limits = _velocity.velocity_limits(opts.velocity_limits, arm.n, arm.chain)
@@ -477,7 +481,17 @@ def _write_figures(out: Path, a: Any, opt: Any, threshold: float | None,
     from ..plotting.analysis import analysis_figures
     from ..plotting.save import save_figures
 
-    return [str(p) for p in save_figures(analysis_figures(a, opt, threshold, along), out)]
+    figures = analysis_figures(a, opt, threshold, along)
+    if a.velocity is not None:  # --velocity-limits: F_v against F over the samples
+        from ..plotting.analysis import measure_unit
+        from ..plotting.velocity import plot_speed_against_sigma
+
+        unit = measure_unit(a.task)
+        figures[VELOCITY_FIGURE] = plot_speed_against_sigma(
+            a.analysis.fault_tolerance, a.velocity.fault_tolerance_velocity,
+            sigma_unit=unit, speed_unit=unit.replace("/rad", "/s"),
+            title=f"F_v against F, task {a.task.name}").figure
+    return [str(p) for p in save_figures(figures, out)]
 
 
 def _print_robot_analysis(doc: dict) -> None:
