@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import math
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -58,7 +59,12 @@ def main() -> None:
     ap.add_argument("--reference-nodes", type=int, default=600,
                     help="plan samples whose rewards the reference recomputes")
     ap.add_argument("--growth", action="store_true")
+    ap.add_argument("--spatial", action="store_true",
+                    help="the Panda's position task instead (spatial_main below)")
     args = ap.parse_args()
+    if args.spatial:
+        spatial_main(args.growth)
+        return
 
     X = seam(args.waypoints)
     path = check_path(X, dim=2)
@@ -125,6 +131,98 @@ def main() -> None:
             t, r = best_of(lambda tr=tr, K=K: plan_trajectory(tr, check_path(seam(K), dim=2),
                                                               WEIGHTS), 1)
             print(f"  {K:<5d} {S:<8d} {t:8.2f}   P = {r.probability:.4f}")
+    print(f"(machine load: {' '.join(f'{v:.1f}' for v in _load())})")
+
+
+# --- spatial arms (task-spatial): the Panda, position task ---------------------------------
+
+PANDA_HOME = np.array([0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.78])
+
+
+def panda_seam(chain, K: int, total: int = 100) -> np.ndarray:
+    """The first K of ``total`` positions along a curved seam (about 1.1 m) from the
+    Panda's tool point at PANDA_HOME: the spacing stays that of ``total`` waypoints."""
+    s = np.linspace(0.0, 1.0, total)[:K]
+    x0 = chain.forward_kinematics(PANDA_HOME)[:3, 3]
+    return x0 + np.stack([0.3 * s, 0.2 * np.sin(2 * np.pi * s), -0.1 * s], axis=1)
+
+
+def spatial_main(growth: bool, K: int = 100, samples: int = 32) -> None:
+    """Panda, position task, K waypoints: evaluate a trajectory and plan one (issue 22:
+    evaluate < 10 s, plan < 2 min on 2 cores). Checked first: lower <= upper bound, every
+    recovery verified by the chain's FK (verify_recovery), the plan >= the trajectory it
+    was given. The peer is the same search run lock by lock (batch of one), timed on a
+    seeded subset of locks and extrapolated; its decisions must agree."""
+    from ftdesign.arm import arm_from_chain
+    from ftdesign.completion.spatial import (
+        search_recoveries,
+        targets_from_path,
+        verify_recovery,
+    )
+    from ftdesign.completion.spatial_plan import (
+        check_spatial_tracking,
+        evaluate_spatial,
+        plan_spatial,
+        self_motion_samples,
+    )
+    from ftdesign.interop import load_urdf
+    from ftdesign.interop.examples import example_urdf
+
+    chain = load_urdf(example_urdf("panda"), "panda_hand_tcp")
+    arm = arm_from_chain(chain, task="position")
+
+    def track_of(S):
+        return check_spatial_tracking(chain, task="position",
+                                      physical_limits=arm.physical_limits,
+                                      artificial_limits=arm.limits_A,
+                                      max_step=np.radians(10.0), samples=S)
+
+    def setup(K, S):
+        X = panda_seam(chain, K)
+        return X, check_path(X, dim=3), targets_from_path(X, full=False), track_of(S)
+
+    # warm the compiled kernels
+    Xw, pw, tw, trw = setup(6, 2)
+    plan_spatial(trw, pw, arm.weights)
+
+    X, path, targets, track = setup(K, samples)
+    given = self_motion_samples(replace(track, samples=1), targets)[0][:, 0]
+    t_eval, ev = best_of(lambda: evaluate_spatial(track, path, given, arm.weights), 2)
+    assert ev.probability <= ev.probability_upper + 1e-12
+    assert np.all(ev.recoverable <= ev.recoverable_upper)
+    for (i, k), rec in ev.recoveries.items():
+        assert verify_recovery(track, targets, ev.trajectory[k], i, k, rec) == -1
+    t_plan, plan = best_of(lambda: plan_spatial(track, path, arm.weights, extra=given), 1)
+    assert plan.probability >= ev.probability - 1e-12
+    assert abs(plan.probability - plan.settings["plan_value"]) < 1e-9
+
+    # the peer: one lock at a time, on a seeded subset
+    rng = np.random.default_rng(0)
+    picks = rng.choice((K - 1) * 7, 40, replace=False)
+    t0 = time.perf_counter()
+    single = [search_recoveries(track, targets, ev.trajectory[b % (K - 1)][None], [b // (K - 1)],
+                                [b % (K - 1)], keep=False, diagnose=False)[0][0] for b in picks]
+    t_single = (time.perf_counter() - t0) / len(picks) * 7 * (K - 1)
+    S_sub = ev.recoverable[picks % (K - 1), picks // (K - 1)]
+    agree = np.mean((np.array(single) == 0) == S_sub)
+    print(f"Panda, position task, K = {K} waypoints, max step 10 deg")
+    print(f"  evaluate: {t_eval:.2f} s for {7 * (K - 1)} locks; lock by lock "
+          f"{t_single:.1f} s (extrapolated from {len(picks)}, {100 * agree:.0f}% same S) -> "
+          f"{t_single / t_eval:.1f}x; P in [{ev.probability:.4f}, {ev.probability_upper:.4f}],"
+          f" {len(ev.recoveries)} recoveries verified")
+    print(f"  plan:     {t_plan:.1f} s with {samples} samples per waypoint; planned P in "
+          f"[{plan.probability:.4f}, {plan.probability_upper:.4f}] (given trajectory "
+          f"{ev.probability:.4f})")
+    if growth:
+        print("cost growth (compiled route):")
+        print("  K     samples  evaluate (s)  plan (s)  planned P")
+        for K2, S2 in ((25, 32), (50, 32), (100, 32), (100, 8), (100, 16)):
+            X2, p2, t2, tr2 = setup(K2, S2)
+            q2 = self_motion_samples(replace(tr2, samples=1), t2)[0][:, 0]
+            te, _ = best_of(lambda tr2=tr2, p2=p2, q2=q2: evaluate_spatial(tr2, p2, q2,
+                                                                           arm.weights), 1)
+            tp, r = best_of(lambda tr2=tr2, p2=p2: plan_spatial(tr2, p2, arm.weights), 1)
+            print(f"  {K2:<5d} {S2:<8d} {te:12.2f}  {tp:8.1f}  {r.probability:.4f}")
     print(f"(machine load: {' '.join(f'{v:.1f}' for v in _load())})")
 
 

@@ -67,7 +67,8 @@ CONVERGENCE_FRACTIONS = (0.25, 0.5, 1.0, 2.0)
 @click.option("--starts", type=click.IntRange(min=0), default=None, metavar="N",
               help="With --place: random starts besides the given placement [default: 8].")
 @click.option("--seed", type=click.IntRange(min=0), default=None,
-              help="With --place: seed of the random starts [default: 0].")
+              help="Seed of the random starts of --place, and of a spatial arm's self-motion "
+                   "samples [default: 0].")
 @click.option("--plot", "plot_dir", type=OutputPath(folder=True),
               help="Write the path coloured by sum_i w_i S_i(k), the strip chart of S_i(k) "
                    "and P against the self-motion samples here (PNG).")
@@ -86,15 +87,17 @@ def task(**opts: Any) -> None:
     C)? S_i(k) for every joint and waypoint; with --trajectory that trajectory is
     evaluated, without it the command plans. See docs/task.md."""
     if not opts["place"]:
-        for option in ("starts", "seed"):
-            if opts[option] is not None:
-                raise UsageFailure(f"--{option} goes with --place")
+        if opts["starts"] is not None:
+            raise UsageFailure("--starts goes with --place")
     elif opts["trajectory_file"] is not None:
         raise UsageFailure("--place moves the path, so it plans: give either --trajectory or "
                            "--place")
     if opts["plot_dir"] is not None:
         check_figure_paths(opts["plot_dir"], TASK_FIGURES)
     arm, source = _arm(opts)
+    if opts["seed"] is not None and not opts["place"] and arm.is_planar:
+        raise UsageFailure("--seed goes with --place (or a spatial arm's self-motion "
+                           "samples)")
     if not arm.is_planar and opts["plot_dir"] is not None:
         raise UsageFailure("--plot draws planar arms' figures; a spatial arm's are not "
                            "drawn yet")

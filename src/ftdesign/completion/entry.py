@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -25,19 +26,23 @@ def check_task_arm(arm: Arm) -> Arm:
     Raises
     ------
     ValueError
-        For a spatial arm, or a planar arm of other than 3 or 4 joints.
+        For a spatial arm whose task is neither the position nor the full pose, or a
+        planar arm of other than 3 or 4 joints.
     """
     if not arm.is_planar:
-        raise ValueError("task completion is computed for planar 3R and 4R arms (--links or "
-                         "a planar --design); spatial arms are not supported yet")
+        from .spatial_plan import check_spatial_arm
+
+        return check_spatial_arm(arm)
     if arm.n not in (3, 4):
         raise ValueError(f"task completion needs a planar arm of 3 or 4 joints, got {arm.n}")
     return arm
 
 
 def task_completion(arm: Arm, path: TaskPath, *, trajectory: ArrayLike | None = None,
-                    max_step: float = np.radians(DEFAULT_MAX_STEP_DEG), samples: int = 720,
-                    locked_samples: int = 72, backend: str = "auto",
+                    max_step: float = np.radians(DEFAULT_MAX_STEP_DEG),
+                    samples: int | None = None,
+                    locked_samples: int = 72, place: bool = False, starts: int = 8,
+                    seed: int = 0, backend: str = "auto",
                     progress: Callable[[int, int], None] = no_progress) -> TaskCompletion:
     """P(complete) of ``arm`` along ``path``: of ``trajectory`` when given, else of the plan
     that maximizes it on the self-motion samples.
@@ -45,15 +50,29 @@ def task_completion(arm: Arm, path: TaskPath, *, trajectory: ArrayLike | None = 
     Parameters
     ----------
     arm : Arm
-        A planar 3R or 4R arm (link lengths, C, A, probabilities).
+        A planar 3R or 4R arm (link lengths, C, A, probabilities), or a spatial arm with
+        the position or full task (the spatial route,
+        :func:`~ftdesign.completion.spatial_plan.spatial_task_completion`: both bounds).
     path : TaskPath
-        Planar waypoints in the arm's base frame.
+        Waypoints in the arm's base frame: planar points, positions, or positions and
+        rotation vectors (full task).
     trajectory : array_like, shape (K, n), optional
-        Radians, one configuration per waypoint; when given it is evaluated.
+        Radians (metres for prismatic joints), one configuration per waypoint; when given
+        it is evaluated.
     max_step : float
-        Largest joint step between waypoints, radians; pi or more is no bound.
+        Largest joint step between waypoints, radians (metres for a prismatic joint); pi
+        or more is no bound for a revolute joint.
     samples, locked_samples : int
-        Self-motion samples per waypoint of the healthy arm, and of a locked 4R arm.
+        Self-motion samples per waypoint of the healthy arm (default 720 planar, 32
+        spatial), and of a locked 4R arm.
+    place : bool
+        Search the rigid placement of the path (turn and move in the plane) that maximizes
+        the planned P (:func:`~ftdesign.completion.placement.place_path`); the result then
+        plans (or evaluates ``trajectory``, which must track the placed path: give no
+        trajectory with ``place``) at the best placement.
+    starts, seed : int
+        Random starts of the placement search and their seed (the seed also draws a
+        spatial arm's self-motion samples).
     backend : {"auto", "numba", "numpy"}
     progress : callable, optional
 
@@ -79,14 +98,30 @@ def task_completion(arm: Arm, path: TaskPath, *, trajectory: ArrayLike | None = 
     1.0
     """
     check_task_arm(arm)
+    if not arm.is_planar:
+        if place:
+            raise ValueError("the placement search is for planar arms")
+        from .spatial_plan import spatial_task_completion
+
+        return spatial_task_completion(arm, path, trajectory=trajectory, max_step=max_step,
+                                       samples=samples, seed=seed, backend=backend,
+                                       progress=progress)
+    samples = 720 if samples is None else samples
     if path.dim != 2:
         raise ValueError(f"a planar arm tracks planar points (x y), got {path.dim} coordinates")
     track = check_tracking(arm.link_lengths, physical_limits=arm.physical_limits,
                            artificial_limits=arm.artificial_limits, max_step=max_step,
                            samples=samples, locked_samples=locked_samples)
     w = arm.weights
+    if place:
+        if trajectory is not None:
+            raise ValueError("a placement search moves the path, so it plans: give no "
+                             "trajectory with place")
+        return _placed(arm, path, track, w, starts=starts, seed=seed, backend=backend,
+                       progress=progress)
     if trajectory is None:
-        return plan_trajectory(track, path, w, progress=progress, backend=backend)
+        return replace(plan_trajectory(track, path, w, progress=progress, backend=backend),
+                       path=path)
     result = evaluate_trajectory(track, path, trajectory, w, backend=backend)
     plan = plan_trajectory(track, path, w, progress=progress, backend=backend)
     gain = plan.probability - result.probability
@@ -94,4 +129,21 @@ def task_completion(arm: Arm, path: TaskPath, *, trajectory: ArrayLike | None = 
     return TaskCompletion(result.mode, result.probability, result.trajectory,
                           result.recoverable, result.first_failed, result.reasons, result.weights,
                           result.segment_weights, result.max_step, samples=plan.samples,
-                          locked_samples=plan.locked_samples, settings=settings)
+                          locked_samples=plan.locked_samples, settings=settings, path=path)
+
+
+def _placed(arm, path, track, w, *, starts, seed, backend, progress):
+    from .placement import place_path, placed_path
+
+    def solve(p: TaskPath, samples: int) -> float:
+        try:
+            return plan_trajectory(replace(track, samples=samples), p, w,
+                                   backend=backend).probability
+        except ValueError:  # no trajectory tracks the path at this placement
+            return 0.0
+
+    found = place_path(arm, path, solve=solve, samples=track.samples, starts=starts,
+                       seed=seed, progress=progress)
+    moved = placed_path(path, found.centre, found.rotation)
+    return replace(plan_trajectory(track, moved, w, backend=backend), path=moved,
+                   placement=found)

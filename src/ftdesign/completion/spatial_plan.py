@@ -7,8 +7,10 @@ Each is continued to the next waypoint, waypoint after waypoint: a random move a
 null space of the task Jacobian (at most half the step bound, none for the first sample,
 which so follows the least motion), then the step solve inside A and within the step bound
 of where it came from (:func:`~ftdesign.completion.spatial.advance`). A sample that cannot
-continue is replaced by a fresh continuation of a random one that can. The samples of each
-waypoint so cover its self-motion manifold near where the arm can come from.
+continue starts again, with a new random move, from a random lower-numbered sample (so the
+samples of a run with N are the first N of any larger run: the planned optimum never
+decreases with more samples). The samples of each waypoint so cover its self-motion
+manifold near where the arm can come from.
 
 **Plan.** Sample ``s`` of waypoint ``k`` earns ``tau_k sum_i w_i S_i(k, s)`` with the lower
 bound's S (a verified recovery); edges join samples of consecutive waypoints whose every
@@ -230,46 +232,61 @@ def _step_value(track: SpatialTracking) -> float:
     return value if np.isfinite(value) else float(np.pi)
 
 
-def _seeds(track: SpatialTracking, rng: np.random.Generator, count: int
-           ) -> NDArray[np.float64]:
+def _uniform_in_limits(track: SpatialTracking, u: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Configurations from uniform numbers ``u (..., n)`` in [0, 1): uniform in A where it is
+    finite, else in [-pi, pi) (revolute) or [-1, 1) metres (prismatic), clipped to A."""
     lo, hi = track.lower_pre, track.upper_pre
     finite = np.isfinite(lo) & np.isfinite(hi)
     span = np.where(track.revolute, np.pi, 1.0)
-    u = rng.uniform(0.0, 1.0, (count, track.n))
     return np.where(finite, lo + u * (hi - lo), np.clip((2.0 * u - 1.0) * span, lo, hi))
 
 
-def _first_layer(track, target, rng, N):
-    seeds = _seeds(track, rng, SEEDS_PER_SAMPLE * N)
+def _first_layer(track: SpatialTracking, target: NDArray[np.float64],
+                 rngs: list[np.random.Generator]) -> tuple[NDArray[np.float64],
+                                                             NDArray[np.bool_]]:
+    """Each sample's configuration at the first waypoint: the first of its own
+    ``SEEDS_PER_SAMPLE`` random seeds whose inverse kinematics converges inside A."""
+    N, n = len(rngs), track.n
+    u = np.stack([r.uniform(0.0, 1.0, (SEEDS_PER_SAMPLE, n)) for r in rngs])
+    seeds = _uniform_in_limits(track, u).reshape(-1, n)
     wrapped = track.wrapped(track.lower_pre, track.upper_pre)
     lo = np.where(wrapped, -np.inf, track.lower_pre) + np.zeros_like(seeds)
     hi = np.where(wrapped, np.inf, track.upper_pre) + np.zeros_like(seeds)
     goal = np.broadcast_to(target, (seeds.shape[0], 4, 4))
     q, ok = _solve(track, seeds, lo, hi, goal, SEED_ITERATIONS)
-    return q[ok][:N]
+    T = np.asarray(track.chain.forward_kinematics(q), dtype=float)
+    ok &= _pose_distance(T, goal, track.full) <= ATOL_COMPLETION_FK
+    q, ok = q.reshape(N, SEEDS_PER_SAMPLE, n), ok.reshape(N, SEEDS_PER_SAMPLE)
+    pick = np.argmax(ok, axis=1)
+    return q[np.arange(N), pick], ok.any(axis=1)
 
 
-def _null_moves(track: SpatialTracking, q: NDArray[np.float64], rng: np.random.Generator
-                ) -> NDArray[np.float64]:
-    """Random moves along the null space of the task Jacobian at ``q (B, n)``, each at most
-    ``JITTER`` times the step bound (a random fraction of it)."""
+def _null_moves(track: SpatialTracking, q: NDArray[np.float64], xi: NDArray[np.float64],
+                u: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Moves along the null space of the task Jacobian at ``q (B, n)``: the projection of
+    ``xi (B, n)``, scaled so that its largest joint change is ``JITTER u`` times the step
+    bound (``u (B,)`` in [0, 1])."""
     J, _ = kinematics(track.chain, q)
     J = J[:, track.rows, :]
-    xi = rng.normal(size=q.shape)
     y = np.linalg.solve(J @ np.swapaxes(J, 1, 2) + 1e-12 * np.eye(J.shape[1]),
                         np.einsum("bmn,bn->bm", J, xi)[..., None])[..., 0]
     d = xi - np.einsum("bmn,bm->bn", J, y)
     bound = np.where(np.isfinite(track.max_step), track.max_step, np.pi)
     ratio = (np.abs(d) / bound).max(axis=1)
-    size = JITTER * rng.uniform(0.0, 1.0, q.shape[0]) / np.maximum(ratio, 1e-300)
-    return d * size[:, None]
+    return d * (JITTER * u / np.maximum(ratio, 1e-300))[:, None]
 
 
 def self_motion_samples(track: SpatialTracking, targets: NDArray[np.float64], *,
                         extra: NDArray[np.float64] | None = None,
                         progress: Progress = no_progress
                         ) -> tuple[NDArray[np.float64], NDArray[np.bool_], NDArray[np.intp]]:
-    """Samples of every waypoint's self-motion, continued waypoint after waypoint.
+    """Samples of every waypoint's self-motion, continued waypoint after waypoint (see
+    the module notes).
+
+    Sample ``p`` draws from its own generator (seeded by ``(seed, p)``) and, when it cannot
+    continue, starts again from a lower-numbered sample of the previous waypoint: the
+    first ``N`` samples of a larger run are those of a run with ``N``, so the plan's
+    optimum never decreases as samples are added.
 
     Parameters
     ----------
@@ -286,44 +303,39 @@ def self_motion_samples(track: SpatialTracking, targets: NDArray[np.float64], *,
     valid : ndarray of bool, shape (K, S)
     parent : ndarray of intp, shape (K, S)
         The sample of the previous waypoint each was continued from (``-1`` on the first
-        waypoint and for ``extra``).
+        waypoint, for ``extra`` and for lost samples).
 
     Raises
     ------
     ValueError
         If no seed reaches the first waypoint inside A, or every sample is lost.
     """
-    rng = np.random.default_rng(track.seed)
     K, N, n = targets.shape[0], track.samples, track.n
-    first = _first_layer(track, targets[0], rng, N)
-    if first.shape[0] == 0:
-        raise ValueError(f"no inverse kinematics from {SEEDS_PER_SAMPLE * N} seeds reaches "
-                         "waypoint 1 inside the limits")
+    rngs = [np.random.default_rng([track.seed, p]) for p in range(N)]
     S = N + (extra is not None)
     samples = np.zeros((K, S, n))
     valid = np.zeros((K, S), dtype=bool)
     parent = np.full((K, S), -1, dtype=np.intp)
-    m = first.shape[0]
-    samples[0, :m], valid[0, :m] = first, True
+    samples[0, :N], valid[0, :N] = _first_layer(track, targets[0], rngs)
+    if not valid[0].any():
+        raise ValueError(f"no inverse kinematics from {SEEDS_PER_SAMPLE * N} seeds reaches "
+                         "waypoint 1 inside the limits")
     none = np.full(N, -1, dtype=np.intp)
     for k in range(1, K):
         progress(k - 1, K - 1)
-        live = np.flatnonzero(valid[k - 1, :N])
-        if live.size == 0:
-            raise ValueError(f"no self-motion sample continues to waypoint {k + 1} inside "
-                             "the limits within the step bound")
-        src = np.where(valid[k - 1, :N], np.arange(N), rng.choice(live, N))
+        src = np.where(valid[k - 1, :N], np.arange(N), -1)
         done = np.zeros(N, dtype=bool)
-        for round_ in range(REFILL_ROUNDS + 1):
-            todo = np.flatnonzero(~done)
+        for _ in range(REFILL_ROUNDS + 1):
+            todo = np.flatnonzero(~done & (src >= 0))
             if todo.size == 0:
                 break
+            draws = [rngs[p] for p in todo]
+            xi = np.stack([r.normal(size=n) for r in draws])
+            u = np.array([r.uniform() for r in draws])
+            u[todo == 0] = 0.0  # sample 0 follows the least motion
             q_from = samples[k - 1, src[todo]]
-            move = _null_moves(track, q_from, rng)
-            if round_ == 0:
-                move[todo == 0] = 0.0
             lo, hi = _step_box(track, q_from, none[todo], track.lower_pre, track.upper_pre)
-            start = np.clip(q_from + move, lo, hi)
+            start = np.clip(q_from + _null_moves(track, q_from, xi, u), lo, hi)
             new, ok = advance(track, q_from, none[todo], targets[k], track.lower_pre,
                               track.upper_pre, start=start)
             T = np.asarray(track.chain.forward_kinematics(new), dtype=float)
@@ -331,11 +343,13 @@ def self_motion_samples(track: SpatialTracking, targets: NDArray[np.float64], *,
             samples[k, todo[ok]] = new[ok]
             parent[k, todo[ok]] = src[todo[ok]]
             done[todo[ok]] = True
-            alive = np.flatnonzero(done)  # refill from the samples that continued
-            lost = todo[~ok]
-            src[lost] = src[rng.choice(alive, lost.size)] if alive.size else \
-                rng.choice(live, lost.size)
+            for p in todo[~ok]:  # take over a lower-numbered sample that continues
+                lower = np.flatnonzero(valid[k - 1, :p])
+                src[p] = rngs[p].choice(lower) if lower.size else -1
         valid[k, :N] = done
+        if not done.any():
+            raise ValueError(f"no self-motion sample of {N} continues to waypoint {k + 1} "
+                             "inside the limits within the step bound")
     progress(K - 1, K - 1)
     if extra is not None:
         samples[:, N], valid[:, N] = extra, True

@@ -1,0 +1,111 @@
+"""``ftdesign task`` on spatial arms: --dh and --urdf, --task position|full, both bounds in
+the JSON document (schema ftdesign/task/1), one-line errors."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from ftdesign.cli.main import main
+from ftdesign.interop.dh import load_dh
+from ftdesign.schemas import validate
+
+#: A spatial 5R arm (standard DH a, alpha, d, offset, qmin, qmax; radians).
+DH_5R = ("a,alpha,d,offset,qmin,qmax\n"
+         "0,1.5707963267948966,0.4,0,-3,3\n"
+         "0.5,0,0,0,-3,3\n"
+         "0.4,1.5707963267948966,0.05,0,-3,3\n"
+         "0,-1.5707963267948966,0.3,0,-3,3\n"
+         "0.15,0,0,0,-3,3\n")
+
+Q0 = np.array([0.3, 0.5, -0.9, 0.6, 0.4])
+
+
+@pytest.fixture
+def dh_arm(tmp_path):
+    f = tmp_path / "arm5.csv"
+    f.write_text(DH_5R)
+    chain = load_dh(f)
+    x0 = chain.forward_kinematics(Q0)[:3, 3]
+    X = x0 + np.linspace(0.0, 1.0, 6)[:, None] * [0.1, -0.06, 0.04]
+    p = tmp_path / "path.csv"
+    np.savetxt(p, X, delimiter=",")
+    return f, p, X, chain
+
+
+def run_json(capsys, *args):
+    code = main(["task", *args, "--json"])
+    out = capsys.readouterr()
+    assert code == 0, out.err
+    doc = json.loads(out.out)
+    validate(doc)
+    return doc
+
+
+def test_plan_and_evaluate_a_dh_arm(capsys, tmp_path, dh_arm):
+    f, p, X, chain = dh_arm
+    doc = run_json(capsys, "--dh", str(f), "--path", str(p), "--self-motion-samples", "3",
+                   "--probabilities", "0.1", "0.2", "0.3", "0.2", "0.2", "--seed", "2")
+    assert doc["robot"] == "spatial" and doc["mode"] == "plan" and doc["seed"] == 2
+    assert doc["probability_lower"] == doc["probability_of_completion"]
+    assert 0 <= doc["probability_lower"] <= doc["probability_upper"] <= 1
+    q = np.array(doc["trajectory"])
+    assert np.abs(chain.forward_kinematics(q)[:, :3, 3] - X).max() < 1e-6
+    low = np.array(doc["recoverable"]["lower"])
+    up = np.array(doc["recoverable"]["upper"])
+    assert low.shape == up.shape == (6, 5) and np.all(low <= up)
+    w = np.array([r["weight"] for r in doc["per_joint"]])
+    tau = np.array(doc["segment_weights"])
+    assert doc["probability_lower"] == pytest.approx(tau @ low[:-1] @ w, abs=1e-12)
+    assert doc["probability_upper"] == pytest.approx(tau @ up[:-1] @ w, abs=1e-12)
+    assert {(e["joint"], e["waypoint"]) for e in doc["failures"]} == {
+        (i + 1, k + 1) for k, i in np.argwhere(low == 0)}
+    traj = tmp_path / "q.csv"
+    np.savetxt(traj, q, delimiter=",")
+    ev = run_json(capsys, "--dh", str(f), "--path", str(p), "--self-motion-samples", "3",
+                  "--trajectory", str(traj), "--probabilities", "0.1", "0.2", "0.3", "0.2",
+                  "0.2", "--seed", "2")
+    assert ev["mode"] == "evaluate"
+    assert ev["probability_lower"] == pytest.approx(doc["probability_lower"], abs=1e-12)
+    assert ev["plan_gain"] >= -1e-12
+
+
+def test_panda_position_task_end_to_end(capsys, tmp_path, panda_urdf):
+    from ftdesign.interop import load_urdf
+
+    chain = load_urdf(panda_urdf, "panda_hand_tcp")
+    x0 = chain.forward_kinematics([0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.78])[:3, 3]
+    p = tmp_path / "seam.csv"
+    np.savetxt(p, x0 + np.linspace(0, 1, 8)[:, None] * [0.2, 0.1, -0.05], delimiter=",")
+    doc = run_json(capsys, "--urdf", panda_urdf, "--ee", "panda_hand_tcp", "--task",
+                   "position", "--path", str(p), "--self-motion-samples", "3")
+    assert doc["input"] == {"urdf": panda_urdf, "ee": "panda_hand_tcp"}
+    assert 0 <= doc["probability_lower"] <= doc["probability_upper"] <= 1
+    assert doc["reach_radius"] > 0.5 and doc["joint_units"] == ["deg"] * 7
+    assert main(["task", "--urdf", panda_urdf, "--ee", "panda_hand_tcp", "--path", str(p),
+                 "--self-motion-samples", "3"]) == 0
+    assert "P(complete) lies in" in capsys.readouterr().out
+
+
+def test_full_task_reads_poses(capsys, tmp_path, dh_arm):
+    f, _, X, _ = dh_arm
+    p = tmp_path / "poses.csv"
+    np.savetxt(p, np.hstack([X, np.zeros((len(X), 3))]), delimiter=",")
+    assert main(["task", "--dh", str(f), "--task", "full", "--path", str(p)]) == 2
+    err = capsys.readouterr().err.strip()
+    # a 5R arm cannot hold a fixed orientation along the path: its first pose is out of reach
+    assert "\n" not in err and "waypoint 1" in err
+
+
+@pytest.mark.parametrize(("extra", "message"), [
+    (["--task", "full"], "6 coordinates"),
+    (["--plot", "{tmp}/figs"], "--plot draws planar arms' figures"),
+])
+def test_spatial_user_errors_are_one_line(capsys, tmp_path, dh_arm, extra, message):
+    f, p, _, _ = dh_arm
+    args = [a.format(tmp=tmp_path) for a in extra]
+    assert main(["task", "--dh", str(f), "--path", str(p), *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and "\n" not in err
