@@ -123,3 +123,19 @@ def test_panda_polytopes_match_pycapacity(panda, symmetric):
             assert P.guaranteed_speed == r[i]
             np.testing.assert_array_equal(exported[i].vertices, P.vertices.T)
             np.testing.assert_array_equal(exported[i].H, P.normals)
+
+
+def test_sections_hold_the_inscribed_disc():
+    from ftdesign.velocity import polytope_slice
+
+    rng = np.random.default_rng(12)
+    for _ in range(5):
+        J = rng.normal(size=(3, 6))
+        for P in post_failure_polytopes(J, rng.uniform(0.5, 2.0, 6), -rng.uniform(0.1, 2, 6)):
+            B = np.linalg.qr(rng.normal(size=(3, 2)))[0].T  # a random plane through 0
+            poly = polytope_slice(P, B)
+            edges = np.roll(poly, -1, axis=0) - poly
+            normal = np.c_[edges[:, 1], -edges[:, 0]] / np.linalg.norm(edges, axis=1)[:, None]
+            distance = np.abs(np.sum(normal * poly, axis=1))
+            assert np.all(distance >= P.guaranteed_speed - 1e-9)
+            assert np.all(P.contains(poly @ B))  # its vertices lie in the polytope

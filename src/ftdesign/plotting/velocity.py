@@ -29,6 +29,10 @@ _COLORS = ("#4c72b0", "#dd8452", "#55a868", "#c44e52", "#8172b3", "#937860", "#d
            "#8c8c8c", "#ccb974", "#64b5cd")
 
 
+#: Dash length (points) of the inscribed circles.
+_DASH = 4.0
+
+
 def _axes(ax: Any, size: tuple[float, float] = (6.0, 5.6)) -> Any:
     if ax is not None:
         return ax
@@ -43,8 +47,11 @@ def _label(P: VelocityPolytope, n: int | None) -> str:
 
 
 def _draw(ax: Any, outline: np.ndarray, r: float, direction: np.ndarray | None, color: str,
-          label: str) -> None:
-    """One polygon (or segment), its circle of radius ``r`` and the limiting direction."""
+          label: str, slot: tuple[int, int] = (0, 1)) -> None:
+    """One polygon (or segment), its circle of radius ``r`` and the limiting direction.
+
+    ``slot = (k, count)``: the circle is the ``k``-th of ``count`` of equal radius, whose
+    dashes interleave so that every colour shows (:func:`_slots`)."""
     if len(outline) >= 3:
         ax.add_patch(Polygon(outline, closed=True, facecolor=color, edgecolor=color,
                              alpha=0.18, lw=0))
@@ -54,10 +61,22 @@ def _draw(ax: Any, outline: np.ndarray, r: float, direction: np.ndarray | None, 
         ax.plot(outline[:, 0], outline[:, 1], color=color, lw=2.4, label=label,
                 solid_capstyle="round")
     if r > 0:
-        ax.add_patch(Circle((0.0, 0.0), r, fill=False, edgecolor=color, lw=1.2, ls="--"))
+        k, count = slot
+        dash = (k * _DASH, (_DASH, _DASH * max(count - 1, 1)))
+        ax.add_patch(Circle((0.0, 0.0), r, fill=False, edgecolor=color, lw=1.4, ls=dash))
         if direction is not None:
             ax.annotate("", xy=r * direction, xytext=(0.0, 0.0),
                         arrowprops={"arrowstyle": "->", "color": color, "lw": 1.2})
+
+
+def _slots(polytopes: Sequence[VelocityPolytope]) -> list[tuple[int, int]]:
+    """``(k, count)`` per polytope: its place among the circles of (nearly) equal radius."""
+    r = np.array([P.guaranteed_speed for P in polytopes])
+    out = []
+    for k in range(len(r)):
+        same = np.flatnonzero(np.isclose(r, r[k], rtol=1e-6, atol=0.0)).tolist()
+        out.append((same.index(k), len(same)))
+    return out
 
 
 def _finish(ax: Any, extent: float, xlabel: str, ylabel: str, title: str | None,
@@ -101,12 +120,14 @@ def plot_planar_polytopes(polytopes: Sequence[VelocityPolytope], ax: Any = None,
     """
     ax = _axes(ax)
     extent = 0.0
+    slots = _slots(polytopes)
     for k, P in enumerate(polytopes):
         if P.m != 2:
             raise ValueError(f"plot_planar_polytopes draws 2-D polytopes, got m = {P.m}")
         color = _COLORS[k % len(_COLORS)]
         outline = polygon_vertices(P.vertices) if P.dimension == 2 else P.vertices
-        _draw(ax, outline, P.guaranteed_speed, P.limiting_direction, color, _label(P, joints))
+        _draw(ax, outline, P.guaranteed_speed, P.limiting_direction, color, _label(P, joints),
+              slots[k])
         extent = max(extent, float(np.max(np.abs(P.vertices))))
     return _finish(ax, extent, f"ẋ ({unit})", f"ẏ ({unit})", title)
 
@@ -143,10 +164,12 @@ def plot_polytope_slices(polytopes: Sequence[VelocityPolytope], ax: Any = None, 
     ax = _axes(ax)
     B = np.asarray(plane, dtype=float)
     extent = 0.0
+    slots = _slots(polytopes)
     for k, P in enumerate(polytopes):
         outline = polytope_slice(P, B)
         color = _COLORS[k % len(_COLORS)]
-        _draw(ax, outline, P.guaranteed_speed, None, color, _label(P, joints))
+        _draw(ax, outline, P.guaranteed_speed, None, color, _label(P, joints),
+              slots[k])
         if outline.size:
             extent = max(extent, float(np.max(np.abs(outline))))
     return _finish(ax, extent, f"{axis_names[0]} ({unit})", f"{axis_names[1]} ({unit})", title,
