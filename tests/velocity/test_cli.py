@@ -131,3 +131,20 @@ def test_analyze_plot_adds_the_velocity_figure(panda_urdf, tmp_path):
     doc = json.loads(res.output)
     assert any(f.endswith("velocity_against_sigma.png") for f in doc["figures"])
     assert (tmp_path / "figs" / "velocity_against_sigma.png").stat().st_size > 0
+
+
+@needs_example_robots
+def test_analyze_out_has_the_velocity_columns(panda_urdf, tmp_path):
+    out = tmp_path / "cols.npz"
+    doc = json.loads(invoke("analyze", "--urdf", panda_urdf, "--ee", "panda_hand_tcp", "--task",
+                            "position", "--samples", 30, "--velocity-limits", "file", "--out",
+                            out, "--json").output)
+    cols = np.load(out)
+    np.testing.assert_array_equal(cols["guaranteed_speed"],
+                                  [s["guaranteed_speed"] for s in doc["samples"]])
+    np.testing.assert_array_equal(cols["velocity_upper"], doc["velocity_limits"]["upper"])
+    assert cols["limiting_direction"].shape == (30, 3)
+    plain = tmp_path / "plain.npz"
+    invoke("analyze", "--urdf", panda_urdf, "--ee", "panda_hand_tcp", "--task", "position",
+           "--samples", 30, "--out", plain, "--json")
+    assert "guaranteed_speed" not in np.load(plain).files

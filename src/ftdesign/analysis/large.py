@@ -330,7 +330,11 @@ class ColumnWriter:
     ``worst_case_possible``, ``bound`` and ``efficiency`` (N,); metadata: ``schema``
     (:data:`COLUMNS_SCHEMA`), ``joint_names``, ``task_rows``, ``length_scale``,
     ``probabilities``, ``weights``, ``failures`` (k), ``failure_sets`` (s, k) with joints
-    numbered from 1 as in the JSON document, and ``set_weights``.
+    numbered from 1 as in the JSON document, and ``set_weights``. Chunks with velocity
+    measures (:attr:`WorkspaceAnalysis.velocity`) add the columns ``guaranteed_speed``
+    (N, s), ``fault_tolerance_velocity``, ``worst_case_velocity`` (N,) and
+    ``limiting_direction`` (N, m), and the metadata ``velocity_lower`` and
+    ``velocity_upper``.
 
     Parameters
     ----------
@@ -352,6 +356,7 @@ class ColumnWriter:
         self._files: dict[str, IO[bytes]] = {}
         self._written = 0
         self._meta: dict[str, Any] | None = None
+        self._names: tuple[str, ...] = self.COLUMNS
 
     def _open(self, name: str, tail: tuple[int, ...]) -> IO[bytes]:
         f = open(Path(self._tmp.name) / f"{name}.npy", "wb")  # noqa: SIM115 - closed in close()
@@ -372,6 +377,12 @@ class ColumnWriter:
                 "fault_tolerance": m.fault_tolerance, "worst_case": m.worst_case,
                 "worst_case_possible": m.worst_case_possible, "bound": m.bound,
                 "efficiency": m.efficiency}
+        names = self.COLUMNS
+        if a.velocity is not None:
+            cols.update(a.velocity.sample_columns())
+            names = self.COLUMNS + tuple(a.velocity.sample_columns())
+        if self._meta is not None and names != self._names:
+            raise ValueError("every chunk must have velocity measures, or none")
         if self._meta is None:
             self._meta = {
                 "schema": np.array(COLUMNS_SCHEMA), "joint_names": np.array(a.joint_names),
@@ -379,7 +390,11 @@ class ColumnWriter:
                 "probabilities": m.probabilities, "weights": m.weights,
                 "failures": np.int64(m.failures), "failure_sets": m.failure_sets + 1,
                 "set_weights": m.set_weights}
-        for name in self.COLUMNS:
+            if a.velocity is not None:
+                self._meta.update(velocity_lower=a.velocity.lower,
+                                  velocity_upper=a.velocity.upper)
+            self._names = names
+        for name in self._names:
             arr = np.ascontiguousarray(cols[name], dtype=np.float64)
             if name not in self._files:
                 self._files[name] = self._open(name, arr.shape[1:])
@@ -396,7 +411,7 @@ class ColumnWriter:
                 f.close()
             with atomic_path(self.path) as tmp, zipfile.ZipFile(
                     tmp, "w", zipfile.ZIP_STORED, allowZip64=True) as zf:
-                for name in self.COLUMNS:
+                for name in self._names:
                     zf.write(Path(self._tmp.name) / f"{name}.npy", f"{name}.npy")
                 for name, value in (self._meta or {}).items():
                     with zf.open(f"{name}.npy", "w", force_zip64=True) as out:

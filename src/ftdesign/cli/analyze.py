@@ -430,15 +430,15 @@ def _analyze_robot_in_chunks(opts: AnalyzeOptions, chunks: Any, inputs: dict,
         nonlocal writer
         for start, a in chunks:
             acc.add(start, a)
+            if velocity is not None:
+                a = _velocity.with_velocity(a, *velocity)
+                speeds.append((a.velocity.fault_tolerance_velocity,
+                               a.velocity.worst_case_velocity))
             if opts.out_file is not None:
                 with _writing(opts.out_file):
                     if writer is None:
                         writer = ColumnWriter(opts.out_file, inputs["configurations"]["count"])
                     writer.add(start, a)
-            if velocity is not None:
-                a = _velocity.with_velocity(a, *velocity)
-                speeds.append((a.velocity.fault_tolerance_velocity,
-                               a.velocity.worst_case_velocity))
             yield a
 
     def tail() -> dict:
