@@ -9,11 +9,13 @@ end-effector position (``x y z``) or pose (``x y z`` and a rotation vector, radi
 Jacobian (the free joints' columns, the task rows), each Newton step projected onto the
 box of the step bound around the previous waypoint's configuration and the physical
 limits C (a joint that the step would push out of the box is clamped there and its column
-dropped for the rest of that step). Where the direct solve fails, the same box is kept and
-the target is approached in substeps. Every configuration of a recovery is then checked
-again by the chain's own forward kinematics (to :data:`ATOL_COMPLETION_FK`), the step
-bound and C; ``S_i(k) = 1`` only for a recovery that passes. A miss of the search proves
-nothing, so P from these S is a lower bound.
+dropped for the rest of that step). Each step starts from a move along the null space
+toward the middle of C (:func:`centring_moves`: only joints near a limit pull), so the
+greedy search keeps room for the waypoints after. Where the direct solve fails, the same
+box is kept and the target is approached in substeps. Every configuration of a recovery
+is then checked again by the chain's own forward kinematics (to
+:data:`ATOL_COMPLETION_FK`), the step bound and C; ``S_i(k) = 1`` only for a recovery
+that passes. A miss of the search proves nothing, so P from these S is a lower bound.
 
 **Upper bound.** :mod:`ftdesign.completion.reach`: a later waypoint outside the locked
 arm's reach shell is proven lost.
@@ -57,6 +59,9 @@ _MAX_NEWTON_STEP = 0.5
 
 #: Damping of the least-squares steps (squared, in the units of ``J J^T``).
 _DAMPING = 1e-8
+
+#: The centring move of a post-lock step is at most this fraction of the step bound.
+CENTRING = 0.5
 
 #: A solve counts as converged below this task error; the verification is looser.
 _ACCEPT = 1e-8
@@ -270,6 +275,37 @@ def _log_rotations(R: NDArray[np.float64]) -> NDArray[np.float64]:
     return axis * scale[:, None]
 
 
+def centring_moves(track: SpatialTracking, q: NDArray[np.float64],
+                   locked: NDArray[np.intp]) -> NDArray[np.float64]:
+    """Moves of ``q (B, n)`` along the null space of the reduced task Jacobian (joint
+    ``locked[b]`` frozen) toward the middle of C: each free joint with a finite range is
+    pulled by ``(mid - q) s^2``, ``s`` its distance from the middle as a fraction of the
+    half range, so only joints near a limit pull; the move is at most ``CENTRING`` times
+    the step bound. The task point stays put to first order."""
+    lo, hi = track.lower, track.upper
+    finite = np.isfinite(lo) & np.isfinite(hi) & ((hi - lo) < TWO_PI)
+    mid = np.where(finite, 0.5 * (lo + hi), 0.0)
+    half = np.where(finite, 0.5 * (hi - lo), 1.0)
+    frac = (q - mid) / half
+    z = np.where(finite, -(q - mid) * frac * frac, 0.0)
+    B = q.shape[0]
+    free = np.ones_like(q, dtype=bool)
+    has = locked >= 0
+    free[np.flatnonzero(has), locked[has]] = False
+    z = np.where(free, z, 0.0)
+    if not np.any(z):
+        return np.zeros_like(q)
+    J, _ = kinematics(track.chain, q)
+    J = J[:, track.rows, :] * free[:, None, :]
+    y = np.linalg.solve(J @ np.swapaxes(J, 1, 2) + _DAMPING * np.eye(track.rows.size),
+                        np.einsum("bmn,bn->bm", J, z)[..., None])[..., 0]
+    d = (z - np.einsum("bmn,bm->bn", J, y)) * free
+    bound = np.where(np.isfinite(track.max_step), track.max_step, np.pi)
+    ratio = (np.abs(d) / (CENTRING * bound)).max(axis=1, initial=0.0)
+    scale = np.minimum(1.0, 1.0 / np.maximum(ratio, 1e-300))
+    return d * scale[:B, None]
+
+
 def advance(track: SpatialTracking, q: NDArray[np.float64], locked: NDArray[np.intp],
             target: NDArray[np.float64], lower: NDArray[np.float64],
             upper: NDArray[np.float64], *, start: NDArray[np.float64] | None = None
@@ -361,8 +397,9 @@ def search_recoveries(track: SpatialTracking, targets: NDArray[np.float64],
             act = np.flatnonzero(alive & (k < j))
             if act.size == 0:
                 continue
+            start = cur[act] + centring_moves(track, cur[act], locked[act])
             new, ok = advance(track, cur[act], locked[act], targets[j], track.lower,
-                              track.upper)
+                              track.upper, start=start)
             ok[ok] = _verified_steps(track, cur[act[ok]], new[ok], locked[act[ok]],
                                      targets[j])
             if keep:
