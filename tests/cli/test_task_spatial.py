@@ -109,3 +109,19 @@ def test_spatial_user_errors_are_one_line(capsys, tmp_path, dh_arm, extra, messa
     assert main(["task", "--dh", str(f), "--path", str(p), *args]) == 2
     err = capsys.readouterr().err.strip()
     assert message in err and "\n" not in err
+
+
+def test_artificial_limits_hold_the_plan_and_rates_give_mission_bounds(capsys, dh_arm):
+    f, p, _, _ = dh_arm
+    A = ["-170", "170", "-30", "90", "-120", "0", "-170", "170", "-170", "170"]
+    doc = run_json(capsys, "--dh", str(f), "--path", str(p), "--self-motion-samples", "3",
+                   "--artificial-limits", *A, "--failure-rates", "1e-3", "1e-3", "2e-3",
+                   "1e-3", "1e-3", "--duration", "10")
+    q = np.degrees(np.array(doc["trajectory"]))
+    lo, hi = np.array(A, dtype=float).reshape(5, 2).T
+    assert np.all(q >= lo - 1e-6) and np.all(q <= hi + 1e-6)
+    assert doc["artificial_limits"][1] == [-30.0, 90.0]
+    m = doc["mission"]
+    assert m["completion"] == doc["probability_lower"]
+    assert m["success"] == pytest.approx(m["no_failure"] + m["one_failure"]
+                                         * doc["probability_lower"], abs=1e-12)
