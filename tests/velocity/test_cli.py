@@ -148,3 +148,35 @@ def test_analyze_out_has_the_velocity_columns(panda_urdf, tmp_path):
     invoke("analyze", "--urdf", panda_urdf, "--ee", "panda_hand_tcp", "--task", "position",
            "--samples", 30, "--out", plain, "--json")
     assert "guaranteed_speed" not in np.load(plain).files
+
+
+def test_joint_velocity_adds_the_velocity_jump(capsys, tmp_path):
+    """``analyze --jacobian --velocity-limits --joint-velocity``: the jump per failure set,
+    as :func:`ftdesign.velocity.velocity_jump` gives it; the document validates."""
+    import json
+
+    from ftdesign.cli.main import main
+    from ftdesign.schemas import validate
+    from ftdesign.velocity import velocity_jump
+
+    f = tmp_path / "J.json"
+    f.write_text("[[1, 0, 2], [0, 1, 2]]")
+    assert main(["analyze", "--jacobian", str(f), "--velocity-limits", "1", "1", "0.5",
+                 "--joint-velocity", "0", "0", "0.5", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    validate(doc)
+    expected = velocity_jump([[1, 0, 2], [0, 1, 2]], [0, 0, 0.5], [1, 1, 0.5]).to_dict()
+    assert doc["velocity_jump"] == expected
+    assert doc["velocity_jump"]["failure_sets"][2]["immediate_jump"] > 1.4
+
+
+def test_joint_velocity_needs_limits_and_one_value_per_joint(capsys, tmp_path):
+    from ftdesign.cli.main import main
+
+    f = tmp_path / "J.json"
+    f.write_text("[[1, 0, 2], [0, 1, 2]]")
+    assert main(["analyze", "--jacobian", str(f), "--joint-velocity", "0", "0", "1"]) == 2
+    assert "needs --velocity-limits" in capsys.readouterr().err
+    assert main(["analyze", "--jacobian", str(f), "--velocity-limits", "1", "1", "1",
+                 "--joint-velocity", "0", "1"]) == 2
+    assert "one value per joint (3), got 2" in capsys.readouterr().err

@@ -51,6 +51,7 @@ class AnalyzeOptions:
     backend: str = "auto"
     strict_limits: bool = False
     velocity_limits: tuple[str, ...] | None = None
+    joint_velocity: tuple[str, ...] | None = None
     pose_objective: str = "sigma"
     given: frozenset[str] = field(default_factory=frozenset)
 
@@ -79,6 +80,9 @@ class AnalyzeOptions:
         if self.optimize_pose is None and "pose_objective" in self.given:
             raise UsageFailure("--pose-objective chooses what --optimize-pose maximizes; give "
                                "--optimize-pose too")
+        if self.joint_velocity is not None:
+            raise UsageFailure("--joint-velocity gives the velocity jump at one "
+                               "configuration: it goes with --jacobian (and --velocity-limits)")
         if self.pose_objective == "velocity" and self.velocity_limits is None:
             raise UsageFailure("--pose-objective velocity maximizes F_v: give "
                                "--velocity-limits V1 ... Vn or file")

@@ -11,8 +11,8 @@ from numpy.typing import ArrayLike, NDArray
 from ._common import UsageFailure
 from ._options import floats
 
-__all__ = ["OPTION_HELP", "print_velocity", "velocity_keys", "velocity_limits", "velocity_summary",
-           "with_velocity"]
+__all__ = ["OPTION_HELP", "jump_keys", "print_velocity", "velocity_keys", "velocity_limits",
+           "velocity_summary", "with_velocity"]
 
 #: Help text of ``--velocity-limits``.
 OPTION_HELP = ("Joint velocity limits V1 ... Vn (rad/s revolute, m/s prismatic; each joint "
@@ -79,6 +79,24 @@ def velocity_summary(fault_tolerance_velocity: ArrayLike, worst_case_velocity: A
             "worst_case_velocity": MeasureStats.of(worst_case_velocity).to_dict()}
 
 
+def jump_keys(J: ArrayLike, values: tuple[str, ...], limits: NDArray[np.float64] | None,
+              failures: int) -> dict[str, Any]:
+    """The ``velocity_jump`` key of ``--joint-velocity`` (:meth:`VelocityJump.to_dict`)."""
+    from ..velocity import velocity_jump
+
+    if limits is None:
+        raise UsageFailure("--joint-velocity needs --velocity-limits V1 ... Vn (the jump the "
+                           "other joints can reach depends on their limits)")
+    qdot = floats(values, "--joint-velocity")
+    n = np.shape(J)[-1]
+    if len(qdot) != n:
+        raise UsageFailure(f"--joint-velocity needs one value per joint ({n}), got {len(qdot)}")
+    try:
+        return velocity_jump(J, qdot, limits, failures=failures).to_dict()
+    except ValueError as exc:
+        raise UsageFailure(f"--joint-velocity: {exc}") from None
+
+
 def print_velocity(out: Any, doc: dict[str, Any]) -> None:
     """The velocity lines of a printed Jacobian analysis or design (nothing without
     ``--velocity-limits``)."""
@@ -89,3 +107,9 @@ def print_velocity(out: Any, doc: dict[str, Any]) -> None:
     out.print(f"F_v = {doc['fault_tolerance_velocity']:.6g}, worst case "
               f"{doc['worst_case_velocity']:.6g} (velocity limits "
               f"{doc['velocity_limits']['upper']})", soft_wrap=True)
+    for f in doc.get("velocity_jump", {}).get("failure_sets", []):
+        who = (f"joint {f['joints'][0]} locks" if len(f["joints"]) == 1
+               else f"joints {', '.join(map(str, f['joints']))} lock")
+        out.print(f"{who}: the end-effector velocity "
+                  f"jumps by {f['immediate_jump']:.6g} at once, {f['minimum_jump']:.6g} at "
+                  "least after re-planning", soft_wrap=True)

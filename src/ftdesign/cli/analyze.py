@@ -102,6 +102,10 @@ DEFAULT_SAMPLES = 2000
                    "same values to 1e-10 relative.")
 @click.option("--velocity-limits", "velocity_limits", cls=VariadicOption,
               metavar="V1 ... Vn | file", help=_velocity.OPTION_HELP)
+@click.option("--joint-velocity", "joint_velocity", cls=VariadicOption, metavar="QD1 ... QDn",
+              help="With --jacobian and --velocity-limits: the joint velocity when a joint "
+                   "locks; adds the velocity jump per failure set, immediate (J_S qdot_S "
+                   "lost) and the least the other joints can reach within their limits.")
 @click.option("--pose-objective", "pose_objective", type=click.Choice(["sigma", "velocity"]),
               default="sigma", show_default=True,
               help="What --optimize-pose maximizes: F of eq. (3) (sigma), or the "
@@ -142,6 +146,9 @@ def analyze(**options: Any) -> None:
     doc = document("analyze", analyze_jacobian(J, p, opts.failures, opts.backend).to_dict())
     if limits is not None:
         doc.update(_velocity.velocity_keys(J, limits, p, opts.failures))
+    if opts.joint_velocity is not None:
+        doc["velocity_jump"] = _velocity.jump_keys(J, opts.joint_velocity, limits,
+                                                   opts.failures)
     if opts.as_json:
         emit_json(doc)
         return
