@@ -37,8 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_sweep import SAMPLING_ATOL, reference_design  # noqa: E402
+HERE = Path(__file__).resolve().parent
 
 SWEEP_ARGS = ["sweep", "--robot", "planar", "--joints", "3", "--step", "0.02",
               "--points", "5000"]
@@ -90,6 +89,9 @@ def run_timed(argv: list[str], stdout: Path | None = None) -> tuple[float, float
 
 
 def bench_sweep(args: argparse.Namespace, tmp: Path) -> None:
+    sys.path.insert(0, str(HERE))
+    from bench_sweep import SAMPLING_ATOL, reference_design
+
     from ftdesign.sweep import workspace_points
 
     ft = ftdesign_command()
@@ -134,6 +136,20 @@ def bench_sweep(args: argparse.Namespace, tmp: Path) -> None:
           f"{ref_s / lib.wall:.0f}x")
 
 
+#: The straightforward peer as a user's script, end to end like the CLI: a fresh process that
+#: imports numpy and pinocchio, reads Q.csv with numpy and runs :func:`reference_analysis`.
+REFERENCE_SCRIPT = """
+import sys
+sys.path.insert(0, sys.argv[1])
+import numpy as np
+from bench_cli import reference_analysis
+path, ee, csv, out = sys.argv[2:6]
+q = np.loadtxt(csv, delimiter=",", ndmin=2)
+F, _ = reference_analysis(path, ee, q, np.full(q.shape[1], 1 / q.shape[1]))
+np.save(out, F)
+"""
+
+
 def reference_analysis(path: str, ee: str, q: np.ndarray,
                        weights: np.ndarray) -> tuple[np.ndarray, float]:
     """F per configuration the straightforward way, and the seconds it took.
@@ -174,13 +190,17 @@ def bench_analyze(args: argparse.Namespace, tmp: Path) -> None:
 
     ft = ftdesign_command()
     cmd = [*ft, "analyze", "--urdf", path, "--ee", "panda_hand", "--task", "full"]
-    best = {"csv": Best(), "npy": Best(), "ref": Best()}
+    best = {"csv": Best(), "npy": Best(), "ref": Best(), "script": Best()}
     for _ in range(args.repeats):
         best["csv"].add(*run_timed([*cmd, "--configurations", str(tmp / "Q.csv")])[:2])
         best["npy"].add(*run_timed([*cmd, "--configurations", str(tmp / "Q.npy")])[:2])
         c = time.process_time()
         F, seconds = reference_analysis(path, "panda_hand", q, weights)
         best["ref"].add(seconds, time.process_time() - c)
+        best["script"].add(*run_timed([sys.executable, "-c", REFERENCE_SCRIPT, str(HERE), path,
+                                       "panda_hand", str(tmp / "Q.csv"),
+                                       str(tmp / "ref.npy")])[:2])
+    np.testing.assert_array_equal(np.load(tmp / "ref.npy"), F)
     json_s = run_timed([*cmd, "--configurations", str(tmp / "Q.csv"), "--json"],
                        tmp / "analyze.json")[0]
 
@@ -197,11 +217,16 @@ def bench_analyze(args: argparse.Namespace, tmp: Path) -> None:
           f"(best of {args.repeats}, same run):")
     print(f"  reference, pinocchio loop + batched SVD (in memory): {ref.wall:6.2f} s wall, "
           f"{ref.cpu:.2f} s CPU")
+    script = best["script"]
+    print(f"  the same as a script end to end (Python, imports, Q.csv read by numpy): "
+          f"{script.wall:6.2f} s wall, {script.cpu:.2f} s CPU")
     for fmt in ("csv", "npy"):
         b = best[fmt]
         print(f"  CLI end to end from Q.{fmt}: {b.wall:6.2f} s wall, {b.cpu:.2f} s CPU;  "
               f"ratio reference / CLI {ref.wall / b.wall:.2f}x wall, {ref.cpu / b.cpu:.2f}x "
-              f"CPU" + ("  (target >= 2.5x)" if fmt == "csv" else ""))
+              f"CPU" + ("  (target >= 2.5x)" if fmt == "csv" else "")
+              + f"; script / CLI {script.wall / b.wall:.2f}x wall, "
+                f"{script.cpu / b.cpu:.2f}x CPU")
     print(f"  (with --json from Q.csv, one run: {json_s:.2f} s; summary F min/max/mean and "
           f"the best configuration agree with the reference to 1e-9)")
 
