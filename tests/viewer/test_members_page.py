@@ -148,7 +148,9 @@ def test_family_html_holds_every_member_in_rank_order(capsys, family_page):
         [f"{r['rank']}. {r['label']}" for r in by_rank]
     initial = listing["initial"]
     assert by_rank[initial]["member"] == doc["recommended"]
-    assert members[initial]["label"].endswith("(recommended)")
+    assert members[initial]["label"].endswith(", recommended)")
+    for m, row in zip(members, by_rank, strict=True):  # each entry gives its R
+        assert f"(R = {row['expected_tolerant_area']:.4g}" in m["label"]
     scenes = [json_block(text, "ftdesign-scene") if m["scene"] is None else m["scene"]
               for m in members]
     for scene, row in zip(scenes, by_rank, strict=True):

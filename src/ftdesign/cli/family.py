@@ -162,8 +162,9 @@ def _page(study, path: str) -> str:
     for r in rows:
         m = study.measures[r.member]
         best = r.member == study.ranking.recommended
-        arms.append((f"{r.rank}. {m.label}" + (" (recommended)" if best else ""), m.design,
-                     m.expected.workspace))
+        R = r.values["expected_tolerant_area"]  # what the ranking sorts by
+        arms.append((f"{r.rank}. {m.label} (R = {R:.4g}{', recommended' if best else ''})",
+                     m.design, m.expected.workspace))
         titles.append(f"{'recommended member' if best else f'member ranked {r.rank}'} "
                       f"{m.label}: failure-tolerant workspace (best R)")
     initial = next(k for k, r in enumerate(rows) if r.member == study.ranking.recommended)
