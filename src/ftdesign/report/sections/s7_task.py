@@ -1,0 +1,292 @@
+"""Beyond the paper: finishing the task after a failure (task completion, docs/task.md)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from ...arm import arm_from_links
+from ...completion import (
+    REASONS,
+    check_path,
+    check_tracking,
+    evaluate_trajectory,
+    forward_points,
+    plan_trajectory,
+    recovery_trajectory,
+    task_completion,
+)
+from ...ftw import failure_tolerant_workspace
+from ...ftw.literature import LOCAL_DESIGNS
+from ...paper_data import FIG1_PROBABILITIES
+from ...plotting.completion import plot_completion_convergence, plot_recoverable, plot_task_path
+from ...tolerances import ATOL_COMPLETION_FK, ATOL_COMPLETION_STEP, ATOL_EXACT_CONSTRUCTION
+from ..core import ReportContext, ResultRow, SectionResult
+
+SECTION_ID = "V.C"
+TITLE = "Beyond the paper: finishing the task after a failure"
+ORDER = 90
+
+#: Not a paper figure: keeps the coverage table from reading "Fig. 1" in the captions.
+WHERE = "beyond the paper"
+
+#: Per mode: waypoints of the seam, self-motion samples per waypoint, random starts of
+#: the placement search, the sample counts of the convergence figure, the grid of the
+#: reliability map drawn under the path (None: the arm alone, quick mode's CPU budget).
+SETTINGS: dict[str, dict[str, Any]] = {
+    "quick": {"waypoints": 60, "samples": 90, "starts": 0, "convergence": (90,),
+              "map_resolution": None},
+    "default": {"waypoints": 60, "samples": 180, "starts": 2,
+                "convergence": (45, 90, 180, 360), "map_resolution": 128},
+    "full": {"waypoints": 100, "samples": 360, "starts": 8,
+             "convergence": (90, 180, 360, 720), "map_resolution": 192},
+}
+
+#: The arm: the paper's Fig. 1 design for equal failure probabilities (total length 1).
+DESIGN = "Fig. 1, equal"
+
+#: Its physical joint ranges C, degrees (a real arm's stops; the paper has none).
+JOINT_LIMITS_DEG = ((-170.0, 170.0), (-150.0, 150.0), (-150.0, 150.0))
+
+#: Largest joint step between consecutive waypoints, degrees.
+MAX_STEP_DEG = 8.0
+
+#: The 7R part waits for the spatial route of ``task_completion`` (issue 22).
+SPATIAL_PENDING = ("The 7R part of this section (a spatial arm's lower and upper bounds) is "
+                   "pending: it waits for the spatial route of the task-completion entry "
+                   "point.")
+
+
+def seam(K: int) -> np.ndarray:
+    """The path: a curved seam of ``K`` waypoints through the arm's workspace, metres."""
+    s = np.linspace(0.0, 1.0, K)
+    return np.stack([0.8 - 1.0 * s, 0.15 + 0.45 * np.sin(np.pi * s)], axis=1)
+
+
+def _row(item: str, want: str, got: str, tolerance: str, ok: bool,
+         gap: float | None = None) -> ResultRow:
+    return ResultRow(SECTION_ID, WHERE, item, want, got, tolerance, bool(ok), gap)
+
+
+def _recoveries_row(track, path, result, name: str) -> ResultRow:
+    """Every recoverable lock of ``result`` has a recovery that finishes the path (FK,
+    frozen joint, step bound, C), and no lost lock has one."""
+    X = path.waypoints
+    C = track.lower, track.upper
+    found = verified = lost_with_motion = 0
+    worst = 0.0
+    S = result.recoverable
+    for k, i in np.argwhere(np.ones_like(S[:-1])):
+        rec = recovery_trajectory(track, X, int(i), result.trajectory[k], int(k))
+        if not S[k, i]:
+            lost_with_motion += rec is not None
+            continue
+        if rec is None:
+            continue
+        found += 1
+        miss = float(np.max(np.linalg.norm(forward_points(track.lengths, rec) - X[k:], axis=1)))
+        worst = max(worst, miss)
+        steps = np.abs(np.diff(rec, axis=0))
+        held = np.mod(rec - np.where(np.isfinite(C[0]), C[0], 0.0), 2 * np.pi) \
+            + np.where(np.isfinite(C[0]), C[0], 0.0)
+        ok = (miss <= ATOL_COMPLETION_FK
+              and np.all(np.abs(rec[:, i] - rec[0, i]) <= ATOL_COMPLETION_STEP)
+              and np.all(steps <= track.max_step + ATOL_COMPLETION_STEP)
+              and np.all(held <= C[1] + ATOL_COMPLETION_STEP))
+        verified += bool(ok)
+    counted = int(S[:-1].sum())
+    return _row(f"{name}: every lock counted in P has a recovery motion that finishes the path "
+                "(forward kinematics, joint frozen, steps, C), and no lost lock has one",
+                f"{counted} recoveries, 0 lost locks with one",
+                f"{verified} of {found} found verified ({counted} counted), {lost_with_motion} "
+                f"lost with one; largest miss {worst:.1e} m",
+                f"FK {ATOL_COMPLETION_FK:g} m",
+                verified == found == counted and lost_with_motion == 0, worst)
+
+
+def _convergence(arm, path, counts, max_step, run_samples, plan) -> tuple[list[int], list[float]]:
+    done, values = [], []
+    for n in counts:
+        if n == run_samples:
+            p = plan.probability
+        else:
+            try:
+                p = task_completion(arm, path, max_step=max_step, samples=n).probability
+            except ValueError:  # too coarse for a trajectory within the step bound
+                continue
+        done.append(int(n))
+        values.append(float(p))
+    return done, values
+
+
+def _figures(ctx, cfg, arm, path, naive, plan, placed, convergence):
+    ftw = None if cfg["map_resolution"] is None else failure_tolerant_workspace(
+        arm, resolution=cfg["map_resolution"])
+    under = {"workspace": ftw, "lengths": arm.link_lengths}
+    fig = Figure(figsize=(12.4, 5.6), layout="constrained")
+    a, b = fig.subplots(1, 2)
+    plot_task_path(naive, path, a, **under)
+    a.set_title(f"first feasible trajectory: P(complete) = {naive.probability:.3f}", fontsize=9)
+    plot_task_path(plan, path, b, **under)
+    b.set_title(f"planned trajectory: P(complete) = {plan.probability:.3f}", fontsize=9)
+    strips = Figure(figsize=(7.5, 6.4), layout="constrained")
+    s1, s2 = strips.subplots(2, 1)
+    plot_recoverable(naive, s1)
+    s1.set_ylabel("locked joint (fraction)")
+    s1.set_title(f"first feasible trajectory: S_i(k), P(complete) = {naive.probability:.3f}",
+                 fontsize=9)
+    plot_recoverable(plan, s2)
+    s2.set_ylabel("locked joint (fraction)")
+    handles = {}
+    for ax in (s1, s2):  # one legend for both strips, below them
+        legend = ax.get_legend()
+        for h, t in zip(legend.legend_handles, legend.get_texts(), strict=True):
+            handles.setdefault(t.get_text(), h)
+        legend.remove()
+    strips.legend(list(handles.values()), list(handles), loc="outside lower center",
+                  ncol=len(handles), fontsize=8, frameon=False)
+    s2.set_title(f"planned trajectory: S_i(k), P(complete) = {plan.probability:.3f}",
+                 fontsize=9)
+    design = "the paper's Fig. 1 design for equal probabilities"
+    where = "in the workspace" if ftw is None else "over the reliability map"
+    refs = [
+        ctx.save_figure(fig, "s7_task_paths", f"The seam {where} of {design}, "
+                        "each waypoint coloured by sum_i w_i S_i(k), the chance of finishing "
+                        "when a joint locks there: the first feasible trajectory (left) and "
+                        "the plan that maximizes P(complete) (right), the arm at the first "
+                        "waypoint", where=WHERE),
+        ctx.save_figure(strips, "s7_task_recoverable", "S_i(k) along the seam: green where a "
+                        "lock of joint i at waypoint k is recovered, else coloured by why the "
+                        "task is lost; each joint's completion fraction in the labels",
+                        where=WHERE),
+    ]
+    if placed.placement.gain > 0 or ftw is not None:
+        refs.append(ctx.save_figure(_placed_figure(placed, under),
+                                    "s7_task_placed", "The seam at the placement that "
+                                    "maximizes the planned P (turned about its centroid and "
+                                    "moved), with its plan", where=WHERE))
+    if len(convergence[0]) >= 2:
+        refs.append(ctx.save_figure(plot_completion_convergence(*convergence).figure,
+                                    "s7_task_convergence", "The planned P(complete) against "
+                                    "the self-motion samples per waypoint", where=WHERE))
+    return refs
+
+
+def _placed_figure(placed, under):
+    ax = plot_task_path(placed, placed.path, **under)
+    pl = placed.placement
+    ax.set_title(f"the seam placed (turned {np.degrees(pl.rotation):.1f} deg, moved), planned: "
+                 f"P(complete) = {placed.probability:.3f}", fontsize=9)
+    return ax.figure
+
+
+def run(ctx: ReportContext) -> SectionResult:
+    cfg = SETTINGS[ctx.mode]
+    lengths = LOCAL_DESIGNS[DESIGN]
+    C = np.radians(JOINT_LIMITS_DEG)
+    arm = arm_from_links(lengths, probabilities=FIG1_PROBABILITIES["equal"],
+                         physical_limits=C)
+    path = check_path(seam(cfg["waypoints"]), dim=2)
+    max_step = float(np.radians(MAX_STEP_DEG))
+    track = check_tracking(lengths, physical_limits=C, max_step=max_step,
+                           samples=cfg["samples"])
+    w = arm.weights
+    first = plan_trajectory(track, path, np.zeros(arm.n))
+    naive = evaluate_trajectory(track, path, first.trajectory, w)
+    plan = task_completion(arm, path, max_step=max_step, samples=cfg["samples"])
+    again = evaluate_trajectory(track, path, plan.trajectory, w)
+    placed = task_completion(arm, path, max_step=max_step, samples=cfg["samples"], place=True,
+                             starts=cfg["starts"], seed=ctx.seed)
+    pl = placed.placement
+    convergence = _convergence(arm, path, cfg["convergence"], max_step, cfg["samples"], plan)
+
+    gap_eval = abs(plan.probability - again.probability)
+    rows = [
+        _row("the plan's P(complete) equals P of its trajectory evaluated afresh (S_i(k) "
+             "searched again from its configurations)", f"{plan.probability:.6f}",
+             f"{again.probability:.6f}", f"abs {ATOL_EXACT_CONSTRUCTION:g}",
+             gap_eval <= ATOL_EXACT_CONSTRUCTION, gap_eval),
+        _row("the plan beats the first feasible trajectory through the same samples (the "
+             "plan for zero weights, evaluated with the real ones)", ">= the first feasible",
+             f"{plan.probability:.4f} >= {naive.probability:.4f} "
+             f"(+{plan.probability - naive.probability:.4f})", "exact on the samples",
+             plan.probability >= naive.probability - ATOL_EXACT_CONSTRUCTION,
+             plan.probability - naive.probability),
+        _row("the placement search starts from the given placement: its baseline is the plan "
+             "there", f"{plan.probability:.6f}", f"{pl.baseline:.6f}",
+             f"abs {ATOL_EXACT_CONSTRUCTION:g}",
+             abs(pl.baseline - plan.probability) <= ATOL_EXACT_CONSTRUCTION,
+             abs(pl.baseline - plan.probability)),
+        _row(f"the best placement ({len(pl.starts)} starts, seed {pl.seed}) is never worse "
+             "than the given one", ">= the plan", f"{placed.probability:.4f} >= "
+             f"{plan.probability:.4f} (+{pl.gain:.4f})", "exact on the samples",
+             placed.probability >= plan.probability - ATOL_EXACT_CONSTRUCTION, pl.gain),
+        _recoveries_row(track, path, plan, "plan"),
+        _recoveries_row(track, path, naive, "first feasible trajectory"),
+    ]
+    if len(convergence[0]) >= 2:
+        finest = convergence[1][-1]
+        rows.append(_row(f"planned P against the samples per waypoint "
+                         f"({', '.join(map(str, convergence[0]))})",
+                         "no published value (beyond the paper)",
+                         ", ".join(f"{p:.4f}" for p in convergence[1]),
+                         "finding (in [0, 1]); gap of the run to the finest "
+                         f"{finest - plan.probability:+.4f}",
+                         all(0.0 <= p <= 1.0 for p in convergence[1]),
+                         finest - plan.probability))
+    figures = _figures(ctx, cfg, arm, path, naive, plan, placed, convergence)
+    lost = {REASONS[r]: int(c) for r, c in zip(*np.unique(
+        plan.reasons[:-1][~plan.recoverable[:-1]], return_counts=True), strict=True)}
+    per_joint = ", ".join(f"joint {i + 1}: {f:.3f}" for i, f in enumerate(plan.per_joint))
+    lo = ", ".join(f"[{a:g}, {b:g}]" for a, b in JOINT_LIMITS_DEG)
+    text = f"""
+The failure-tolerant workspace says where an arm still works after a joint locks, point by
+point. A task asks more: the arm follows a path, one joint may lock at any moment of it,
+and then the rest of the path must be tracked continuously with that joint frozen. This is
+the question of Xie & Maciejewski, "Maximizing the probability of task completion for
+redundant robots experiencing locked joint failures" (IEEE T-RO 38(1), 2022), computed by
+`ftdesign task` (docs/task.md): S_i(k) = 1 when, with joint i frozen at q_i(k), the other
+joints can track x_(k+1) ... x_(K-1) from q_k with steps of at most the maximum step inside
+C, and P(complete) = sum_i w_i sum_k tau_k S_i(k). For a planar 3R arm S_i(k) is exact on the
+waypoints (the locked arm is a 2R arm with at most two configurations per waypoint); the
+plan maximizes P by dynamic programming over the self-motion samples.
+
+The arm is the paper's Fig. 1 design for equal failure probabilities (links
+{', '.join(f'{v:.4f}' for v in lengths)}, total length 1, w = 1/3 each), with joint stops
+C = {lo} deg; the path is a curved seam of {path.size} waypoints through its workspace, the
+maximum step {MAX_STEP_DEG:g} deg, {cfg['samples']} self-motion samples per waypoint (each
+with both elbow branches).
+
+- The first trajectory that tracks the seam within C and the step bound (the plan for zero
+  weights) finishes the task with P(complete) = {naive.probability:.4f}.
+- The plan raises that to **{plan.probability:.4f}** ({per_joint}); the locks it still loses:
+  {', '.join(f'{c} x {r}' for r, c in lost.items()) or 'none'}.
+- Moving the seam (turned by {np.degrees(pl.rotation):.1f} deg about its centroid, the
+  centroid to ({pl.centre[0]:.3f}, {pl.centre[1]:.3f}) m; {len(pl.starts)} starts,
+  {pl.evaluations} coarse plans) gives **{placed.probability:.4f}** (+{pl.gain:.4f}).
+
+The reliability map under the path is not the same question. It counts a point as tolerant
+of joint i when the point stays reachable whatever angle in A the joint locks at, point by
+point; the task needs only the angle the trajectory holds when the joint locks, but then
+the whole rest of the path, continuously and within the step bound. So a seam can finish
+with certainty where the map is dark, and fail where it is bright.
+
+The same run with `ftdesign task --html FILE` writes a 3-D page that animates the plan
+along the seam and locks a chosen joint at the current waypoint: it plays the recovery
+motion, or marks the waypoint where the task is lost and says why.
+
+{SPATIAL_PENDING}
+Mode `{ctx.mode}`, seed {ctx.seed}.
+"""
+    params = {"mode": ctx.mode, "seed": ctx.seed, "design": DESIGN,
+              "link_lengths": [float(v) for v in lengths],
+              "probabilities": list(FIG1_PROBABILITIES["equal"]),
+              "joint_limits_deg": [list(p) for p in JOINT_LIMITS_DEG],
+              "max_step_deg": MAX_STEP_DEG, "waypoints": path.size,
+              "samples": cfg["samples"], "starts": cfg["starts"],
+              "convergence_samples": convergence[0], "map_resolution": cfg["map_resolution"],
+              "spatial": "pending"}
+    return SectionResult(SECTION_ID, TITLE, text=text, rows=rows, figures=figures,
+                         parameters=params)
