@@ -91,6 +91,9 @@ class SpatialTracking:
         Newton iterations of one solve.
     substeps : int
         Substeps of a waypoint the direct solve missed.
+    retries : int
+        Further passes of the post-lock search over the locks still lost (and not proven
+        lost), each with null-space moves of its own.
     """
 
     chain: KinematicChain
@@ -105,6 +108,7 @@ class SpatialTracking:
     seed: int = 0
     iterations: int = 10
     substeps: int = 4
+    retries: int = 1
 
     @property
     def n(self) -> int:
@@ -276,12 +280,17 @@ def _log_rotations(R: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 def centring_moves(track: SpatialTracking, q: NDArray[np.float64],
-                   locked: NDArray[np.intp]) -> NDArray[np.float64]:
+                   locked: NDArray[np.intp], *, attempt: int = 0,
+                   keys: tuple[NDArray[np.intp], int] | None = None) -> NDArray[np.float64]:
     """Moves of ``q (B, n)`` along the null space of the reduced task Jacobian (joint
     ``locked[b]`` frozen) toward the middle of C: each free joint with a finite range is
     pulled by ``(mid - q) s^2``, ``s`` its distance from the middle as a fraction of the
     half range, so only joints near a limit pull; the move is at most ``CENTRING`` times
-    the step bound. The task point stays put to first order."""
+    the step bound. The task point stays put to first order.
+
+    ``attempt > 0`` adds a pseudo-random direction of its own, a fixed function of the
+    attempt, the lock (``keys``: its waypoints ``k (B,)`` and the waypoint sought) and the
+    joint, so that a lock's search never depends on which other locks share its batch."""
     lo, hi = track.lower, track.upper
     finite = np.isfinite(lo) & np.isfinite(hi) & ((hi - lo) < TWO_PI)
     mid = np.where(finite, 0.5 * (lo + hi), 0.0)
@@ -289,6 +298,10 @@ def centring_moves(track: SpatialTracking, q: NDArray[np.float64],
     frac = (q - mid) / half
     z = np.where(finite, -(q - mid) * frac * frac, 0.0)
     B = q.shape[0]
+    if attempt > 0:
+        kk, j = keys if keys is not None else (np.zeros(B, dtype=np.intp), 0)
+        z = z + _hash_noise(attempt, locked, kk, j, track.n) * np.where(
+            np.isfinite(track.max_step), track.max_step, np.pi)
     free = np.ones_like(q, dtype=bool)
     has = locked >= 0
     free[np.flatnonzero(has), locked[has]] = False
@@ -304,6 +317,15 @@ def centring_moves(track: SpatialTracking, q: NDArray[np.float64],
     ratio = (np.abs(d) / (CENTRING * bound)).max(axis=1, initial=0.0)
     scale = np.minimum(1.0, 1.0 / np.maximum(ratio, 1e-300))
     return d * scale[:B, None]
+
+
+def _hash_noise(attempt: int, locked: NDArray[np.intp], k: NDArray[np.intp], j: int,
+                n: int) -> NDArray[np.float64]:
+    """Deterministic numbers in [-1, 1), ``(B, n)``, from (attempt, lock, waypoint, joint):
+    the fractional part of a large multiple of a sine, a common shader hash."""
+    a = (attempt * 12.9898 + locked[:, None] * 78.233 + k[:, None] * 37.719
+         + j * 4.581 + np.arange(n)[None, :] * 93.989)
+    return 2.0 * np.modf(np.abs(np.sin(a) * 43758.5453))[0] - 1.0
 
 
 def advance(track: SpatialTracking, q: NDArray[np.float64], locked: NDArray[np.intp],
@@ -382,38 +404,76 @@ def search_recoveries(track: SpatialTracking, targets: NDArray[np.float64],
     k = np.asarray(k, dtype=np.intp).reshape(-1)
     B, K = q0.shape[0], targets.shape[0]
     status = np.zeros(B, dtype=np.int8)
-    first = np.full(B, -1, dtype=np.intp)
     rec = np.full((B, K, track.n), np.nan) if keep else None
     if B == 0:
-        return status, first, rec
-    cur = q0.copy()
+        return status, np.full(B, -1, dtype=np.intp), rec
     if keep:
         rec[np.arange(B), k] = q0
-    alive = np.ones(B, dtype=bool)
     with use_backend(kinematics_backend(backend)):
-        j0 = int(k.min()) + 1
-        for j in range(j0, K):
-            progress(j - j0, K - j0)
-            act = np.flatnonzero(alive & (k < j))
-            if act.size == 0:
-                continue
-            start = cur[act] + centring_moves(track, cur[act], locked[act])
-            new, ok = advance(track, cur[act], locked[act], targets[j], track.lower,
-                              track.upper, start=start)
-            ok[ok] = _verified_steps(track, cur[act[ok]], new[ok], locked[act[ok]],
-                                     targets[j])
-            if keep:
-                rec[act[ok], j] = new[ok]
-            cur[act[ok]] = new[ok]
-            dead = act[~ok]
-            first[dead] = j
-            alive[dead] = False
+        alive, first, cur = _walk(track, targets, q0, locked, k, rec, 0, progress)
+        for attempt in range(1, track.retries + 1):  # lost locks, with other null moves
+            lost = np.flatnonzero(~alive)
+            if bound is not None and lost.size:
+                lost = lost[~_proven_at(track, bound, cur[lost], locked[lost],
+                                        targets[first[lost]])]
+            if lost.size == 0:
+                break
+            sub = None if rec is None else np.full((lost.size, K, track.n), np.nan)
+            if sub is not None:
+                sub[np.arange(lost.size), k[lost]] = q0[lost]
+            a2, f2, c2 = _walk(track, targets, q0[lost], locked[lost], k[lost], sub,
+                               attempt, no_progress)
+            won = lost[a2]
+            alive[won], first[won] = True, -1
+            if rec is not None:
+                rec[won] = sub[a2]
+            later = ~a2 & (f2 > first[lost])  # report the farthest the search got
+            first[lost[later]], cur[lost[later]] = f2[later], c2[later]
         status[~alive] = NOT_FOUND
         lost = np.flatnonzero(~alive)
         if diagnose and lost.size:
             status[lost] = _diagnose(track, cur[lost], locked[lost], targets[first[lost]],
                                      bound)
     return status, first, rec
+
+
+def _walk(track, targets, q0, locked, k, rec, attempt, progress):
+    """One pass of the post-lock search over every lock, waypoint by waypoint: which
+    finished, where each stopped, and the configuration it stopped at. ``attempt > 0``
+    adds its own null-space moves (:func:`centring_moves`)."""
+    B, K = q0.shape[0], targets.shape[0]
+    cur = q0.copy()
+    first = np.full(B, -1, dtype=np.intp)
+    alive = np.ones(B, dtype=bool)
+    j0 = int(k.min()) + 1
+    for j in range(j0, K):
+        progress(j - j0, K - j0)
+        act = np.flatnonzero(alive & (k < j))
+        if act.size == 0:
+            continue
+        start = cur[act] + centring_moves(track, cur[act], locked[act], attempt=attempt,
+                                          keys=(k[act], j))
+        new, ok = advance(track, cur[act], locked[act], targets[j], track.lower,
+                          track.upper, start=start)
+        ok[ok] = _verified_steps(track, cur[act[ok]], new[ok], locked[act[ok]], targets[j])
+        if rec is not None:
+            rec[act[ok], j] = new[ok]
+        cur[act[ok]] = new[ok]
+        dead = act[~ok]
+        first[dead] = j
+        alive[dead] = False
+    return alive, first, cur
+
+
+def _proven_at(track, bound, q, locked, target):
+    """Whether ``target (B, 4, 4)`` is proven out of reach of each lock ``(q, locked)``."""
+    out = np.zeros(q.shape[0], dtype=bool)
+    for i in np.unique(locked):
+        at = np.flatnonzero(locked == i)
+        centre, r_out, r_in = locked_reach(bound, track.chain, int(i), q[at, i])
+        out[at] = outside_shell(np.linalg.norm(target[at, :3, 3] - centre, axis=1), r_out,
+                                r_in)
+    return out
 
 
 def _diagnose(track, q, locked, target, bound):
@@ -423,11 +483,7 @@ def _diagnose(track, q, locked, target, bound):
     B = q.shape[0]
     why = np.full(B, NOT_FOUND, dtype=np.int8)
     if bound is not None:
-        for i in np.unique(locked):
-            at = np.flatnonzero(locked == i)
-            centre, r_out, r_in = locked_reach(bound, track.chain, int(i), q[at, i])
-            d = np.linalg.norm(target[at, :3, 3] - centre, axis=1)
-            why[at[outside_shell(d, r_out, r_in)]] = 1
+        why[_proven_at(track, bound, q, locked, target)] = 1
     rest = np.flatnonzero(why == NOT_FOUND)
     if rest.size == 0:
         return why
