@@ -22,10 +22,10 @@ class _Prismatic(ChainJoints):
     """A chain whose third joint is prismatic (only the joint data is read)."""
 
     def jacobian(self, q):  # pragma: no cover - not evaluated here
-        raise NotImplementedError
+        raise AssertionError("the arm record reads only the joint data")
 
     def forward_kinematics(self, q):  # pragma: no cover - not evaluated here
-        raise NotImplementedError
+        raise AssertionError("the arm record reads only the joint data")
 
 
 def test_planar_arm_fields():
