@@ -125,3 +125,26 @@ def test_artificial_limits_hold_the_plan_and_rates_give_mission_bounds(capsys, d
     assert m["completion"] == doc["probability_lower"]
     assert m["success"] == pytest.approx(m["no_failure"] + m["one_failure"]
                                          * doc["probability_lower"], abs=1e-12)
+
+
+def test_mjcf_arm_with_a_prismatic_joint(capsys, tmp_path):
+    pytest.importorskip("mujoco", reason="needs pip install ftdesign[mjcf] (mujoco)")
+    pytest.importorskip("pinocchio", reason="needs pip install ftdesign[mjcf] (pinocchio)")
+    from ftdesign.interop.arm import RobotInput, load_arm
+    from tests.interop.test_mjcf import ARM
+
+    f = tmp_path / "arm.xml"
+    f.write_text(ARM)
+    arm = load_arm(RobotInput(mjcf=str(f), ee="tcp"))
+    assert "prismatic" in arm.joint_types
+    q = np.clip(np.full(arm.n, 0.3), *arm.physical_limits.T)
+    x0 = arm.chain.forward_kinematics(q)[:3, 3]
+    p = tmp_path / "p.csv"
+    np.savetxt(p, x0 + np.linspace(0, 1, 6)[:, None] * [0.05, 0.03, -0.02], delimiter=",")
+    doc = run_json(capsys, "--mjcf", str(f), "--ee", "tcp", "--path", str(p),
+                   "--self-motion-samples", "3")
+    assert doc["joint_units"][arm.joint_types.index("prismatic")] == "m"
+    assert 0 <= doc["probability_lower"] <= doc["probability_upper"] <= 1
+    traj = np.array(doc["trajectory"])
+    assert np.all(traj >= arm.physical_limits[:, 0] - 1e-9)
+    assert np.all(traj <= arm.physical_limits[:, 1] + 1e-9)

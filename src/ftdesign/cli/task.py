@@ -25,7 +25,8 @@ CONVERGENCE_FRACTIONS = (0.25, 0.5, 1.0, 2.0)
               help="Spatial arm: a DH table.")
 @robot_file_options("Spatial arm")
 @click.option("--design", "design_file", type=click.Path(dir_okay=False),
-              help="The JSON document of 'ftdesign design' (planar).")
+              help="The JSON document of 'ftdesign design' (planar, or a positioning or "
+                   "spatial design: a spatial arm).")
 @click.option("--task", "task_rows", type=click.Choice(["position", "full"]),
               default="position", show_default=True,
               help="Spatial arms: track positions (x y z) or poses (x y z and a rotation "
