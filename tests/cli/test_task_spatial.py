@@ -143,7 +143,9 @@ def test_mjcf_arm_with_a_prismatic_joint(capsys, tmp_path):
     np.savetxt(p, x0 + np.linspace(0, 1, 6)[:, None] * [0.05, 0.03, -0.02], delimiter=",")
     doc = run_json(capsys, "--mjcf", str(f), "--ee", "tcp", "--path", str(p),
                    "--self-motion-samples", "3")
-    assert doc["joint_units"][arm.joint_types.index("prismatic")] == "m"
+    j = arm.joint_types.index("prismatic")
+    assert doc["joint_units"][j] == "m"
+    assert doc["max_step"][j] == pytest.approx(np.radians(10.0))  # metres
     assert 0 <= doc["probability_lower"] <= doc["probability_upper"] <= 1
     traj = np.array(doc["trajectory"])
     assert np.all(traj >= arm.physical_limits[:, 0] - 1e-9)

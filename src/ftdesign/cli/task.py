@@ -238,7 +238,10 @@ def _document(arm: Any, path: Any, result: Any, source: dict[str, Any],
     if arm.is_planar:
         doc["links"] = [float(v) for v in arm.link_lengths]
     doc["joint_units"] = list(arm.joint_units)
-    doc["max_step"] = [float(opts["max_step"]) if u == "deg" else None for u in arm.joint_units]
+    # a prismatic joint's bound is the same number in metres as the revolute one in radians
+    doc["max_step"] = [float(opts["max_step"]) if u == "deg" else
+                       round(float(opts["max_step"]) * 3.141592653589793 / 180.0, 12)
+                       for u in arm.joint_units]
     doc["probabilities"] = [float(v) for v in arm.weights] if arm.probabilities is None \
         else [float(v) for v in arm.probabilities]
     doc["probability_source"] = {k: v for k, v in source.items() if k != "rates"}
