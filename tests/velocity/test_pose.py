@@ -2,11 +2,8 @@
 
 from __future__ import annotations
 
-import json
-
 import numpy as np
 import pytest
-from click.testing import CliRunner
 
 from tests._extras import needs_example_robots
 
@@ -44,19 +41,3 @@ def test_optimize_at_pose_maximizes_f_v(panda):
     assert d["objective"] == "fault_tolerance_velocity" and by_v.position_error < 1e-8
 
 
-@needs_example_robots
-def test_cli_pose_objective(panda_urdf):
-    from ftdesign.cli.main import cli
-    from ftdesign.schemas import validate
-
-    res = CliRunner().invoke(cli, ["analyze", "--urdf", panda_urdf, "--ee", "panda_hand_tcp",
-                                   "--task", "position", "--samples", "30", "--velocity-limits",
-                                   "file", "--optimize-pose", "0.4", "0.1", "0.5", "--starts",
-                                   "1", "--pose-objective", "velocity", "--json"])
-    assert res.exit_code == 0, res.output
-    doc = json.loads(res.output)
-    pytest.importorskip("jsonschema", reason="needs pip install ftdesign[test]")
-    validate(doc)
-    o = doc["optimization"]
-    assert o["objective"] == "fault_tolerance_velocity"
-    assert o["fault_tolerance_velocity"] >= o["start_fault_tolerance_velocity"]

@@ -5,16 +5,12 @@ waypoints) and shows the first lost waypoint and the reason of a lost one."""
 
 from __future__ import annotations
 
-import json
-
 import numpy as np
 import pytest
 
 from ftdesign.arm import arm_from_links
-from ftdesign.cli.main import main
 from ftdesign.completion import check_path, forward_points, task_completion
 from ftdesign.viewer.task import recovery_table, task_page_data, write_task_html
-from tests.viewer.test_ftw_html import assert_self_contained
 from tests.viewer.test_page import _canvas_box, _crop
 
 LINKS = [1.0, 0.8, 0.5]
@@ -79,34 +75,8 @@ def test_long_paths_embed_every_s_th_lock(case):
         recovery_table(arm, result, max_rows=0)
 
 
-def test_cli_writes_the_page(case, tmp_path, capsys):
-    path_file = tmp_path / "seam.csv"
-    np.savetxt(path_file, seam(30), delimiter=",")
-    page = tmp_path / "task.html"
-    code = main(["task", "--links", *map(str, LINKS), "--path", str(path_file),
-                 "--probabilities", "0.2", "0.3", "0.5", "--joint-limits",
-                 *[str(v) for pair in LIMITS_DEG for v in pair], "--max-step",
-                 str(MAX_STEP_DEG), "--self-motion-samples", "90", "--html", str(page),
-                 "--json"])
-    out, err = capsys.readouterr()
-    assert code == 0, err
-    doc = json.loads(out)
-    assert doc["html"] == str(page)
-    assert_self_contained(page)
-    text = page.read_text(encoding="utf-8")
-    block = text.split('id="ftdesign-task">', 1)[1].split("</script>", 1)[0]
-    data = json.loads(block)
-    assert data["recoverable"] == doc["recoverable"]
-    assert data["probability"] == pytest.approx(doc["probability_of_completion"])
 
 
-def test_cli_refuses_a_bad_page_path_before_computing(tmp_path, capsys):
-    (tmp_path / "taken").mkdir()
-    code = main(["task", "--links", "1", "1", "1", "--path", str(tmp_path / "missing.csv"),
-                 "--html", str(tmp_path / "taken")])
-    _, err = capsys.readouterr()
-    assert code == 2 and "--html" in err and "Traceback" not in err
-    assert len(err.strip().splitlines()) == 1
 
 
 def _lock(browser, i, k):

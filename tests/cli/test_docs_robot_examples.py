@@ -17,7 +17,7 @@ import pytest
 
 from ftdesign.cli.main import main
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 DOC = ROOT / "docs" / "analyze-your-robot.md"
 SCENE = ROOT / "docs" / "examples" / "mjcf" / "scene.xml"
 XACRO = ROOT / "docs" / "examples" / "xacro" / "arm.urdf.xacro"

@@ -180,3 +180,21 @@ def test_joint_velocity_needs_limits_and_one_value_per_joint(capsys, tmp_path):
     assert main(["analyze", "--jacobian", str(f), "--velocity-limits", "1", "1", "1",
                  "--joint-velocity", "0", "1"]) == 2
     assert "one value per joint (3), got 2" in capsys.readouterr().err
+
+
+@needs_example_robots
+def test_cli_pose_objective(panda_urdf):
+    from ftdesign.cli.main import cli
+    from ftdesign.schemas import validate
+
+    res = CliRunner().invoke(cli, ["analyze", "--urdf", panda_urdf, "--ee", "panda_hand_tcp",
+                                   "--task", "position", "--samples", "30", "--velocity-limits",
+                                   "file", "--optimize-pose", "0.4", "0.1", "0.5", "--starts",
+                                   "1", "--pose-objective", "velocity", "--json"])
+    assert res.exit_code == 0, res.output
+    doc = json.loads(res.output)
+    pytest.importorskip("jsonschema", reason="needs pip install ftdesign[test]")
+    validate(doc)
+    o = doc["optimization"]
+    assert o["objective"] == "fault_tolerance_velocity"
+    assert o["fault_tolerance_velocity"] >= o["start_fault_tolerance_velocity"]
