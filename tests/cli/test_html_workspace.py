@@ -23,6 +23,7 @@ planar_result = pages.planar_result  # the fixture
 
 
 def test_workspace_html_planar(capsys, tmp_path, planar_result):
+    pytest.importorskip("jsonschema", reason="needs pip install ftdesign[test]")  # validate
     page = tmp_path / "ftw.html"
     code, out, err = run(capsys, "workspace", "--links", 1, 1, 1, "--artificial-limits",
                          *np.ravel(LIMITS_DEG), "--probabilities", 0.2, 0.3, 0.5,
@@ -53,6 +54,7 @@ def test_workspace_html_text_output(capsys, tmp_path):
 
 
 def test_workspace_html_spatial(capsys, tmp_path):
+    pytest.importorskip("jsonschema", reason="needs pip install ftdesign[test]")  # validate
     dh = tmp_path / "arm.csv"
     dh.write_text("a,alpha,d,qmin,qmax\n0,1.5707963,0.3,-2,2\n0.4,0,0,-1.5,1.5\n"
                   "0.3,0,0,-2,2\n0.2,1.5707963,0,-2,2\n")
@@ -84,6 +86,7 @@ def family_design(tmp_path_factory):
 
 
 def test_family_html_shows_the_recommended_member(capsys, tmp_path, family_design):
+    pytest.importorskip("jsonschema", reason="needs pip install ftdesign[test]")  # validate
     page = tmp_path / "family.html"
     code, out, err = run(capsys, "family", family_design, "--preset", "quick", "--workers", 1,
                          "--html", page, "--json")

@@ -24,6 +24,7 @@ def path_csv(tmp_path):
 
 
 def run_json(capsys, *args):
+    pytest.importorskip("jsonschema", reason="needs pip install ftdesign[test]")  # validate
     code = main(["task", *args, "--json"])
     out = capsys.readouterr()
     assert code == 0, out.err

@@ -36,6 +36,7 @@ def dh_arm(tmp_path):
 
 
 def run_json(capsys, *args):
+    pytest.importorskip("jsonschema", reason="needs pip install ftdesign[test]")  # validate
     code = main(["task", *args, "--json"])
     out = capsys.readouterr()
     assert code == 0, out.err
