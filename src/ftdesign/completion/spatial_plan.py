@@ -36,6 +36,7 @@ from .plan import _probability as probability_from
 from .reach import reach_bound, upper_recoverable
 from .result import TaskCompletion
 from .spatial import (
+    NOT_FOUND,
     TWO_PI,
     SpatialTracking,
     _pose_distance,
@@ -208,6 +209,8 @@ def evaluate_spatial(track: SpatialTracking, path: TaskPath, trajectory: ArrayLi
                                                  indexing="ij"))
     status, first_failed, rec = search_recoveries(track, targets, q[kk], ii, kk, bound=bound,
                                                   backend=backend, progress=progress)
+    bad, where = _reverified(track, targets, rec, kk, status == 0)
+    status[bad], first_failed[bad] = NOT_FOUND, where[bad]
     S = np.ones((K, n), dtype=bool)
     first = np.full((K, n), -1, dtype=np.intp)
     why = np.zeros((K, n), dtype=np.int8)
@@ -223,6 +226,30 @@ def evaluate_spatial(track: SpatialTracking, path: TaskPath, trajectory: ArrayLi
                           recoverable_upper=S_up, recoveries=recoveries,
                           settings={"reach_radius": bound.radius
                                     if np.isfinite(bound.radius) else None})
+
+
+def _reverified(track: SpatialTracking, targets: NDArray[np.float64],
+                rec: NDArray[np.float64], k: NDArray[np.intp], found: NDArray[np.bool_]
+                ) -> tuple[NDArray[np.bool_], NDArray[np.intp]]:
+    """Check every found recovery once more with the chain's reference kinematics (the
+    ``numpy`` route, e.g. pinocchio for a URDF, not the compiled kernels the search used):
+    which fail, and at which waypoint."""
+    bad = np.zeros(found.size, dtype=bool)
+    where = np.full(found.size, -1, dtype=np.intp)
+    items = np.flatnonzero(found)
+    if items.size == 0:
+        return bad, where
+    K = targets.shape[0]
+    b, j = np.nonzero(np.arange(K)[None, :] > k[items, None])
+    if b.size == 0:
+        return bad, where
+    with use_backend("numpy"):
+        T = np.asarray(track.chain.forward_kinematics(rec[items[b], j]), dtype=float)
+    miss = _pose_distance(T, targets[j], track.full) > ATOL_COMPLETION_FK
+    for bb, jj in zip(items[b[miss]], j[miss], strict=True):
+        if not bad[bb]:
+            bad[bb], where[bb] = True, jj
+    return bad, where
 
 
 def _step_value(track: SpatialTracking) -> float:
