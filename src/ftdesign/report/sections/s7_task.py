@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from ...arm import arm_from_links
+from ...arm import arm_from_chain, arm_from_links
 from ...completion import (
     REASONS,
     check_path,
@@ -18,8 +18,12 @@ from ...completion import (
     recovery_trajectory,
     task_completion,
 )
+from ...completion.spatial import targets_from_path, verify_recovery
+from ...completion.spatial_plan import check_spatial_tracking, evaluate_spatial, plan_spatial
 from ...ftw import failure_tolerant_workspace
 from ...ftw.literature import LOCAL_DESIGNS
+from ...interop.dh import dh_chain
+from ...kinematics import DHLink, DHRobot
 from ...paper_data import FIG1_PROBABILITIES
 from ...plotting.completion import plot_completion_convergence, plot_recoverable, plot_task_path
 from ...tolerances import ATOL_COMPLETION_FK, ATOL_COMPLETION_STEP, ATOL_EXACT_CONSTRUCTION
@@ -37,11 +41,13 @@ WHERE = "beyond the paper"
 #: reliability map drawn under the path (None: the arm alone, quick mode's CPU budget).
 SETTINGS: dict[str, dict[str, Any]] = {
     "quick": {"waypoints": 60, "samples": 90, "starts": 0, "convergence": (90,),
-              "map_resolution": None},
+              "map_resolution": None, "spatial": (16, 8)},
     "default": {"waypoints": 60, "samples": 180, "starts": 2,
-                "convergence": (45, 90, 180, 360), "map_resolution": 128},
+                "convergence": (45, 90, 180, 360), "map_resolution": 128,
+                "spatial": (30, 16)},
     "full": {"waypoints": 100, "samples": 360, "starts": 8,
-             "convergence": (90, 180, 360, 720), "map_resolution": 192},
+             "convergence": (90, 180, 360, 720), "map_resolution": 192,
+             "spatial": (60, 32)},
 }
 
 #: The arm: the paper's Fig. 1 design for equal failure probabilities (total length 1).
@@ -53,10 +59,20 @@ JOINT_LIMITS_DEG = ((-170.0, 170.0), (-150.0, 150.0), (-150.0, 150.0))
 #: Largest joint step between consecutive waypoints, degrees.
 MAX_STEP_DEG = 8.0
 
-#: The 7R part waits for the spatial route of ``task_completion`` (issue 22).
-SPATIAL_PENDING = ("The 7R part of this section (a spatial arm's lower and upper bounds) is "
-                   "pending: it waits for the spatial route of the task-completion entry "
-                   "point.")
+#: The 7R: an anthropomorphic spherical-shoulder, spherical-wrist arm (standard DH, the
+#: geometry of a KUKA LBR iiwa 7 R800), a, alpha, d per joint (metres, radians).
+SRS_7R = ((0.0, -np.pi / 2, 0.34), (0.0, np.pi / 2, 0.0), (0.0, np.pi / 2, 0.4),
+          (0.0, -np.pi / 2, 0.0), (0.0, -np.pi / 2, 0.4), (0.0, np.pi / 2, 0.0),
+          (0.0, 0.0, 0.126))
+
+#: Its physical joint ranges C, +- degrees.
+SRS_LIMITS_DEG = (170.0, 120.0, 170.0, 120.0, 170.0, 120.0, 175.0)
+
+#: The configuration at the middle of its seam, radians.
+SRS_MIDDLE = (0.0, 0.6, 0.0, -1.2, 0.0, 0.8, 0.0)
+
+#: Largest joint step of the 7R between waypoints, degrees.
+SRS_MAX_STEP_DEG = 10.0
 
 
 def seam(K: int) -> np.ndarray:
@@ -139,14 +155,7 @@ def _figures(ctx, cfg, arm, path, naive, plan, placed, convergence):
                  fontsize=9)
     plot_recoverable(plan, s2)
     s2.set_ylabel("locked joint (fraction)")
-    handles = {}
-    for ax in (s1, s2):  # one legend for both strips, below them
-        legend = ax.get_legend()
-        for h, t in zip(legend.legend_handles, legend.get_texts(), strict=True):
-            handles.setdefault(t.get_text(), h)
-        legend.remove()
-    strips.legend(list(handles.values()), list(handles), loc="outside lower center",
-                  ncol=len(handles), fontsize=8, frameon=False)
+    _one_legend(strips, (s1, s2))
     s2.set_title(f"planned trajectory: S_i(k), P(complete) = {plan.probability:.3f}",
                  fontsize=9)
     design = "the paper's Fig. 1 design for equal probabilities"
@@ -172,6 +181,136 @@ def _figures(ctx, cfg, arm, path, naive, plan, placed, convergence):
                                     "s7_task_convergence", "The planned P(complete) against "
                                     "the self-motion samples per waypoint", where=WHERE))
     return refs
+
+
+def srs_arm():
+    """The 7R arm (full task, equal probabilities) of the spatial part."""
+    lim = np.radians(SRS_LIMITS_DEG)
+    robot = DHRobot(tuple(DHLink(a, alpha, d) for a, alpha, d in SRS_7R), name="SRS 7R")
+    return arm_from_chain(dh_chain(robot, -lim, lim), probabilities=[1.0] * len(SRS_7R),
+                          task="full")
+
+
+def pose_seam(chain, K: int) -> np.ndarray:
+    """A seam of ``K`` poses ``(x y z, rotation vector)``: the tool keeps the orientation it
+    has at :data:`SRS_MIDDLE` while its point sweeps 0.6 m sideways on a gentle arc."""
+    from scipy.spatial.transform import Rotation
+
+    T = np.asarray(chain.forward_kinematics(np.array(SRS_MIDDLE)), dtype=float)
+    s = np.linspace(-1.0, 1.0, K)
+    P = T[:3, 3] + np.stack([0.05 * np.sin(np.pi * s), 0.3 * s, 0.05 * np.cos(np.pi * s)],
+                            axis=1)
+    return np.hstack([P, np.tile(Rotation.from_matrix(T[:3, :3]).as_rotvec(), (K, 1))])
+
+
+def spatial_rows(track, path, naive, plan, again) -> list[ResultRow]:
+    """The 7R's rows: both bounds ordered, the plan against the first feasible trajectory
+    and against its own evaluation, and every counted recovery verified by FK."""
+    targets = targets_from_path(path.waypoints, full=True)
+    counted = int(plan.recoverable[:-1].sum())
+    bad = sum(verify_recovery(track, targets, plan.trajectory[k], i, k, rec) != -1
+              for (i, k), rec in (plan.recoveries or {}).items())
+    held = len(plan.recoveries or {})
+    gap = abs(plan.probability - again.probability)
+    name = "7R, full task"
+    return [
+        _row(f"{name}: lower <= upper bound, first feasible trajectory and plan",
+             "lower <= upper", f"[{naive.probability:.4f}, {naive.probability_upper:.4f}], "
+             f"[{plan.probability:.4f}, {plan.probability_upper:.4f}]", "order",
+             naive.probability <= naive.probability_upper
+             and plan.probability <= plan.probability_upper),
+        _row(f"{name}: the plan's lower bound beats the first feasible trajectory's (the plan "
+             "for zero weights)", ">= the first feasible",
+             f"{plan.probability:.4f} >= {naive.probability:.4f} "
+             f"(+{plan.probability - naive.probability:.4f})", "exact on the samples",
+             plan.probability >= naive.probability - ATOL_EXACT_CONSTRUCTION,
+             plan.probability - naive.probability),
+        _row(f"{name}: the plan's lower bound equals its trajectory evaluated afresh",
+             f"{plan.probability:.6f}", f"{again.probability:.6f}",
+             f"abs {ATOL_EXACT_CONSTRUCTION:g}", gap <= ATOL_EXACT_CONSTRUCTION, gap),
+        _row(f"{name}: every lock counted in the lower bound holds a recovery that the "
+             "chain's forward kinematics verifies (pose, joint frozen, steps, C)",
+             f"{counted} verified", f"{held - bad} of {held} verified ({counted} counted)",
+             f"FK {ATOL_COMPLETION_FK:g}", bad == 0 and held == counted, float(bad)),
+    ]
+
+
+def _spatial_part(ctx, cfg):
+    """The 7R: rows, the strip-chart figure, and the text (both bounds)."""
+    K, samples = cfg["spatial"]
+    arm = srs_arm()
+    path = check_path(pose_seam(arm.chain, K), dim=6)
+    track = check_spatial_tracking(arm.chain, task="full", physical_limits=arm.physical_limits,
+                                   artificial_limits=arm.limits_A,
+                                   max_step=np.radians(SRS_MAX_STEP_DEG), samples=samples,
+                                   seed=ctx.seed)
+    w = arm.weights
+    first = plan_spatial(track, path, np.zeros(arm.n))
+    naive = evaluate_spatial(track, path, first.trajectory, w)
+    plan = plan_spatial(track, path, w)
+    again = evaluate_spatial(track, path, plan.trajectory, w)
+    rows = spatial_rows(track, path, naive, plan, again)
+    held = len(plan.recoveries or {})
+    reach = _shoulder_wrist(path)
+    strips = Figure(figsize=(7.5, 6.4), layout="constrained")
+    s1, s2 = strips.subplots(2, 1)
+    for ax, res, label in ((s1, naive, "first feasible trajectory"), (s2, plan, "plan")):
+        plot_recoverable(res, ax)
+        ax.set_ylabel("locked joint (fraction)")
+        ax.set_title(f"7R, {label}: S_i(k) of the lower bound, P in [{res.probability:.3f}, "
+                     f"{res.probability_upper:.3f}]", fontsize=9)
+    _one_legend(strips, (s1, s2))
+    fig = ctx.save_figure(strips, "s7_task_7r_recoverable", "The 7R tracking poses along its "
+                          "seam: S_i(k) of the lower bound (a recovery found and verified) for "
+                          "the first feasible trajectory and for the plan", where=WHERE)
+    text = f"""
+**A 7R arm.** An anthropomorphic 7R (standard DH, spherical shoulder and wrist, the geometry
+of a KUKA LBR iiwa 7 R800; C = +-{', '.join(f'{v:g}' for v in SRS_LIMITS_DEG)} deg, equal
+probabilities) tracks a seam of {K} poses (the tool's orientation fixed, its point moving
+0.6 m sideways), maximum step {SRS_MAX_STEP_DEG:g} deg, {samples} self-motion samples per
+waypoint. With one joint locked, six are left for a six-dimensional task, so a lock is not
+always recoverable. For spatial arms S_i(k) is bounded: the lower bound counts a lock only
+when a recovery was found and verified by the chain's forward kinematics; the upper bound
+loses it only where a later pose is proven out of the locked arm's reach.
+
+- First feasible trajectory: P(complete) in [{naive.probability:.4f},
+  {naive.probability_upper:.4f}].
+- Plan: P(complete) in [**{plan.probability:.4f}**, {plan.probability_upper:.4f}]
+  ({held} recoveries held, each checked by forward kinematics in the rows).
+- A locked elbow (joint 4) fixes the distance from the shoulder (axes 1-3 meet) to the
+  wrist centre (axes 5-7 meet); along the seam that distance runs from {reach[0]:.3f} to
+  {reach[1]:.3f} m, so those locks are truly lost. The lower bound counts them lost; the
+  upper bound, whose reach shells prove only what is beyond the locked arm's reach, cannot.
+- The placement search moves planar paths only (turn and move in the plane), so the 7R has
+  no placement gain here.
+"""
+    params = {"arm": "SRS 7R (standard DH)", "dh": [list(r) for r in SRS_7R],
+              "joint_limits_deg": list(SRS_LIMITS_DEG), "task": "full", "waypoints": K,
+              "samples": samples, "max_step_deg": SRS_MAX_STEP_DEG}
+    return rows, [fig], text, params
+
+
+def _shoulder_wrist(path) -> tuple[float, float]:
+    """Smallest and largest shoulder-to-wrist-centre distance along the 7R's pose seam."""
+    from scipy.spatial.transform import Rotation
+
+    X = path.waypoints
+    tool = Rotation.from_rotvec(X[:, 3:6]).as_matrix()[:, :, 2]
+    wrist = X[:, :3] - SRS_7R[-1][2] * tool
+    d = np.linalg.norm(wrist - np.array([0.0, 0.0, SRS_7R[0][2]]), axis=1)
+    return float(d.min()), float(d.max())
+
+
+def _one_legend(fig, axes) -> None:
+    """One legend of the strips' statuses below them (each axes' own is removed)."""
+    handles = {}
+    for ax in axes:
+        legend = ax.get_legend()
+        for h, t in zip(legend.legend_handles, legend.get_texts(), strict=True):
+            handles.setdefault(t.get_text(), h)
+        legend.remove()
+    fig.legend(list(handles.values()), list(handles), loc="outside lower center",
+               ncol=len(handles), fontsize=8, frameon=False)
 
 
 def _placed_figure(placed, under):
@@ -237,6 +376,9 @@ def run(ctx: ReportContext) -> SectionResult:
                          all(0.0 <= p <= 1.0 for p in convergence[1]),
                          finest - plan.probability))
     figures = _figures(ctx, cfg, arm, path, naive, plan, placed, convergence)
+    spatial_rows, spatial_figures, spatial_text, spatial_params = _spatial_part(ctx, cfg)
+    rows += spatial_rows
+    figures += spatial_figures
     lost = {REASONS[r]: int(c) for r, c in zip(*np.unique(
         plan.reasons[:-1][~plan.recoverable[:-1]], return_counts=True), strict=True)}
     per_joint = ", ".join(f"joint {i + 1}: {f:.3f}" for i, f in enumerate(plan.per_joint))
@@ -277,7 +419,7 @@ The same run with `ftdesign task --html FILE` writes a 3-D page that animates th
 along the seam and locks a chosen joint at the current waypoint: it plays the recovery
 motion, or marks the waypoint where the task is lost and says why.
 
-{SPATIAL_PENDING}
+{spatial_text}
 Mode `{ctx.mode}`, seed {ctx.seed}.
 """
     params = {"mode": ctx.mode, "seed": ctx.seed, "design": DESIGN,
@@ -287,6 +429,6 @@ Mode `{ctx.mode}`, seed {ctx.seed}.
               "max_step_deg": MAX_STEP_DEG, "waypoints": path.size,
               "samples": cfg["samples"], "starts": cfg["starts"],
               "convergence_samples": convergence[0], "map_resolution": cfg["map_resolution"],
-              "spatial": "pending"}
+              "spatial": spatial_params}
     return SectionResult(SECTION_ID, TITLE, text=text, rows=rows, figures=figures,
                          parameters=params)
