@@ -20,11 +20,13 @@ from dataclasses import dataclass, fields
 from typing import Any
 
 __all__ = [
+    "LockRefinement",
     "PlanarErrorBudget",
     "ReferenceRun",
     "SpatialErrorBudget",
     "SpatialRun",
     "ThinSet",
+    "VolumeIntervals",
     "VoxelCounts",
 ]
 
@@ -141,6 +143,81 @@ class VoxelCounts:
 
 
 @dataclass(frozen=True)
+class LockRefinement:
+    """What the adaptive lock sampling of a spatial result did.
+
+    Attributes
+    ----------
+    levels : int
+        Bisection levels run (at most the ``lock_refinement`` asked for).
+    max_levels : int
+        The levels asked for.
+    lock_angles : tuple of int
+        Lock angles sampled per joint in the end.
+    added : tuple of int
+        Of which added by bisection.
+    min_gap : tuple of float
+        The smallest gap per joint (radians or metres): the first gap over
+        ``2 ** max_levels``.
+    undecided_voxels : VoxelCounts
+        Voxels of each counted set still doubtful at the minimum gap (counted only on the
+        outer side of the intervals).
+    """
+
+    levels: int
+    max_levels: int
+    lock_angles: tuple[int, ...]
+    added: tuple[int, ...]
+    min_gap: tuple[float, ...]
+    undecided_voxels: VoxelCounts
+
+    def to_dict(self) -> dict[str, Any]:
+        return _as_dict(self)
+
+
+@dataclass(frozen=True)
+class VolumeIntervals:
+    """``[inner, outer]`` around each reported measure, with its terms.
+
+    ``inner = V - (lock_excess + grid)`` and ``outer = V + (ik_allowance + grid)``, inner
+    clipped at 0: lock sampling makes a T_i too large (its doubtful voxels lower inner),
+    inverse-kinematics misses make it too small (they raise outer), grid counting is
+    two-sided. Sets in the order W(A), FTW(A), W(A) ∩ T_i(A) per joint; R(A) = sum_i w_i
+    |W ∩ T_i| gets the weighted sums.
+
+    Attributes
+    ----------
+    pre_failure, ftw : (float, float)
+    tolerant : tuple of (float, float)
+    expected_tolerant : (float, float)
+    lock_excess, ik_allowance, grid : tuple of float
+        The terms per set (W, FTW, then each W ∩ T_i).
+    ik_audit : tuple of (int, int)
+        Per set (W, then each T_i), the inverse-kinematics failures re-checked by the
+        per-point search and how many of them it reached.
+    """
+
+    pre_failure: tuple[float, float]
+    ftw: tuple[float, float]
+    tolerant: tuple[tuple[float, float], ...]
+    expected_tolerant: tuple[float, float]
+    lock_excess: tuple[float, ...]
+    ik_allowance: tuple[float, ...]
+    grid: tuple[float, ...]
+    ik_audit: tuple[tuple[int, int], ...]
+
+    def keys(self) -> dict[str, Any]:
+        """The document's ``*_interval`` keys."""
+        return {"pre_failure_area_interval": list(self.pre_failure),
+                "tolerant_area_interval": [list(t) for t in self.tolerant],
+                "ftw_area_interval": list(self.ftw),
+                "expected_tolerant_area_interval": list(self.expected_tolerant)}
+
+    def to_dict(self) -> dict[str, Any]:
+        return _as_dict(self)
+
+
+@dataclass(frozen=True)
 class SpatialErrorBudget:
     """The terms of a spatial result's error estimate and of its pessimistic bound.
 
@@ -167,6 +244,10 @@ class SpatialErrorBudget:
         Boundary voxels of each set plus its lock-sampling layer.
     volume_error_bound : float
         The largest of ``error_bound_voxels``, in volume: the pessimistic bound.
+    intervals : VolumeIntervals, optional
+        ``[inner, outer]`` of every reported volume.
+    lock_refinement : LockRefinement, optional
+        What the adaptive lock sampling did.
     """
 
     grid_error: float
@@ -179,6 +260,8 @@ class SpatialErrorBudget:
     lock_sampling_bound: float
     error_bound_voxels: VoxelCounts
     volume_error_bound: float
+    intervals: VolumeIntervals | None = None
+    lock_refinement: LockRefinement | None = None
 
     @property
     def total(self) -> float:

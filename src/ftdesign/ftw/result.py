@@ -393,6 +393,9 @@ class FailureTolerantWorkspace:
             "grid": self.grid.to_dict(),
             "details": self.details(),
         }
+        intervals = getattr(self.budget, "intervals", None)
+        if intervals is not None:  # spatial results: [inner, outer] of every measure
+            doc.update(intervals.keys())
         if masks:
             doc["masks"] = {
                 "pre_failure": self.pre_failure.astype(np.uint8).tolist(),

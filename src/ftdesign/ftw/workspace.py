@@ -46,6 +46,7 @@ def failure_tolerant_workspace(
     progress: ProgressCallback | None = None,
     workers: int = 1,
     scheduler: str | None = None,
+    lock_refinement: int | None = None,
 ) -> FailureTolerantWorkspace:
     """W(A), every T_i(A), FTW(A), rho and R(A) of an arm, on a grid.
 
@@ -65,6 +66,10 @@ def failure_tolerant_workspace(
     workers, scheduler
         Spatial arms: local worker processes, or a dask.distributed scheduler address
         (the same answer either way). A planar arm is computed in one process.
+    lock_refinement : int, optional
+        Spatial arms: bisection levels of the adaptive lock sampling (default 0, the
+        ``lock_samples`` angles only); the record's ``budget.intervals`` give
+        ``[inner, outer]`` of every volume either way.
 
     Returns
     -------
@@ -82,15 +87,15 @@ def failure_tolerant_workspace(
     arm = _check_arm(arm)
     progress = progress or no_progress
     if arm.is_planar:
-        if workers != 1 or scheduler is not None:
-            raise ValueError("workers and scheduler are for spatial arms; a planar arm is "
-                             "computed in one process")
+        if workers != 1 or scheduler is not None or lock_refinement is not None:
+            raise ValueError("workers, scheduler and lock_refinement are for spatial arms; a "
+                             "planar arm is computed in one process")
         kw = {} if lock_samples is None else {"lock_samples": lock_samples}
         return planar_ftw(arm.link_lengths, arm.probabilities, **_limits(arm),
                           resolution=PLANAR_RESOLUTION if resolution is None else resolution,
                           progress=progress, **kw)
-    kw = {k: v for k, v in (("resolution", resolution), ("lock_samples", lock_samples))
-          if v is not None}
+    kw = {k: v for k, v in (("resolution", resolution), ("lock_samples", lock_samples),
+                            ("lock_refinement", lock_refinement)) if v is not None}
     return spatial_workspace(arm.chain, arm.probabilities, **_limits(arm), seed=seed,
                              progress=progress, scheduler=scheduler,
                              workers=workers, **kw)

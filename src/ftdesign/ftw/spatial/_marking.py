@@ -120,6 +120,9 @@ class UnitResult:
     pair_starts : ndarray of float16, shape (m, STARTS, n)
         Their inverse-kinematics starts (full configurations, lock angle included; NaN
         rows where fewer witnesses exist).
+    hits : ndarray of uint8, shape (len(k), ceil(n_cells / 8))
+        The raw hits of each lock angle, bit-packed (``np.packbits``): what the margins of
+        the adaptive lock sampling are measured on.
     stats : dict
         ``points`` marked, ``outside`` (points beyond the grid box, dropped),
         ``distal`` (cloud sizes), ``proximal`` (motions used).
@@ -136,6 +139,7 @@ class UnitResult:
     pair_k: NDArray[np.intp]
     pair_hit: NDArray[np.bool_]
     pair_starts: NDArray[np.float16]
+    hits: NDArray[np.uint8]
     stats: dict[str, Any] = field(default_factory=dict)
 
 
@@ -355,6 +359,7 @@ def mark_unit(sc: ScrewChain, grid: WorkspaceGrid, plan: SetPlan,
     hit_all = np.ones(n_cells, bool)
     hit_even = np.ones(n_cells, bool)
     pairs: list[_Pairs] = []
+    packed = []
     stats: dict[str, Any] = {"points": 0, "outside": 0, "distal": [], "proximal": []}
     for k in np.asarray(k_indices, np.intp):
         value = float(plan.lock_values[k])
@@ -365,6 +370,7 @@ def mark_unit(sc: ScrewChain, grid: WorkspaceGrid, plan: SetPlan,
         stats["outside"] += outside
         stats["distal"].append(int(X.shape[0]))
         stats["proximal"].append(int(R.shape[0]))
+        packed.append(np.packbits(hit))
         hit3 = hit.reshape(shape)
         dil = ndimage.binary_dilation(hit3, _CUBE).reshape(-1)
         ero = ndimage.binary_erosion(hit3, _CUBE, border_value=0).reshape(-1)
@@ -388,4 +394,6 @@ def mark_unit(sc: ScrewChain, grid: WorkspaceGrid, plan: SetPlan,
                       hit_all, hit_even, np.concatenate([pr.cell for pr in pairs]),
                       np.concatenate([pr.k for pr in pairs]),
                       np.concatenate([pr.hit for pr in pairs]),
-                      np.concatenate([pr.starts for pr in pairs]), stats)
+                      np.concatenate([pr.starts for pr in pairs]),
+                      np.stack(packed) if packed else np.zeros((0, (n_cells + 7) // 8),
+                                                               np.uint8), stats)

@@ -40,7 +40,7 @@ from ._ik import solve
 from ._kinematics import ScrewChain
 
 __all__ = ["ESCALATION_POOL_FACTOR", "ESCALATION_STARTS", "NEAR_FACTOR", "PointMembership",
-           "memberships", "point_memberships"]
+           "memberships", "point_memberships", "reach_locked"]
 
 #: Iterations of the per-point damped least squares, per start.
 POINT_ITERATIONS = 60
@@ -234,3 +234,56 @@ def memberships(arm: SpatialArm, targets: NDArray[np.float64],
     """
     m = point_memberships(arm, targets, lams, pool, starts, seed, tol, progress=progress)
     return m.in_pre_failure, m.tolerant
+
+
+def _reach_flat(sc: ScrewChain, targets: NDArray[np.float64], starts: NDArray[np.float64],
+                free: NDArray[np.bool_], lo: NDArray[np.float64], hi: NDArray[np.float64],
+                tol: float) -> NDArray[np.bool_]:
+    """Every (target, start) pair as its own problem, in one batch: reached from any."""
+    k, s, n = starts.shape
+    ok = solve(sc, np.repeat(targets, s, axis=0), starts.reshape(k * s, 1, n), free, lo, hi,
+               tol)[0]
+    return ok.reshape(k, s).any(axis=1)
+
+
+def reach_locked(arm: SpatialArm, targets: NDArray[np.float64], joint: int,
+                 values: NDArray[np.float64], pool: int, starts: int, seed: int, tol: float
+                 ) -> NDArray[np.bool_]:
+    """Whether each target is reached with joint ``joint`` locked at its own ``values[j]``
+    and the others free in C (``joint = -1``: every joint free in A), from the starts of
+    :func:`point_memberships`' pools (``starts`` spread in joint space, then twice as
+    many from a larger pool), all problems in one batch. What the voxel
+    route's inverse-kinematics misses are audited with."""
+    n = arm.n
+    sc = arm.screw
+    targets = np.asarray(targets, float)
+    k = len(targets)
+    free = np.ones(n, bool)
+    if joint < 0:
+        A = np.asarray(arm.artificial_limits)
+        groups = [(np.arange(k), _Pool(sc, A, free, np.zeros(n), pool, seed, 11),
+                   _Pool(sc, A, free, np.zeros(n), ESCALATION_POOL_FACTOR * pool, seed, 12))]
+        lo, hi = A[:, 0], A[:, 1]
+    else:
+        free[joint] = False
+        C = np.asarray(arm.physical_limits)
+        S = np.asarray(arm.sampling_limits)
+        lo = np.where(free, C[:, 0], -np.inf)
+        hi = np.where(free, C[:, 1], np.inf)
+        values = np.asarray(values, float)
+        groups = []
+        for j, lam in enumerate(np.unique(values)):
+            fixed = np.zeros(n)
+            fixed[joint] = lam
+            stream = 10 ** 6 + 2 * (1000 * joint + j)
+            groups.append((np.flatnonzero(values == lam),
+                           _Pool(sc, S, free, fixed, pool, seed, stream),
+                           _Pool(sc, S, free, fixed, ESCALATION_POOL_FACTOR * pool, seed,
+                                 stream + 1)))
+    more = 2 * starts
+    st = np.full((k, starts + more, n), np.nan)
+    for rows, small, large in groups:
+        if rows.size:
+            st[rows, :starts] = small.starts(targets[rows], starts)
+            st[rows, starts:] = large.starts(targets[rows], more)
+    return _reach_flat(sc, targets, st, free, lo, hi, tol)

@@ -48,6 +48,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Iterable
 from concurrent.futures import Executor
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -59,7 +60,13 @@ from ...kinematics.chain import KinematicChain
 from ...probabilities import probabilities_or_equal, weights_from_probabilities
 from ...progress import ProgressCallback, no_progress
 from ...tolerances import ATOL_FTW_ANGLE, RTOL_IK_MEMBERSHIP
-from ..budget import SpatialErrorBudget, SpatialRun, VoxelCounts
+from ..budget import (
+    LockRefinement,
+    SpatialErrorBudget,
+    SpatialRun,
+    VolumeIntervals,
+    VoxelCounts,
+)
 from ..grid import WorkspaceGrid, boundary_cells, grid_error_estimate
 from ..result import FailureTolerantWorkspace
 from ._arm import (
@@ -72,9 +79,11 @@ from ._arm import (
     moving_joints,
     spatial_grid,
 )
+from ._bounds import doubtful_gaps, margins, member_mask, set_terms
 from ._ik import reachable
 from ._kinematics import ScrewChain
 from ._marking import STARTS, SetPlan, UnitResult, choose_split, mark_unit
+from ._pointwise import reach_locked
 
 __all__ = ["IK_CHUNK", "POINTS_PER_VOXEL", "spatial_workspace"]
 
@@ -87,6 +96,15 @@ DISTAL_SAMPLES = 1 << 14
 
 #: (voxel, lock angle) inverse-kinematics problems per unit of work.
 IK_CHUNK = 8192
+
+#: Inverse-kinematics failures per set re-checked by the per-point search (the audit that
+#: sizes the outer side of the intervals)...
+AUDIT_PAIRS = 32
+
+#: ... each from a pool of this many configurations per lock angle, with this many starts
+#: spread in joint space (and twice as many from a pool four times larger).
+AUDIT_POOL = 2048
+AUDIT_STARTS = 4
 
 
 def _with_split(sc: ScrewChain, grid, plan: SetPlan, moving: NDArray[np.bool_],
@@ -131,14 +149,15 @@ def _combine(units: Iterable[UnitResult]) -> dict[str, Any]:
     keep = keep[np.lexsort((ks[keep], hit[keep], cells[keep]))]
     return {"sure": sure, "candidate": cand, "candidate_even": cand_even, "hit_all": hit_all,
             "hit_even": hit_even,
-            "cells": cells[keep], "k": ks[keep], "starts": starts[keep],
+            "cells": cells[keep], "k": ks[keep], "starts": starts[keep], "hit": hit[keep],
+            "hits": np.concatenate([u.hits for u in units]),
             "points": sum(u.stats["points"] for u in units),
             "outside": sum(u.stats["outside"] for u in units)}
 
 
 def _refine(ex: Executor | None, arm: SpatialArm, grid, plans: list[SetPlan],
-            sets: dict[int, dict[str, Any]], tick: Callable[[], None], total: list[int]
-            ) -> tuple[dict[int, NDArray], dict[int, NDArray], int]:
+            sets: dict[int, dict[str, Any]], tick: Callable[[], None], total: list[int],
+            halving: bool = True) -> tuple[dict[int, NDArray], dict[int, NDArray], int]:
     """Decide the uncertain (voxel, lock angle) pairs by inverse kinematics.
 
     A voxel is in T_i when every one of its pairs is reachable, so the pairs are tried in
@@ -148,7 +167,9 @@ def _refine(ex: Executor | None, arm: SpatialArm, grid, plans: list[SetPlan],
     T_i decided on the even lock angles alone, their unevaluated even pairs.
 
     Returns the masks ``{locked: T}``, ``{locked: T on even lock angles}`` and the number
-    of inverse-kinematics problems solved.
+    of inverse-kinematics problems solved; each set's ``sets[locked]["result"]`` receives
+    its pairs' answers (1 reached, 0 not, -1 not tried). Without ``halving`` phase (3) is
+    skipped (lock angles added by the adaptive refinement).
     """
     sc = arm.screw
     n = arm.n
@@ -201,7 +222,7 @@ def _refine(ex: Executor | None, arm: SpatialArm, grid, plans: list[SetPlan],
     phase(lambda lk: np.flatnonzero(primary(lk) & (state[lk]["res"] < 0)
                                     & ~failed(lk)[sets[lk]["cells"]]))
     masks = {p.locked: sets[p.locked]["candidate"] & ~failed(p.locked) for p in plans}
-    W = masks[-1]
+    W = masks.get(-1)
 
     def secondary(locked: int) -> NDArray[np.intp]:
         if locked < 0:
@@ -210,10 +231,177 @@ def _refine(ex: Executor | None, arm: SpatialArm, grid, plans: list[SetPlan],
         want = W & st["candidate_even"] & ~masks[locked] & ~failed(locked, True)
         return np.flatnonzero(sg["even"] & (sg["res"] < 0) & want[st["cells"]])
 
-    phase(secondary)
+    if halving:
+        phase(secondary)
+    for plan in plans:
+        sets[plan.locked]["result"] = state[plan.locked]["res"]
     masks_even = {p.locked: sets[p.locked]["candidate_even"] & ~failed(p.locked, True)
                   for p in plans}
     return masks, masks_even, evaluated
+
+
+@dataclass(frozen=True, eq=False)
+class _Adapted:
+    """What the adaptive lock sampling did (:func:`_adapt`).
+
+    Attributes
+    ----------
+    lock_values : tuple of ndarray
+        Every lock angle sampled per joint, sorted.
+    undecided : tuple of ndarray of bool, shape (n_cells,)
+        Per joint, the voxels of W(A) ∩ T_i(A) still doubtful at the minimum gap.
+    min_gap : tuple of float
+        The smallest gap bisected to, per joint.
+    levels : int
+        Bisection levels run.
+    max_levels : int
+        The ``lock_refinement`` asked for.
+    added : tuple of int
+        Lock angles added per joint.
+    ik_problems : int
+        Inverse-kinematics problems solved at the added angles.
+    """
+
+    lock_values: tuple[NDArray[np.float64], ...]
+    undecided: tuple[NDArray[np.bool_], ...]
+    min_gap: tuple[float, ...]
+    levels: int
+    max_levels: int
+    added: tuple[int, ...]
+    ik_problems: int
+
+
+def _period(arm: SpatialArm, i: int) -> float | None:
+    lo, hi = arm.artificial_limits[i]
+    full = arm.screw.revolute[i] and hi - lo >= 2 * np.pi - ATOL_FTW_ANGLE
+    return 2 * np.pi if full else None
+
+
+def _adapt(ex: Executor | None, arm: SpatialArm, grid: WorkspaceGrid, plans: list[SetPlan],
+           sets: dict[int, dict[str, Any]], masks: dict[int, NDArray[np.bool_]],
+           depth_levels: int, refine: bool, seed: int, chunk: int, tick: Callable[[], None],
+           total: list[int]) -> _Adapted:
+    """Bisect the doubtful lock-angle gaps (:func:`._bounds.doubtful_gaps`)
+    ``depth_levels`` levels deep, narrowing ``masks`` (the T_i, in place) by each added angle's set.
+
+    Only the doubtful voxels are tested at an added angle: a voxel deeper than
+    ``speed_i * gap / 2`` at both ends of its gap lies in every set between them. So the
+    added angles narrow T_i inside W(A) only (the reported measures are of W ∩ T_i)."""
+    n = arm.n
+    shape, nc, h = grid.shape, grid.n_cells, grid.cell_size
+    speeds = joint_speeds(arm, seed)
+    W = masks[-1]
+    lams = [np.asarray(plans[i + 1].lock_values, float) for i in range(n)]
+    first = [_lock_step(arm, lams[i], i) for i in range(n)]
+    pad = int(np.ceil(max([speeds[i] * first[i] / 2 for i in range(n)] + [0.0]) / h)) + 2
+    region = [np.flatnonzero(W & masks[i]) for i in range(n)]
+
+    def depth(st: dict[str, Any], i: int, k: int, member: NDArray[np.bool_] | None = None
+              ) -> NDArray[np.float32]:
+        m = member_mask(st["hits"][k], nc, st["cells"], st["k"], st["result"], k)
+        return margins(m if member is None else m | member, region[i], shape, h, pad)
+
+    deep = [[depth(sets[i], i, k) for k in range(sets[i]["hits"].shape[0])]
+            for i in range(n)]
+    min_gap = tuple(first[i] / 2 ** depth_levels for i in range(n))
+    undecided = [np.zeros(nc, bool) for _ in range(n)]
+    added = [0] * n
+    ik = 0
+    levels = 0
+    for level in range(depth_levels + 1):
+        new: list[list[tuple[float, int, int, float, NDArray[np.bool_]]]] = [[] for _ in
+                                                                             range(n)]
+        tested = [np.zeros(nc, bool) for _ in range(n)]
+        for i in range(n):
+            undecided[i] = np.zeros(nc, bool)
+            if lams[i].size < 2:
+                continue
+            und = np.zeros(region[i].size, bool)
+            period = _period(arm, i)
+            for a, b, la, lb, doubt in doubtful_gaps(lams[i], deep[i], masks[i][region[i]],
+                                                     float(speeds[i]), period):
+                if level < depth_levels and lb - la > min_gap[i] * (1 + 1e-9):
+                    mid = (la + lb) / 2
+                    lo = float(arm.artificial_limits[i, 0])
+                    mid = mid - period if period and mid >= lo + period else mid
+                    new[i].append((mid, a, b, float(speeds[i]) * (lb - la) / 2, doubt))
+                    tested[i][region[i][doubt]] = True
+                else:
+                    und |= doubt
+            undecided[i][region[i][und]] = True
+        if not any(new):
+            break
+        levels = level + 1
+        todo = [replace(plans[i + 1], lock_values=np.array([m[0] for m in new[i]]))
+                for i in range(n) if new[i]]
+        more = _mark(ex, arm, grid, todo, chunk, tick, total, {})
+        for p in todo:  # only doubtful voxels can leave T_i at the new angles
+            more[p.locked]["candidate"] &= tested[p.locked]
+        if refine:
+            got, _, solved = _refine(ex, arm, grid, todo, more, tick, total, halving=False)
+            ik += solved
+            for p in todo:
+                ik += _second_chance(arm, grid, p, more[p.locked], seed)
+                got[p.locked] = more[p.locked]["candidate"] & ~_failed_cells(
+                    more[p.locked], nc)
+        else:
+            got = {p.locked: more[p.locked]["hit_all"] for p in todo}
+            for p in todo:
+                more[p.locked]["result"] = np.full(more[p.locked]["cells"].size, -1, np.int8)
+        for p in todo:
+            i = p.locked
+            masks[i] = masks[i] & (got[i] | ~tested[i])
+            for j, (_, a, b, half, doubt) in enumerate(new[i]):
+                # a voxel deep enough at both ends is in the set at the middle, at least
+                # (its depth at an end - the point's travel over half the gap) deep
+                sure = np.zeros(nc, bool)
+                sure[region[i][~doubt]] = True
+                est = depth(more[i], i, j, sure)
+                deep[i].append(np.maximum(est, np.maximum(deep[i][a], deep[i][b]) - half))
+            lams[i] = np.append(lams[i], p.lock_values)
+            added[i] += int(p.lock_values.size)
+    return _Adapted(tuple(np.sort(v) for v in lams), tuple(undecided), min_gap, levels,
+                    depth_levels, tuple(added), ik)
+
+
+def _failed_cells(st: dict[str, Any], n_cells: int) -> NDArray[np.bool_]:
+    out = np.zeros(n_cells, bool)
+    out[st["cells"][st["result"] == 0]] = True
+    return out
+
+
+def _second_chance(arm: SpatialArm, grid: WorkspaceGrid, plan: SetPlan,
+                   st: dict[str, Any], seed: int) -> int:
+    """Re-check every failed pair of an added lock angle by the per-point search
+    (:func:`._pointwise.reach_locked`), then try the pairs a flipped voxel had skipped, until
+    nothing changes; ``st["result"]`` is updated in place. Returns the problems solved.
+
+    A bisected gap multiplies the lock angles a doubtful voxel must pass, and with them the
+    chances that a search from the samples' witnesses misses a reachable centre."""
+    centres = grid.centers().reshape(-1, 3)
+    tol = RTOL_IK_MEMBERSHIP * grid.cell_size
+    res, cells = st["result"], st["cells"]
+    cand = st["candidate"][cells]
+    retried = np.zeros(cells.size, bool)
+    free = np.ones(arm.n, bool)
+    free[plan.locked] = False
+    C = np.asarray(arm.physical_limits)
+    solved = 0
+    while True:
+        bad = np.flatnonzero(cand & (res == 0) & ~retried)
+        if bad.size == 0:
+            return solved
+        retried[bad] = True
+        ok = reach_locked(arm, centres[cells[bad]], plan.locked,
+                          plan.lock_values[st["k"][bad]], AUDIT_POOL, AUDIT_STARTS, seed, tol)
+        solved += bad.size
+        res[bad[ok]] = 1
+        todo = np.flatnonzero(cand & (res < 0) & ~_failed_cells(st, grid.n_cells)[cells])
+        if todo.size:
+            res[todo] = reachable(arm.screw, centres[cells[todo]],
+                                  st["starts"][todo].astype(float), free, C[:, 0], C[:, 1],
+                                  tol)
+            solved += todo.size
 
 
 def _lock_step(arm: SpatialArm, lams: NDArray[np.float64], i: int) -> float:
@@ -248,6 +436,7 @@ def spatial_workspace(
     workers: int = 1,
     lock_chunk: int | None = None,
     refine: bool = True,
+    lock_refinement: int = 0,
 ) -> FailureTolerantWorkspace:
     """W(A), every T_i(A), FTW(A), rho and R(A) of a spatial arm on a voxel grid.
 
@@ -284,6 +473,12 @@ def spatial_workspace(
     refine : bool
         Decide uncertain voxels by inverse kinematics (default). Without it, an uncertain
         voxel counts as inside when it was hit.
+    lock_refinement : int
+        Bisection levels of the adaptive lock sampling (0: the ``lock_samples`` angles
+        only). A gap between neighbouring lock angles of joint i is bisected while a voxel
+        counted in W(A) ∩ T_i(A) lies less deep than ``speed_i * gap / 2`` in the set of
+        either end, down to the first gap divided by ``2 ** lock_refinement``; voxels still
+        doubtful then count only on the outer side of the intervals (``budget.intervals``).
 
     Returns
     -------
@@ -333,10 +528,21 @@ def spatial_workspace(
             masks = {p.locked: sets[p.locked]["hit_all"] for p in plans}
             masks_even = {p.locked: sets[p.locked]["hit_even"] for p in plans}
             evaluated = 0
+            for p in plans:
+                sets[p.locked]["result"] = np.full(sets[p.locked]["cells"].size, -1, np.int8)
         timings["inverse_kinematics_s"] = time.perf_counter() - t1
+        t2 = time.perf_counter()
+        adapt = _adapt(ex, arm, grid, plans, sets, masks, int(lock_refinement), refine, seed,
+                       int(lock_samples) if lock_chunk is None else max(1, int(lock_chunk)),
+                       tick, total)
+        evaluated += adapt.ik_problems
+        timings["lock_refinement_s"] = time.perf_counter() - t2
     W = masks[-1].reshape(grid.shape)
     T = np.stack([masks[i].reshape(grid.shape) for i in range(arm.n)])
-    budget = _budget(arm, grid, plans, masks, masks_even, W, T, seed)
+    misses = _ik_misses(arm, grid, plans, sets, masks, seed) if refine else \
+        [(0, 0, 0)] * (arm.n + 1)
+    intervals = _intervals(grid, W, T, w, adapt, misses)
+    budget = _budget(arm, grid, plans, masks, masks_even, W, T, seed, adapt, intervals)
     timings["total_s"] = time.perf_counter() - t0
     run = SpatialRun(
         ik_decided_voxels=VoxelCounts(
@@ -346,7 +552,7 @@ def spatial_workspace(
         ik_tolerance=RTOL_IK_MEMBERSHIP * grid.cell_size,
         forward_kinematics_points=int(sum(sets[k]["points"] for k in sets)),
         points_outside_grid=int(sum(sets[k]["outside"] for k in sets)),
-        lock_angles=tuple(int(plans[i + 1].lock_values.size) for i in range(arm.n)),
+        lock_angles=tuple(int(v.size) for v in adapt.lock_values),
         idle_joints=tuple(int(i) + 1 for i in np.flatnonzero(~moving)),
         timings={k: round(v, 3) for k, v in timings.items()},
         seed=int(seed),
@@ -400,9 +606,65 @@ def _decided(st: dict[str, Any]) -> int:
     return int(np.unique(st["cells"]).size)
 
 
+def _ik_misses(arm: SpatialArm, grid: WorkspaceGrid, plans: list[SetPlan],
+               sets: dict[int, dict[str, Any]], masks: dict[int, NDArray[np.bool_]],
+               seed: int) -> list[tuple[int, int, int]]:
+    """Per set (W(A), then each T_i), the voxels that an inverse-kinematics failure at a
+    hit voxel put outside it (W(A) ∩ ~T_i for a T_i), and an audit of those failures:
+    ``(voxels, re-checked, reached)``, the re-check by the per-point search
+    (:func:`._pointwise.reach_locked`) at ``AUDIT_PAIRS`` seeded pairs."""
+    centres = grid.centers().reshape(-1, 3)
+    tol = RTOL_IK_MEMBERSHIP * grid.cell_size
+    W = masks[-1]
+    rng = np.random.default_rng(np.random.SeedSequence([seed, 4243]))
+    out = []
+    for plan in plans:
+        st = sets[plan.locked]
+        res = st.get("result")
+        if res is None or res.size == 0:
+            out.append((0, 0, 0))
+            continue
+        outside = ~W if plan.locked < 0 else W & ~masks[plan.locked]
+        bad = np.flatnonzero((res == 0) & st["hit"] & outside[st["cells"]])
+        voxels = int(np.unique(st["cells"][bad]).size)
+        pick = np.sort(rng.choice(bad, size=min(AUDIT_PAIRS, bad.size), replace=False))
+        ok = reach_locked(arm, centres[st["cells"][pick]], plan.locked,
+                          plan.lock_values[st["k"][pick]], AUDIT_POOL, AUDIT_STARTS, seed,
+                          tol) \
+            if pick.size else np.zeros(0, bool)
+        out.append((voxels, int(pick.size), int(ok.sum())))
+    return out
+
+
+def _intervals(grid: WorkspaceGrid, W: NDArray[np.bool_], T: NDArray[np.bool_],
+               weights: NDArray[np.float64], adapt: _Adapted,
+               misses: list[tuple[int, int, int]]) -> VolumeIntervals:
+    """``[inner, outer]`` of |W|, |FTW| and each |W ∩ T_i| (and R), with their terms."""
+    n = T.shape[0]
+    cm = grid.cell_measure
+    ftw = W & T.all(axis=0)
+    WT = [W & T[i] for i in range(n)]
+    und = [u.reshape(grid.shape) & WT[i] for i, u in enumerate(adapt.undecided)]
+    und_ftw = ftw & np.logical_or.reduce(und) if n else np.zeros_like(W)
+    allow = [v * (r + 1) / (s + 1) if v else 0.0 for v, s, r in misses]  # voxels
+    allow_ftw = min(float(W.sum() - ftw.sum()), sum(allow))
+    counted = [W, ftw, *WT]
+    excess, gridterm = set_terms(counted, [np.zeros_like(W), und_ftw, *und], cm)
+    ik = [allow[0] * cm, allow_ftw * cm, *[a * cm for a in allow[1:]]]
+    iv = [(max(0.0, float(c.sum()) * cm - e - g), float(c.sum()) * cm + a + g)
+          for c, e, a, g in zip(counted, excess, ik, gridterm, strict=True)]
+    w = np.asarray(weights, float)
+    r_in = float(sum(w[i] * iv[2 + i][0] for i in range(n)))
+    r_out = float(sum(w[i] * iv[2 + i][1] for i in range(n)))
+    return VolumeIntervals(iv[0], iv[1], tuple(iv[2:]), (r_in, r_out), tuple(excess),
+                           tuple(ik), tuple(gridterm),
+                           tuple((s, r) for _, s, r in misses))
+
+
 def _budget(arm: SpatialArm, grid: WorkspaceGrid, plans: list[SetPlan],
             masks: dict[int, NDArray], masks_even: dict[int, NDArray], W: NDArray[np.bool_],
-            T: NDArray[np.bool_], seed: int) -> SpatialErrorBudget:
+            T: NDArray[np.bool_], seed: int, adapt: _Adapted,
+            intervals: VolumeIntervals) -> SpatialErrorBudget:
     """The error terms: the grid estimate, the halving estimate of the lock sampling, and
     the pessimistic bound (boundary voxels and the lock-sampling layer)."""
     n = arm.n
@@ -444,4 +706,12 @@ def _budget(arm: SpatialArm, grid: WorkspaceGrid, plans: list[SetPlan],
         lock_sampling_bound=max((lam_bound_ftw, *lam_bound)) * cm,
         error_bound_voxels=bound_voxels,
         volume_error_bound=bound_voxels.largest() * cm,
+        intervals=intervals,
+        lock_refinement=LockRefinement(
+            adapt.levels, adapt.max_levels, tuple(int(v.size) for v in adapt.lock_values),
+            adapt.added, adapt.min_gap, VoxelCounts(
+                0, int((ftw & np.logical_or.reduce(
+                    [u.reshape(shape) for u in adapt.undecided])).sum()),
+                tuple(int((u.reshape(shape) & W & T[i]).sum())
+                      for i, u in enumerate(adapt.undecided)))),
     )
