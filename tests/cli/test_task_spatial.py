@@ -102,7 +102,6 @@ def test_full_task_reads_poses(capsys, tmp_path, dh_arm):
 
 @pytest.mark.parametrize(("extra", "message"), [
     (["--task", "full"], "6 coordinates"),
-    (["--plot", "{tmp}/figs"], "--plot draws planar arms' figures"),
 ])
 def test_spatial_user_errors_are_one_line(capsys, tmp_path, dh_arm, extra, message):
     f, p, _, _ = dh_arm
@@ -151,3 +150,12 @@ def test_mjcf_arm_with_a_prismatic_joint(capsys, tmp_path):
     traj = np.array(doc["trajectory"])
     assert np.all(traj >= arm.physical_limits[:, 0] - 1e-9)
     assert np.all(traj <= arm.physical_limits[:, 1] + 1e-9)
+
+
+def test_plot_writes_the_path_and_the_strip_chart(capsys, tmp_path, dh_arm):
+    f, p, _, _ = dh_arm
+    out = tmp_path / "figs"
+    doc = run_json(capsys, "--dh", str(f), "--path", str(p), "--self-motion-samples", "2",
+                   "--plot", str(out))
+    assert sorted(x.name for x in out.iterdir()) == ["task_path.png", "task_recoverable.png"]
+    assert len(doc["plots"]) == 2

@@ -99,9 +99,6 @@ def task(**opts: Any) -> None:
     if opts["seed"] is not None and not opts["place"] and arm.is_planar:
         raise UsageFailure("--seed goes with --place (or a spatial arm's self-motion "
                            "samples)")
-    if not arm.is_planar and opts["plot_dir"] is not None:
-        raise UsageFailure("--plot draws planar arms' figures; a spatial arm's are not "
-                           "drawn yet")
     path = _path(opts["path_file"], arm)
     trajectory = _trajectory(opts["trajectory_file"], arm, path)
 
@@ -262,6 +259,11 @@ def _plots(arm: Any, path: Any, result: Any, folder: str, kw: dict[str, Any]) ->
     from ..ftw import failure_tolerant_workspace
     from ..plotting.completion import task_figures
 
+    if not arm.is_planar:  # the path seen from above, and the strip chart (lower bound)
+        from dataclasses import replace
+
+        above = replace(path, waypoints=path.waypoints[:, :2])
+        return [str(p) for p in task_figures(result, above, folder)]
     ftw = failure_tolerant_workspace(arm, resolution=128)
     counts, values = [], []
     for frac in CONVERGENCE_FRACTIONS:
