@@ -35,6 +35,43 @@ def case():
     return arm, path, result
 
 
+@pytest.fixture(scope="module")
+def spatial_case():
+    """A 7R tracking poses along a trajectory of its own: some locks recovered (lower
+    bound), the others not found (and not proven lost)."""
+    from scipy.spatial.transform import Rotation
+
+    from ftdesign.completion.spatial_plan import check_spatial_tracking, evaluate_spatial
+    from ftdesign.report.sections.s7_task import SRS_MIDDLE, srs_arm
+
+    arm = srs_arm()
+    K = 10
+    q = np.array(SRS_MIDDLE) + np.linspace(0, 1, K)[:, None] * np.radians(
+        [30, 20, -30, 25, 30, -20, 30])
+    T = arm.chain.forward_kinematics(q)
+    path = check_path(np.hstack([T[:, :3, 3], Rotation.from_matrix(T[:, :3, :3]).as_rotvec()]),
+                      dim=6)
+    track = check_spatial_tracking(arm.chain, task="full", physical_limits=arm.physical_limits,
+                                   artificial_limits=arm.limits_A, max_step=np.radians(10),
+                                   samples=4, seed=0)
+    result = evaluate_spatial(track, path, q, arm.weights)
+    S = result.recoverable[:-1]
+    assert S.any() and not S.all() and result.recoverable_upper.all()
+    return arm, path, result
+
+
+def test_spatial_recoveries_are_the_records(spatial_case):
+    arm, path, result = spatial_case
+    data = task_page_data(arm, result, path)
+    assert data["planar"] is False and data["probability_upper"] == result.probability_upper
+    embedded = {(r["joint"], r["waypoint"]): np.array(r["rows"]) for r in data["recoveries"]}
+    assert set(embedded) == set(result.recoveries)
+    for key, rows in embedded.items():
+        np.testing.assert_allclose(rows, result.recoveries[key], atol=1e-6)
+        T = arm.chain.forward_kinematics(rows)
+        np.testing.assert_allclose(T[:, :3, 3], path.waypoints[key[1]:, :3], atol=1e-5)
+
+
 def test_embedded_recoveries_finish_the_path(case):
     arm, path, result = case
     data = task_page_data(arm, result)
@@ -83,7 +120,7 @@ def _lock(browser, i, k):
     return browser.evaluate(f"window.ftdesignTask.freeze({i}, {k})")
 
 
-def test_freeze_control_in_headless_chromium(browser, case, tmp_path):
+def test_freeze_control_in_headless_chromium(browser, case, spatial_case, tmp_path):
     arm, path, result = case
     page = write_task_html(tmp_path / "task.html", arm, result)
     browser.call("Runtime.enable")
@@ -154,3 +191,21 @@ def test_freeze_control_in_headless_chromium(browser, case, tmp_path):
     assert state["waypoint"] == stride
     want = "recovery" if result.recoverable[stride, 2] else "failed"
     assert state["mode"] == want
+
+    # a spatial arm's page: a recovered lock reaches the last pose, a lost one is the lower
+    # bound's "not found", which the upper bound does not prove
+    arm7, path7, result7 = spatial_case
+    browser.open_offline(write_task_html(tmp_path / "spatial.html", arm7, result7, path7))
+    browser.evaluate("window.ftdesignTask.pause()")
+    K7 = path7.size
+    k, i = (int(v) for v in np.argwhere(result7.recoverable[:-1])[0])
+    state = _lock(browser, i, k)
+    assert state["mode"] == "recovery" and state["frames"] == K7 - k
+    state = browser.evaluate(f"window.ftdesignTask.seek({K7 - 1})")
+    np.testing.assert_allclose(state["tip"], path7.waypoints[-1, :3], atol=1e-4)
+    not_found = ~result7.recoverable[:-1] & (result7.reasons[:-1] == 4)  # REASONS[4]
+    k, i = (int(v) for v in np.argwhere(not_found)[0])
+    state = _lock(browser, i, k)
+    assert state["mode"] == "failed" and state["reason"] == "not found"
+    assert "the upper bound cannot prove it lost" in state["status"]
+    browser.screenshot(tmp_path / "spatial.png")

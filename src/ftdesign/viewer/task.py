@@ -177,10 +177,11 @@ def task_page_data(arm: Any, result: Any, path: Any = None, *, title: str | None
         ``scene`` (:meth:`~ftdesign.viewer.Scene.to_dict`, at the first waypoint),
         ``waypoints`` (K x 3, metres; planar paths at z = 0), ``trajectory`` (K x n,
         unwrapped), ``per_waypoint`` (``sum_i w_i S_i(k)``), ``weights``, ``per_joint``,
-        ``recoverable`` (K x n, 0/1), ``first_failed`` (K x n, 0-based, -1 where the lock
-        is recovered), ``reasons`` (K x n strings), ``recoveries`` (``[{"joint", "waypoint",
-        "rows"}]``, 0-based), ``stride``, ``probability``, ``mode`` and, for spatial arms,
-        ``probability_upper``.
+        ``recoverable`` (K x n, 0/1; for spatial arms the lower bound's, with
+        ``recoverable_upper`` the upper bound's, else None), ``planar``, ``first_failed``
+        (K x n, 0-based, -1 where the lock is recovered), ``reasons`` (K x n strings),
+        ``recoveries`` (``[{"joint", "waypoint", "rows"}]``, 0-based), ``stride``,
+        ``probability``, ``mode`` and, for spatial arms, ``probability_upper``.
     """
     from ..completion import REASONS
 
@@ -208,6 +209,9 @@ def task_page_data(arm: Any, result: Any, path: Any = None, *, title: str | None
         "weights": _rounded(result.weights),
         "per_joint": _rounded(result.per_joint),
         "recoverable": np.asarray(result.recoverable, dtype=int).tolist(),
+        "recoverable_upper": (None if result.recoverable_upper is None else
+                              np.asarray(result.recoverable_upper, dtype=int).tolist()),
+        "planar": bool(arm.is_planar),
         "first_failed": np.asarray(result.first_failed, dtype=int).tolist(),
         "reasons": [[REASONS[r] for r in row] for row in reasons],
         "recoveries": [{"joint": i, "waypoint": k, "rows": _rounded(rows)}

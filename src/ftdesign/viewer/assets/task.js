@@ -160,7 +160,8 @@ function setup(THREE, D) {
   // camera: drag to orbit, wheel to zoom, shift-drag to pan; planar arms seen from above
   const camera = new THREE.PerspectiveCamera(40, 1, size * 1e-3, size * 200);
   camera.up.set(0, 0, 1);
-  let azimuth = -Math.PI / 2, elevation = 1.15, distance = size * 1.9;
+  let azimuth = D.planar ? -Math.PI / 2 : -0.9, elevation = D.planar ? 1.15 : 0.45;
+  let distance = size * (D.planar ? 1.9 : 2.2);
   const target = centre.clone();
   function placeCamera() {
     camera.position.set(target.x + distance * Math.cos(elevation) * Math.cos(azimuth),
@@ -278,6 +279,12 @@ async function main() {
     if (motion.mode === "recovery") {
       return `${head}: recovered. The other joints finish the path (waypoints ${k + 2} to ` +
         `${K}) with joint ${motion.joint + 1} frozen.`;
+    }
+    if (motion.mode === "failed" && motion.reason === "not found") {  // spatial lower bound
+      const proven = D.recoverable_upper && !D.recoverable_upper[k][motion.joint];
+      return `${head}: no recovery was found; the search stopped at waypoint ` +
+        `${motion.first_failed + 1}. The lower bound counts the task lost; the upper bound ` +
+        (proven ? "proves it lost." : "cannot prove it lost.");
     }
     if (motion.mode === "failed") {
       return `${head}: the task is lost. Waypoint ${motion.first_failed + 1} cannot be ` +
