@@ -253,3 +253,18 @@ def test_more_samples_never_lower_the_plan():
     lo = plan_spatial(_track(chain, samples=2), path, w).settings["plan_value"]
     hi = plan_spatial(_track(chain, samples=5), path, w).settings["plan_value"]
     assert hi >= lo - 1e-12
+
+
+@pytest.mark.filterwarnings("error::RuntimeWarning")
+def test_unlimited_joints_step_by_wrapped_differences():
+    """No limits: joints wrap, a trajectory shifted by a turn is the same trajectory, and
+    no infinite limit enters the arithmetic (warnings are errors here)."""
+    chain = dh_chain(ARM_5R)
+    arm = arm_from_chain(chain)
+    X = _line(chain, Q_5R, 6, [-0.1, 0.06, -0.03])
+    path = check_path(X, dim=3)
+    plan = task_completion(arm, path, samples=2)
+    assert plan.settings["reach_radius"] > 1.0
+    turned = task_completion(arm, path, trajectory=plan.trajectory + 2 * np.pi, samples=2)
+    np.testing.assert_array_equal(turned.recoverable, plan.recoverable)
+    assert turned.probability == plan.probability

@@ -94,7 +94,8 @@ def reach_bound(chain: KinematicChain, lower: ArrayLike, upper: ArrayLike) -> Re
     hi = np.asarray(upper, dtype=float)
     n = chain.n
     revolute = np.array([t == "revolute" for t in chain.joint_types])
-    ref = np.where(np.isfinite(lo) & np.isfinite(hi), 0.5 * (lo + hi),
+    finite = np.isfinite(lo) & np.isfinite(hi)
+    ref = np.where(finite, 0.5 * (np.where(finite, lo, 0.0) + np.where(finite, hi, 0.0)),
                    np.clip(0.0, lo, hi))
     J = np.asarray(chain.jacobian(ref), dtype=float)
     T = np.asarray(chain.forward_kinematics(ref), dtype=float)

@@ -293,8 +293,9 @@ def centring_moves(track: SpatialTracking, q: NDArray[np.float64],
     joint, so that a lock's search never depends on which other locks share its batch."""
     lo, hi = track.lower, track.upper
     finite = np.isfinite(lo) & np.isfinite(hi) & ((hi - lo) < TWO_PI)
-    mid = np.where(finite, 0.5 * (lo + hi), 0.0)
-    half = np.where(finite, 0.5 * (hi - lo), 1.0)
+    lo_f, hi_f = np.where(finite, lo, -1.0), np.where(finite, hi, 1.0)
+    mid, half = 0.5 * (lo_f + hi_f), 0.5 * (hi_f - lo_f)
+    mid, half = np.where(finite, mid, 0.0), np.where(finite & (half > 0), half, 1.0)
     frac = (q - mid) / half
     z = np.where(finite, -(q - mid) * frac * frac, 0.0)
     B = q.shape[0]

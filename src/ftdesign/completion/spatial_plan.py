@@ -119,7 +119,8 @@ def _held(track: SpatialTracking, q: NDArray[np.float64]) -> NDArray[np.float64]
     a turn in ``[lo, lo + 2 pi)``; others as given."""
     lo, hi = track.lower_pre, track.upper_pre
     limited = track.revolute & ((hi - lo) < TWO_PI)
-    shifted = lo + np.mod(q - lo + ATOL_COMPLETION_STEP, TWO_PI) - ATOL_COMPLETION_STEP
+    base = np.where(limited, lo, 0.0)
+    shifted = base + np.mod(q - base + ATOL_COMPLETION_STEP, TWO_PI) - ATOL_COMPLETION_STEP
     inside = (q >= lo - ATOL_COMPLETION_STEP) & (q <= hi + ATOL_COMPLETION_STEP)
     return np.where(limited & ~inside, shifted, q)
 
@@ -265,7 +266,8 @@ def _uniform_in_limits(track: SpatialTracking, u: NDArray[np.float64]) -> NDArra
     lo, hi = track.lower_pre, track.upper_pre
     finite = np.isfinite(lo) & np.isfinite(hi)
     span = np.where(track.revolute, np.pi, 1.0)
-    return np.where(finite, lo + u * (hi - lo), np.clip((2.0 * u - 1.0) * span, lo, hi))
+    inside = np.where(finite, lo, 0.0) + u * np.where(finite, hi - lo, 0.0)
+    return np.where(finite, inside, np.clip((2.0 * u - 1.0) * span, lo, hi))
 
 
 def _first_layer(track: SpatialTracking, target: NDArray[np.float64],
