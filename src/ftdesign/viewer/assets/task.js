@@ -223,6 +223,7 @@ function stripChart(D, onPick) {
   const ctx = canvas.getContext("2d");
   const w = canvas.width / K, h = canvas.height / n;
   function draw(cursor, mark) {
+    ctx.clearRect(0, 0, canvas.width, canvas.height);
     for (let k = 0; k < K; k++) {
       for (let i = 0; i < n; i++) {
         ctx.fillStyle = D.recoverable[k][i] ? OUTCOME_COLOURS["completed"]
