@@ -94,12 +94,12 @@ def test_optimizer_checks(kw, message):
         optimize_limits(arm_from_links([1, 1, 1]), **kw)
 
 
-def test_optimize_limits_refuses_spatial_arms_and_plain_lengths():
+def test_optimize_limits_refuses_planar_options_for_spatial_arms_and_plain_lengths():
     from ftdesign.interop.dh import dh_chain
     from tests.ftw.test_spatial import ARM_4R
 
     with pytest.raises(ValueError, match="planar arms"):
-        optimize_limits(arm_from_chain(dh_chain(ARM_4R)))
+        optimize_limits(arm_from_chain(dh_chain(ARM_4R)), optimize_links=True)
     with pytest.raises(TypeError, match="ftdesign.arm.Arm"):
         optimize_limits([1, 1, 1])
 

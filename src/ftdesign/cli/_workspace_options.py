@@ -100,6 +100,6 @@ class WorkspaceOptions:
             if "seed" in self.given and not self.optimize_limits:
                 raise UsageFailure("--seed has no effect here: a planar arm is computed "
                                    "without random numbers; it seeds --optimize-limits")
-        elif self.optimize_limits:
-            raise UsageFailure("--optimize-limits is for planar arms (--links or a planar "
-                               "--design)")
+        elif self.optimize_links:
+            raise UsageFailure("--optimize-links is for planar arms (--links or a planar "
+                               "--design); a spatial arm is its chain")

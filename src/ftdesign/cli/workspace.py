@@ -92,13 +92,15 @@ def workspace(**options: Any) -> None:
     optimization = None
     with progress_bar("workspace") as progress:
         if opts.optimize_limits:
+            spatial = {} if arm.is_planar else {"workers": opts.workers or 1,
+                                                "scheduler": opts.scheduler}
             optimization = optimize_limits(
                 arm, objective=opts.objective or "expected", tasks=tasks,
                 optimize_links=opts.optimize_links, progress=progress,
-                resolution=opts.resolution or PLANAR_RESOLUTION, starts=opts.starts,
-                seed=opts.seed)
+                resolution=opts.resolution or (PLANAR_RESOLUTION if arm.is_planar else None),
+                starts=opts.starts, seed=opts.seed, **spatial)
             result = optimization.workspace
-            arm = arm_with(arm, link_lengths=optimization.lengths,
+            arm = arm_with(arm, link_lengths=optimization.lengths if arm.is_planar else None,
                            artificial_limits=optimization.artificial_limits)
         else:
             result = failure_tolerant_workspace(

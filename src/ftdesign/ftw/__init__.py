@@ -48,6 +48,7 @@ from .result import (
     TaskEvaluation,
     limits_to_degrees,
 )
+from .spatial.optimize import SpatialLimitSearch
 from .workspace import PLANAR_RESOLUTION, evaluate_tasks, failure_tolerant_workspace
 
 __all__ = [
@@ -60,6 +61,7 @@ __all__ = [
     "PlanarErrorBudget",
     "ReferenceRun",
     "SpatialErrorBudget",
+    "SpatialLimitSearch",
     "SpatialRun",
     "TaskEvaluation",
     "ThinSet",

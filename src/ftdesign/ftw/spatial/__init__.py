@@ -12,6 +12,8 @@ spatial_workspace
     refinement of the boundary voxels).
 spatial_tasks
     rho, guarantees and P(X, A) at task points, each decided by inverse kinematics.
+optimize_spatial_limits
+    Artificial limits maximizing R(A), |FTW(A)| or P(X, A) (global search, then finer).
 spatial_reference
     The straightforward reference: inverse kinematics at every voxel centre and lock angle.
 check_spatial_arm, spatial_grid, reachable_box
@@ -26,6 +28,7 @@ from ._arm import (
     reachable_box,
     spatial_grid,
 )
+from .optimize import SPATIAL_OBJECTIVES, SpatialLimitSearch, optimize_spatial_limits
 from .reference import spatial_reference
 from .tasks import spatial_tasks
 from .workspace import IK_CHUNK, POINTS_PER_VOXEL, spatial_workspace
@@ -34,9 +37,12 @@ __all__ = [
     "DEFAULT_LOCK_SAMPLES",
     "DEFAULT_RESOLUTION",
     "IK_CHUNK",
+    "SPATIAL_OBJECTIVES",
     "POINTS_PER_VOXEL",
     "SpatialArm",
+    "SpatialLimitSearch",
     "check_spatial_arm",
+    "optimize_spatial_limits",
     "reachable_box",
     "spatial_grid",
     "spatial_reference",
