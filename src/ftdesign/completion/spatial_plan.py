@@ -437,9 +437,9 @@ def plan_spatial(track: SpatialTracking, path: TaskPath, weights: ArrayLike, *,
     w = np.asarray(weights, dtype=float)
     targets = targets_from_path(path.waypoints, full=track.full)
     K = targets.shape[0]
+    bound = reach_bound(track.chain, track.lower, track.upper)
     with use_backend(kinematics_backend(backend)):
         if extra is not None:
-            bound = reach_bound(track.chain, track.lower, track.upper)
             scale = 1.0 + (bound.radius if np.isfinite(bound.radius) else 0.0)
             extra = _check_trajectory(track, targets, extra, scale)
         samples, valid, _ = self_motion_samples(track, targets, extra=extra)
@@ -451,8 +451,8 @@ def plan_spatial(track: SpatialTracking, path: TaskPath, weights: ArrayLike, *,
         k_all = np.tile(kk, todo.size)
         s_all = np.tile(ss, todo.size)
         status, _, _ = search_recoveries(track, targets, samples[k_all, s_all], locked,
-                                         k_all, keep=False, diagnose=False, backend=backend,
-                                         progress=progress)
+                                         k_all, keep=False, diagnose=False, bound=bound,
+                                         backend=backend, progress=progress)
         np.add.at(reward, (k_all, s_all),
                   w[locked] * path.segment_weights[k_all] * (status == 0))
     chosen, value = _best_path(track, samples, valid, reward)
