@@ -132,6 +132,8 @@ def test_spatial_design_goes_to_the_voxel_code(capsys, tmp_path):
                    tasks)
     assert doc["robot"] == "spatial" and doc["dimension"] == 3
     assert len(doc["tolerant_area"]) == 4 and len(doc["tasks"]) == 1
+    # spatial arms optimize their limits (tests/cli/test_workspace_optimize_spatial.py), not
+    # their links
     code, out, err = run(capsys, "workspace", "--design", design, "--optimize-limits",
-                         "--resolution", 8)
+                         "--optimize-links", "--resolution", 8)
     assert code == 2 and "for planar arms" in err
