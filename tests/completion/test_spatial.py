@@ -268,3 +268,24 @@ def test_unlimited_joints_step_by_wrapped_differences():
     turned = task_completion(arm, path, trajectory=plan.trajectory + 2 * np.pi, samples=2)
     np.testing.assert_array_equal(turned.recoverable, plan.recoverable)
     assert turned.probability == plan.probability
+
+
+def test_reach_shells_hold_a_chain_with_a_prismatic_joint(tmp_path):
+    pytest.importorskip("mujoco", reason="needs pip install ftdesign[mjcf] (mujoco)")
+    pytest.importorskip("pinocchio", reason="needs pip install ftdesign[mjcf] (pinocchio)")
+    from ftdesign.interop.arm import RobotInput, load_arm
+    from tests.interop.test_mjcf import ARM
+
+    f = tmp_path / "arm.xml"
+    f.write_text(ARM)
+    arm = load_arm(RobotInput(mjcf=str(f), ee="tcp"))
+    chain, (lo, hi) = arm.chain, arm.physical_limits.T
+    assert "prismatic" in chain.joint_types
+    bound = reach_bound(chain, lo, hi)
+    q = np.random.default_rng(0).uniform(np.where(np.isfinite(lo), lo, -np.pi),
+                                         np.where(np.isfinite(hi), hi, np.pi), (1000, chain.n))
+    p = chain.forward_kinematics(q)[:, :3, 3]
+    for i in range(chain.n):
+        centre, r_out, r_in = locked_reach(bound, chain, i, q[:, i])
+        d = np.linalg.norm(p - centre, axis=1)
+        assert np.all(d <= r_out + 1e-9) and np.all(d >= r_in - 1e-9)
