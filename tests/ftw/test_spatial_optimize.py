@@ -74,3 +74,13 @@ def test_spatial_refusals_name_the_problem(arm_4r):
         optimize_limits(arm_4r, objective="tasks", search=SMALL)
     with pytest.raises(ValueError, match="joints must be distinct"):
         optimize_limits(arm_4r, joints=(4,), search=SMALL)
+
+
+def test_starts_on_worker_processes_give_the_same_answer(arm_4r):
+    kw = {"objective": "expected", "joints": (3,), "min_width": np.radians(90),
+          "search": SMALL}
+    local = optimize_limits(arm_4r, **kw)
+    spread = optimize_limits(arm_4r, workers=2, **kw)
+    np.testing.assert_array_equal(local.artificial_limits, spread.artificial_limits)
+    np.testing.assert_array_equal(local.start_values, spread.start_values)
+    assert local.value == spread.value
