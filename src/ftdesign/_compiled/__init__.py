@@ -44,7 +44,7 @@ from collections.abc import Iterator
 from typing import Any
 
 __all__ = ["BACKENDS", "AUTO_MIN_BATCH", "numba_available", "resolve_backend", "check_backend",
-           "use_backend", "load_postfailure"]
+           "use_backend", "load_kernels", "load_postfailure"]
 
 _DEFAULT: contextvars.ContextVar[str] = contextvars.ContextVar("ftdesign_backend",
                                                                default="auto")
@@ -95,9 +95,14 @@ def resolve_backend(backend: str = "auto", batch: int | None = None) -> str:
         backend = _DEFAULT.get()
     if backend == "numpy":
         return "numpy"
-    if backend == "numba":
-        if not numba_available():
-            raise ImportError("backend 'numba' needs numba: pip install 'ftdesign[fast]'")
+    if backend == "numba":  # asked for by name: it must import (the kernels will next)
+        try:
+            if not numba_available():
+                raise ModuleNotFoundError("No module named 'numba'", name="numba")
+            importlib.import_module("numba")
+        except ImportError as exc:
+            raise ImportError(f"backend 'numba' needs numba: pip install 'ftdesign[fast]' "
+                              f"({exc})") from exc
         return "numba"
     if batch is not None and batch < AUTO_MIN_BATCH:
         return "numpy"
@@ -126,6 +131,21 @@ def use_backend(backend: str) -> Iterator[str]:
 
 def load_postfailure() -> Any:
     """The compiled post-failure module (imports numba; see :func:`resolve_backend`)."""
-    from . import postfailure as module
+    return load_kernels("postfailure")
 
-    return module
+
+def load_kernels(name: str) -> Any:
+    """The kernel module ``ftdesign._compiled.<name>``, imported now (it imports numba).
+
+    Raises
+    ------
+    ImportError
+        Naming the ``fast`` extra when numba cannot be imported.
+    """
+    try:
+        return importlib.import_module(f"{__name__}.{name}")
+    except ImportError as exc:
+        if getattr(exc, "name", None) != "numba" and "numba" not in str(exc):
+            raise
+        raise ImportError(f"backend 'numba' needs numba: pip install 'ftdesign[fast]' "
+                          f"({exc})") from exc

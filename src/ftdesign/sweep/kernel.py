@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._compiled import resolve_backend
+from .._compiled import load_kernels, resolve_backend
 from ..tolerances import ATOL_JOINT_LIMIT, RTOL_BRANCHLESS, RTOL_REACH_PAD
 from .cases import FailureCases
 from .manifold import ManifoldSamples, configurations_from_samples
@@ -297,7 +297,7 @@ def point_maxima(
     if np.any(np.diff(r2) < 0):
         raise ValueError("points must be sorted by increasing radius")
     if lim is None and resolve_backend(backend, batch=K * len(ms)) == "numba":
-        from .._compiled.sweep import maxima_loop
+        maxima_loop = load_kernels("sweep").maxima_loop
 
         mode, mult, fixed, (trQ, detQ, e1, e2, e3) = prep.stacked()
         pad = RTOL_REACH_PAD * (prep.la + prep.rho[0])
@@ -380,7 +380,7 @@ def points_sample_values(ms: ManifoldSamples, points: ArrayLike, cases: FailureC
     prep = _prepared(ms)
     r2 = _radius2(pts)
     if limits is None and resolve_backend(backend, batch=P * J) == "numba":
-        from .._compiled.sweep import sample_values_loop
+        sample_values_loop = load_kernels("sweep").sample_values_loop
 
         mode, mult, fixed, (trQ, detQ, e1, e2, e3) = prep.stacked()
         single = np.array([-1 if s is None else s for s in cases.single_joint()],
