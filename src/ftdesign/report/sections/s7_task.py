@@ -171,7 +171,7 @@ def _figures(ctx, cfg, arm, path, naive, plan, placed, convergence):
                         "task is lost; each joint's completion fraction in the labels",
                         where=WHERE),
     ]
-    if placed.placement.gain > 0 or ftw is not None:
+    if ftw is not None:  # not in quick mode (its CPU budget)
         refs.append(ctx.save_figure(_placed_figure(placed, under),
                                     "s7_task_placed", "The seam at the placement that "
                                     "maximizes the planned P (turned about its centroid and "
