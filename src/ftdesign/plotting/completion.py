@@ -86,8 +86,7 @@ def plot_recoverable(result: TaskCompletion, ax: Any = None) -> Any:
 
     present = sorted(set(status.ravel().tolist()))
     ax.legend(handles=[Patch(color=_STATUS_COLOURS[s], label=REASONS[s]) for s in present],
-              loc="upper center", bbox_to_anchor=(0.5, -0.35 - 0.05 * n), ncol=4, fontsize=8,
-              frameon=False)
+              loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=8, frameon=False)
     ax.set_title(f"S_i(k), with each joint's completion fraction: P(complete) = "
                  f"{result.probability:.3f}", fontsize=9)
     return ax
