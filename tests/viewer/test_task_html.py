@@ -62,7 +62,7 @@ def spatial_case():
 
 def test_spatial_recoveries_are_the_records(spatial_case):
     arm, path, result = spatial_case
-    data = task_page_data(arm, result, path)
+    data = task_page_data(arm, result, path=path)
     assert data["planar"] is False and data["probability_upper"] == result.probability_upper
     embedded = {(r["joint"], r["waypoint"]): np.array(r["rows"]) for r in data["recoveries"]}
     assert set(embedded) == set(result.recoveries)
@@ -195,7 +195,7 @@ def test_freeze_control_in_headless_chromium(browser, case, spatial_case, tmp_pa
     # a spatial arm's page: a recovered lock reaches the last pose, a lost one is the lower
     # bound's "not found", which the upper bound does not prove
     arm7, path7, result7 = spatial_case
-    browser.open_offline(write_task_html(tmp_path / "spatial.html", arm7, result7, path7))
+    browser.open_offline(write_task_html(tmp_path / "spatial.html", arm7, result7, path=path7))
     browser.evaluate("window.ftdesignTask.pause()")
     K7 = path7.size
     k, i = (int(v) for v in np.argwhere(result7.recoverable[:-1])[0])

@@ -132,7 +132,7 @@ def task(**opts: Any) -> None:
     if opts["html_file"] is not None:
         from ..viewer.task import write_task_html
 
-        doc["html"] = str(write_task_html(opts["html_file"], arm, result, path))
+        doc["html"] = str(write_task_html(opts["html_file"], arm, result, path=path))
     if opts["as_json"]:
         emit_json(doc)
         return

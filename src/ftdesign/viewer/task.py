@@ -157,7 +157,7 @@ def _rounded(a: Any) -> list:
     return np.round(np.asarray(a, dtype=float), DECIMALS).tolist()
 
 
-def task_page_data(arm: Any, result: Any, path: Any = None, *, title: str | None = None,
+def task_page_data(arm: Any, result: Any, *, path: Any = None, title: str | None = None,
                    max_recovery_rows: int = MAX_RECOVERY_ROWS) -> dict[str, Any]:
     """The JSON block ``ftdesign-task`` of the page (and the robot's scene).
 
@@ -288,7 +288,7 @@ def _panel(data: dict[str, Any]) -> str:
 <div id="error"></div>"""
 
 
-def task_page(arm: Any, result: Any, path: Any = None, *, title: str | None = None,
+def task_page(arm: Any, result: Any, *, path: Any = None, title: str | None = None,
               max_recovery_rows: int = MAX_RECOVERY_ROWS) -> str:
     """The self-contained 3-D page of a task-completion result, as HTML text.
 
@@ -310,7 +310,8 @@ def task_page(arm: Any, result: Any, path: Any = None, *, title: str | None = No
     """
     from .page import _STYLE
 
-    data = task_page_data(arm, result, path, title=title, max_recovery_rows=max_recovery_rows)
+    data = task_page_data(arm, result, path=path, title=title,
+                          max_recovery_rows=max_recovery_rows)
     script = asset_text("task.js")
     if "</script" in script.lower():  # pragma: no cover - guarded for future edits
         raise RuntimeError("task.js must not contain '</script'")
@@ -340,8 +341,8 @@ def task_page(arm: Any, result: Any, path: Any = None, *, title: str | None = No
 """
 
 
-def write_task_html(file: str | os.PathLike[str], arm: Any, result: Any, path: Any = None,
-                    **options: Any) -> Path:
+def write_task_html(file: str | os.PathLike[str], arm: Any, result: Any, *,
+                    path: Any = None, **options: Any) -> Path:
     """Write :func:`task_page` to ``file`` atomically and return the path (``options``:
     ``title``, ``max_recovery_rows``)."""
-    return write_text_atomic(file, task_page(arm, result, path, **options))
+    return write_text_atomic(file, task_page(arm, result, path=path, **options))
