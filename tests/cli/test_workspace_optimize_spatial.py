@@ -52,7 +52,7 @@ def test_optimize_limits_runs_for_a_dh_arm_and_the_document_validates(dh_file, c
     assert doc["expected_tolerant_area"] == pytest.approx(opt["value"])
     lo, hi = doc["expected_tolerant_area_interval"]
     assert lo <= doc["expected_tolerant_area"] <= hi
-    pytest.importorskip("jsonschema", reason="needs the test extra")
+    pytest.importorskip("jsonschema", reason="needs pip install ftdesign[test]")
     from ftdesign.schemas import validate
 
     validate(doc)

@@ -79,7 +79,7 @@ def test_intervals_are_ordered_around_the_value_and_in_the_document(coarse_and_f
     lr = doc["details"]["lock_refinement"]
     assert lr["max_levels"] == 2 and 0 <= lr["levels"] <= 2
     assert doc["details"]["lock_angles"] == lr["lock_angles"]
-    jsonschema = pytest.importorskip("jsonschema")
+    jsonschema = pytest.importorskip("jsonschema", reason="needs pip install ftdesign[test]")
     schema = load_schema("workspace")
     for key in ("pre_failure_area_interval", "tolerant_area_interval", "ftw_area_interval",
                 "expected_tolerant_area_interval"):
