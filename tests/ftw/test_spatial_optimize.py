@@ -84,3 +84,17 @@ def test_starts_on_worker_processes_give_the_same_answer(arm_4r):
     np.testing.assert_array_equal(local.artificial_limits, spread.artificial_limits)
     np.testing.assert_array_equal(local.start_values, spread.start_values)
     assert local.value == spread.value
+
+
+@pytest.mark.slow
+def test_required_points_the_4r_cannot_guarantee_are_reported_missed(arm_4r):
+    """Joint 1 locked leaves the 4R one vertical plane (T_1 has no interior), so no A
+    guarantees a point off the axis: the result says so and names the joint."""
+    opt = optimize_limits(arm_4r, objective="expected", require=[[0.6, 0.0, 0.2]],
+                          search=SMALL)
+    req = opt.settings["require"]
+    assert req["all_guaranteed"] is False
+    assert req["points"][0]["guaranteed"] is False and req["points"][0]["failed_joint"] == 1
+    assert json.dumps(opt.to_dict())
+    with pytest.raises(ValueError, match="require must be finite"):
+        optimize_limits(arm_4r, require=[[0.6, 0.0]], search=SMALL)

@@ -45,6 +45,7 @@ def optimize_limits(
     backend: str = "auto",
     progress: ProgressCallback | None = None,
     joints: tuple[int, ...] | None = None,
+    require: ArrayLike | None = None,
     workers: int = 1,
     scheduler: str | None = None,
 ) -> LimitOptimization:
@@ -77,6 +78,8 @@ def optimize_limits(
         ``progress(done, total)``.
     joints : tuple of int, optional
         Spatial arms: the joints whose A varies (0-based; default all).
+    require : array_like, shape (k, 3), optional
+        Spatial arms: points that must lie in FTW(A) (guaranteed at every lock angle).
     workers, scheduler
         Spatial arms: run the starts on local processes or a dask.distributed scheduler.
 
@@ -107,10 +110,10 @@ def optimize_limits(
         return optimize_spatial_limits(
             arm.chain, arm.probabilities, physical_limits=arm.physical_limits,
             artificial_limits=arm.artificial_limits, objective=objective, tasks=tasks,
-            joints=joints, min_width=min_width, search=search, progress=progress,
-            workers=workers, scheduler=scheduler)
-    if joints is not None or workers != 1 or scheduler is not None:
-        raise ValueError("joints, workers and scheduler are for spatial arms")
+            joints=joints, min_width=min_width, require=require, search=search,
+            progress=progress, workers=workers, scheduler=scheduler)
+    if joints is not None or require is not None or workers != 1 or scheduler is not None:
+        raise ValueError("joints, require, workers and scheduler are for spatial arms")
     search = LimitSearch() if search is None else search
     if not isinstance(search, LimitSearch):
         raise TypeError("a planar arm's search is a LimitSearch")

@@ -12,6 +12,8 @@ spatial_workspace
     refinement of the boundary voxels).
 spatial_tasks
     rho, guarantees and P(X, A) at task points, each decided by inverse kinematics.
+guarantee_points
+    Whether task points lie in FTW(A) at every lock angle (margins cover the gaps).
 optimize_spatial_limits
     Artificial limits maximizing R(A), |FTW(A)| or P(X, A) (global search, then finer).
 spatial_reference
@@ -28,6 +30,7 @@ from ._arm import (
     reachable_box,
     spatial_grid,
 )
+from .guarantee import PointGuarantee, guarantee_points
 from .optimize import SPATIAL_OBJECTIVES, SpatialLimitSearch, optimize_spatial_limits
 from .reference import spatial_reference
 from .tasks import spatial_tasks
@@ -37,11 +40,13 @@ __all__ = [
     "DEFAULT_LOCK_SAMPLES",
     "DEFAULT_RESOLUTION",
     "IK_CHUNK",
+    "PointGuarantee",
     "SPATIAL_OBJECTIVES",
     "POINTS_PER_VOXEL",
     "SpatialArm",
     "SpatialLimitSearch",
     "check_spatial_arm",
+    "guarantee_points",
     "optimize_spatial_limits",
     "reachable_box",
     "spatial_grid",

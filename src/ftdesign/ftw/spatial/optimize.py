@@ -40,6 +40,7 @@ from ...progress import ProgressCallback, no_progress
 from ..result import LimitOptimization
 from ._arm import SpatialArm, check_spatial_arm, moving_joints, spatial_grid
 from ._marking import SetPlan, _Marker, _Parts, mark_unit
+from .guarantee import guarantee_points
 from .tasks import spatial_tasks
 from .workspace import _with_split, spatial_workspace
 
@@ -129,7 +130,8 @@ class _Model:
     """
 
     def __init__(self, arm: SpatialArm, resolution: int, lattice: int, points_per_voxel: int,
-                 seed: int, weights: NDArray[np.float64], tasks: NDArray[np.float64] | None):
+                 seed: int, weights: NDArray[np.float64], tasks: NDArray[np.float64] | None,
+                 require: NDArray[np.float64] | None = None):
         self.arm, self.seed, self.weights = arm, seed, weights
         self.grid = spatial_grid(arm, resolution, seed)
         self.points = points_per_voxel * self.grid.n_cells
@@ -151,12 +153,13 @@ class _Model:
                 levels.append(prev[:-step] & prev[step:])
             self.lams.append(lam)
             self.table.append(levels)
-        self.task_cells = None
-        if tasks is not None:
-            idx, inside = self.grid.index_of(tasks)
-            flat = np.ravel_multi_index(tuple(idx.T), self.grid.shape)
-            self.task_cells = (flat, inside)
+        self.task_cells = None if tasks is None else self._cells(tasks)
+        self.require_cells = None if require is None else self._cells(require)
         self.evaluations = 0
+
+    def _cells(self, points: NDArray[np.float64]) -> tuple[NDArray[np.intp], NDArray]:
+        idx, inside = self.grid.index_of(points)
+        return np.ravel_multi_index(tuple(idx.T), self.grid.shape), inside
 
     def tolerant(self, i: int, p: int, q: int) -> NDArray[np.bool_]:
         """T_i([lambda_p, lambda_q]) on the lattice, flat."""
@@ -178,17 +181,29 @@ class _Model:
 
     def value(self, A: NDArray[np.float64], index: NDArray[np.intp], objective: str
               ) -> float:
-        """The objective of A, whose ends are the lattice points ``index (n, 2)``."""
+        """The objective of A, whose ends are the lattice points ``index (n, 2)``, less
+        |W(C)|'s box volume per required point whose voxel is outside FTW(A)."""
+        v = self._objective(A, index, objective)
+        if self.require_cells is None:
+            return v
+        cells, inside = self.require_cells
+        ftw = self._last_ftw
+        missing = int((~inside).sum() + (~ftw[cells[inside]]).sum())
+        return v - missing * self.size()
+
+    def _objective(self, A: NDArray[np.float64], index: NDArray[np.intp], objective: str
+                   ) -> float:
         self.evaluations += 1
         W = self.pre_failure(A)
         T = [W & self.tolerant(i, int(index[i, 0]), int(index[i, 1]))
              for i in range(self.arm.n)]
         cm = self.grid.cell_measure
+        self._last_ftw = np.logical_and.reduce(T)
         r = float(sum(self.weights[i] * T[i].sum() for i in range(self.arm.n))) * cm
         if objective == "expected":
             return r
         if objective == "ftw":
-            return float(np.logical_and.reduce(T).sum()) * cm
+            return float(self._last_ftw.sum()) * cm
         cells, inside = self.task_cells
         if not (inside.all() and W[cells].all()):
             return TIE_BREAK * r / self.size()
@@ -311,6 +326,7 @@ def optimize_spatial_limits(
     tasks: ArrayLike | None = None,
     joints: tuple[int, ...] | None = None,
     min_width: float = 0.0,
+    require: ArrayLike | None = None,
     search: SpatialLimitSearch | None = None,
     progress: ProgressCallback | None = None,
     workers: int = 1,
@@ -334,6 +350,11 @@ def optimize_spatial_limits(
         The joints whose A varies (0-based; default all).
     min_width : float
         Smallest width of every varied A_i.
+    require : array_like, shape (k, 3), optional
+        Required points (Hoover et al.): the search penalizes every one whose voxel falls
+        outside FTW(A), and the final A's points are decided by
+        :func:`~ftdesign.ftw.spatial.guarantee_points` (``settings["require"]``: each
+        point's guarantee and margin, and whether all are guaranteed).
     search : SpatialLimitSearch, optional
     progress : callable, optional
         ``progress(done, total)`` over the starts, then the final evaluation.
@@ -365,6 +386,12 @@ def optimize_spatial_limits(
         if pts.ndim != 2 or pts.shape[1] != 3 or not np.all(np.isfinite(pts)):
             raise ValueError(f"tasks must be finite, with 3 coordinates each, got shape "
                              f"{pts.shape}")
+    req = None
+    if require is not None:
+        req = np.atleast_2d(np.asarray(require, float))
+        if req.ndim != 2 or req.shape[1] != 3 or not np.all(np.isfinite(req)):
+            raise ValueError(f"require must be finite, with 3 coordinates each, got shape "
+                             f"{req.shape}")
     w = weights_from_probabilities(probabilities_or_equal(probabilities, n), n)
     varied = tuple(range(n)) if joints is None else tuple(int(j) for j in joints)
     if not varied or any(j < 0 or j >= n for j in varied) or len(set(varied)) < len(varied):
@@ -375,9 +402,9 @@ def optimize_spatial_limits(
     total = search.starts + 3
     progress(0, total)
     coarse = _Model(arm, search.search_resolution, search.lattice, search.points_per_voxel,
-                    search.seed, w, pts)
+                    search.seed, w, pts, req)
     fine = _Model(arm, search.refine_resolution, 2 * search.lattice - 1,
-                  search.points_per_voxel, search.seed, w, pts)
+                  search.points_per_voxel, search.seed, w, pts, req)
     progress(2, total)
     x0 = _to_lattice(coarse, family, family.fixed)
     t1 = time.perf_counter()
@@ -401,6 +428,12 @@ def optimize_spatial_limits(
                                    artificial_limits=A, lock_samples=search.lock_samples,
                                    seed=search.seed)
         value = evaluation.task_probability
+    if req is not None:
+        g = guarantee_points(chain, req, physical_limits=arm.physical_limits,
+                             artificial_limits=A, lock_samples=search.lock_samples,
+                             seed=search.seed)
+        required = g.to_dict() | {"all_guaranteed": bool(g.guaranteed.all()),
+                                  "smallest_margin": float(g.margin.min())}
     progress(total, total)
     settings: dict[str, Any] = search.to_dict() | {
         "joints": [j + 1 for j in varied], "min_width": float(min_width),
@@ -408,6 +441,8 @@ def optimize_spatial_limits(
         "search_values": [float(r[1]) for r in runs],
         "timings": {"models_s": round(t1 - t0, 3), "search_s": round(t2 - t1, 3),
                     "final_s": round(time.perf_counter() - t2, 3)}}
+    if req is not None:
+        settings["require"] = required
     return LimitOptimization(
         objective=objective, value=float(value), lengths=np.zeros(0),
         artificial_limits=A, start_values=fine_values, start_lengths=np.zeros((len(runs), 0)),
