@@ -183,7 +183,7 @@ def test_process_pool_equals_in_process():
 
 
 def test_dask_local_cluster(capsys):
-    distributed = pytest.importorskip("distributed", reason="the dask extra is not installed")
+    distributed = pytest.importorskip("distributed", reason="needs pip install ftdesign[dask]")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
                                   dashboard_address=None, protocol="tcp") as cluster:
         argv = [a for a in SMALL if a not in ("--workers", "1")]

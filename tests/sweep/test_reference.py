@@ -215,7 +215,7 @@ def test_joint_limits_match_reference_and_break_rotation_symmetry():
 @pytest.mark.parametrize("lengths", [(0.3, 0.3, 0.4), (0.0, 0.5, 0.5), (0.2, 0.0, 0.8),
                                      (0.25, 0.25, 0.25, 0.25), (0.0, 0.3, 0.3, 0.4)])
 def test_numba_and_numpy_backends_agree(lengths):
-    pytest.importorskip("numba", reason="the fast extra (numba) is not installed")
+    pytest.importorskip("numba", reason="needs pip install ftdesign[fast]")
     pts = workspace_points(lengths, 300)
     cases = eq30_cases(len(lengths))
     ms = manifold_samples(lengths, 72)
@@ -287,7 +287,7 @@ def _built(design):
 def test_compiled_maxima_equal_the_numpy_route_to_the_last_bit(design):
     # the compiled loop skips samples by a Lipschitz bound and visits only reachable runs of
     # points; maxima are exact, so it must equal the numpy route's dense maxima bit for bit
-    pytest.importorskip("numba", reason="the fast extra (numba) is not installed")
+    pytest.importorskip("numba", reason="needs pip install ftdesign[fast]")
     ms, pts, cases = _built(design)
     a = point_maxima(ms, pts, cases, backend="numpy")
     b = point_maxima(ms, pts, cases, backend="numba")
@@ -297,7 +297,7 @@ def test_compiled_maxima_equal_the_numpy_route_to_the_last_bit(design):
 @given(_designs(), st.integers(0, 2**32 - 1))
 def test_compiled_sample_values_equal_the_numpy_route_to_the_last_bit(design, seed):
     # the configuration recovery reads these values for ties, so they must be identical
-    pytest.importorskip("numba", reason="the fast extra (numba) is not installed")
+    pytest.importorskip("numba", reason="needs pip install ftdesign[fast]")
     from ftdesign.sweep.kernel import points_sample_values
 
     ms, pts, cases = _built(design)

@@ -17,7 +17,7 @@ from ftdesign.interop.dh import load_dh
 
 from ._helpers import assert_one_line_error, run
 
-pytest.importorskip("pinocchio", reason="the urdf extra is not installed")
+pytest.importorskip("pinocchio", reason="needs pip install ftdesign[urdf]")
 
 LIMIT = '<limit lower="-3" upper="3" effort="1" velocity="1"/>'
 
