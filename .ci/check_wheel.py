@@ -45,6 +45,7 @@ def main(argv: list[str]) -> int:
     for n in schemas + assets:
         print(f"  {n}")
     required = {"ftdesign/py.typed", "ftdesign/viewer/assets/viewer.js",
+                "ftdesign/viewer/assets/common.js",
                 "ftdesign/viewer/assets/task.js",
                 "ftdesign/viewer/assets/vendor/three/three.core.js",
                 "ftdesign/viewer/assets/vendor/three/three.module.js",

@@ -194,6 +194,34 @@ def members_page(members: Sequence[tuple[str, Scene]], *, initial: int = 0) -> s
     return _document(members[initial][1], listing, [label for label, _ in members])
 
 
+def page_head(title: str) -> str:
+    """The start of every page, to its ``<title>`` (``title`` is escaped here)."""
+    return f"""<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<meta name="viewport" content="width=device-width, initial-scale=1">
+<meta name="generator" content="ftdesign">
+<title>{html.escape(title)}</title>"""
+
+
+def scripts(name: str) -> str:
+    """The scripts that end every page: three.js (gzip + base64, unpacked by the page) and
+    the page's own script ``name``, after the helpers of ``common.js`` it shares."""
+    script = asset_text("common.js") + "\n" + asset_text(name)
+    if "</script" in script.lower():  # pragma: no cover - guarded for future edits
+        raise RuntimeError(f"{name} and common.js must not contain '</script'")
+    return f"""<script type="application/octet-stream" id="three-core">
+{_wrap(_packed("vendor/three/three.core.js"))}
+</script>
+<script type="application/octet-stream" id="three-module">
+{_wrap(_packed("vendor/three/three.module.js"))}
+</script>
+<script type="module">
+{script}
+</script>"""
+
+
 def _json_block(obj: object) -> str:
     data = json.dumps(obj, allow_nan=False, separators=(",", ":"))
     return data.replace("</", "<\\/")  # no "</script>" inside a JSON block
@@ -203,30 +231,13 @@ def _document(scene: Scene, listing: dict | None = None, labels: Sequence[str] =
     data = _json_block(scene.to_dict())
     members = ("" if listing is None else '<script type="application/json" '
                f'id="ftdesign-members">{_json_block(listing)}</script>\n')
-    script = asset_text("viewer.js")
-    if "</script" in script.lower():  # pragma: no cover - guarded for future edits
-        raise RuntimeError("viewer.js must not contain '</script'")
-    return f"""<!DOCTYPE html>
-<html lang="en">
-<head>
-<meta charset="utf-8">
-<meta name="viewport" content="width=device-width, initial-scale=1">
-<meta name="generator" content="ftdesign">
-<title>{html.escape(scene.title)} - ftdesign 3-D view</title>
+    return f"""{page_head(f"{scene.title} - ftdesign 3-D view")}
 <style>{_STYLE}</style>
 </head>
 <body>
 {_body(scene, labels, 0 if listing is None else listing["initial"])}
 <script type="application/json" id="ftdesign-scene">{data}</script>
-{members}<script type="application/octet-stream" id="three-core">
-{_wrap(_packed("vendor/three/three.core.js"))}
-</script>
-<script type="application/octet-stream" id="three-module">
-{_wrap(_packed("vendor/three/three.module.js"))}
-</script>
-<script type="module">
-{script}
-</script>
+{members}{scripts("viewer.js")}
 </body>
 </html>
 """

@@ -34,7 +34,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..outputs import write_text_atomic
-from .page import THREE_VERSION, _json_block, _packed, _wrap, asset_text
+from .page import THREE_VERSION, _json_block, page_head, scripts
 from .scene import scene_from
 
 __all__ = ["MAX_RECOVERY_ROWS", "recovery_table", "task_page", "task_page_data",
@@ -312,30 +312,13 @@ def task_page(arm: Any, result: Any, *, path: Any = None, title: str | None = No
 
     data = task_page_data(arm, result, path=path, title=title,
                           max_recovery_rows=max_recovery_rows)
-    script = asset_text("task.js")
-    if "</script" in script.lower():  # pragma: no cover - guarded for future edits
-        raise RuntimeError("task.js must not contain '</script'")
-    return f"""<!DOCTYPE html>
-<html lang="en">
-<head>
-<meta charset="utf-8">
-<meta name="viewport" content="width=device-width, initial-scale=1">
-<meta name="generator" content="ftdesign">
-<title>{html.escape(data['scene']['title'])} - ftdesign task</title>
+    return f"""{page_head(f"{data['scene']['title']} - ftdesign task")}
 <style>{_STYLE}{_TASK_STYLE}</style>
 </head>
 <body>
 {_panel(data)}
 <script type="application/json" id="ftdesign-task">{_json_block(data)}</script>
-<script type="application/octet-stream" id="three-core">
-{_wrap(_packed("vendor/three/three.core.js"))}
-</script>
-<script type="application/octet-stream" id="three-module">
-{_wrap(_packed("vendor/three/three.module.js"))}
-</script>
-<script type="module">
-{script}
-</script>
+{scripts("task.js")}
 </body>
 </html>
 """

@@ -3,20 +3,6 @@
 // Written for ftdesign; BSD-3-Clause. The data come from ftdesign/viewer/task.py (the
 // JSON block "ftdesign-task"); three.js is embedded (gzip + base64); no network is used.
 
-async function inflate(id) {
-  const b64 = document.getElementById(id).textContent.trim();
-  const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
-  const stream = new Blob([bytes]).stream().pipeThrough(new DecompressionStream("gzip"));
-  return await new Response(stream).text();
-}
-
-async function importThree() {
-  const coreUrl = URL.createObjectURL(new Blob([await inflate("three-core")],
-                                               { type: "text/javascript" }));
-  const text = (await inflate("three-module")).split("'./three.core.js'").join(`'${coreUrl}'`);
-  return await import(URL.createObjectURL(new Blob([text], { type: "text/javascript" })));
-}
-
 const JOINT_COLOURS = [0x1f77b4, 0xff7f0e, 0x2ca02c, 0x9467bd, 0x8c564b, 0xe377c2, 0x17becf];
 // strip chart, by outcome of a lock: recovered, then the reasons a task is lost
 const OUTCOME_COLOURS = { "completed": "#2ca02c", "out of reach": "#d62728",
@@ -37,23 +23,7 @@ function chainOf(THREE, S) {
   const V = (a) => new THREE.Vector3(a[0], a[1], a[2]);
   const home = new THREE.Matrix4();
   home.set(...S.home.flat());
-  function transforms(q) {
-    const G = [new THREE.Matrix4()];
-    for (let i = 0; i < n; i++) {
-      const dq = q[i] - S.joints[i].q0, E = new THREE.Matrix4();
-      if (S.joints[i].type === "revolute") {
-        const u = V(S.omega[i]), p = new THREE.Vector3().crossVectors(u, V(S.v[i]));
-        E.makeTranslation(p.x, p.y, p.z)
-          .multiply(new THREE.Matrix4().makeRotationAxis(u, dq))
-          .multiply(new THREE.Matrix4().makeTranslation(-p.x, -p.y, -p.z));
-      } else {
-        const t = V(S.v[i]).multiplyScalar(dq);
-        E.makeTranslation(t.x, t.y, t.z);
-      }
-      G.push(G[i].clone().multiply(E));
-    }
-    return G;
-  }
+  const transforms = screwTransforms(THREE, S);  // common.js
   return function pose(q) {
     const G = transforms(q);
     const pts = S.points.map((p, k) => V(p).applyMatrix4(G[S.point_bodies[k]]));
@@ -160,54 +130,11 @@ function setup(THREE, D) {
   // camera: drag to orbit, wheel to zoom, shift-drag to pan; planar arms seen from above
   const camera = new THREE.PerspectiveCamera(40, 1, size * 1e-3, size * 200);
   camera.up.set(0, 0, 1);
-  let azimuth = D.planar ? -Math.PI / 2 : -0.9, elevation = D.planar ? 1.15 : 0.45;
-  let distance = size * (D.planar ? 1.9 : 2.2);
-  const target = centre.clone();
-  function placeCamera() {
-    camera.position.set(target.x + distance * Math.cos(elevation) * Math.cos(azimuth),
-                        target.y + distance * Math.cos(elevation) * Math.sin(azimuth),
-                        target.z + distance * Math.sin(elevation));
-    camera.lookAt(target);
-  }
+  const view = { azimuth: D.planar ? -Math.PI / 2 : -0.9, elevation: D.planar ? 1.15 : 0.45,
+                 distance: size * (D.planar ? 1.9 : 2.2), target: centre.clone() };
   const render = () => renderer.render(world, camera);
-  let drag = null;
-  canvas.addEventListener("pointerdown", (e) => {
-    drag = { x: e.clientX, y: e.clientY, pan: e.shiftKey || e.button === 2 };
-    canvas.setPointerCapture(e.pointerId);
-  });
-  canvas.addEventListener("pointerup", () => { drag = null; });
-  canvas.addEventListener("contextmenu", (e) => e.preventDefault());
-  canvas.addEventListener("pointermove", (e) => {
-    if (!drag) return;
-    const dx = e.clientX - drag.x, dy = e.clientY - drag.y;
-    drag.x = e.clientX;
-    drag.y = e.clientY;
-    if (drag.pan) {
-      const right = new THREE.Vector3().setFromMatrixColumn(camera.matrixWorld, 0);
-      const upv = new THREE.Vector3().setFromMatrixColumn(camera.matrixWorld, 1);
-      const k = distance / canvas.clientHeight;
-      target.addScaledVector(right, -dx * k).addScaledVector(upv, dy * k);
-    } else {
-      azimuth -= dx * 0.008;
-      elevation = Math.min(Math.max(elevation + dy * 0.008, -1.5), 1.5);
-    }
-    placeCamera();
-    render();
-  });
-  canvas.addEventListener("wheel", (e) => {
-    e.preventDefault();
-    distance *= Math.exp(e.deltaY * 0.001);
-    placeCamera();
-    render();
-  }, { passive: false });
-  function resize() {
-    const w = canvas.clientWidth, h = canvas.clientHeight;
-    renderer.setSize(w, h, false);
-    camera.aspect = w / Math.max(h, 1);
-    camera.updateProjectionMatrix();
-    render();
-  }
-  window.addEventListener("resize", resize);
+  const placeCamera = orbitCamera(THREE, canvas, camera, view, render);  // common.js
+  const resize = fitToCanvas(renderer, canvas, camera, render);
   placeCamera();
   resize();
   return { drawArm, render, lockMark, lostMark, V };
@@ -249,7 +176,7 @@ function stripChart(D, onPick) {
 }
 
 async function main() {
-  const THREE = await importThree();
+  const THREE = await loadThree();
   const D = JSON.parse(document.getElementById("ftdesign-task").textContent);
   const n = D.weights.length, K = D.waypoints.length;
   const view = setup(THREE, D);
@@ -384,9 +311,4 @@ async function main() {
   document.body.dataset.ready = "1";
 }
 
-main().catch((err) => {
-  document.body.dataset.error = String(err && err.message ? err.message : err);
-  const box = document.getElementById("error");
-  box.textContent = `The 3-D view could not start: ${document.body.dataset.error}`;
-  box.style.display = "block";
-});
+startPage(main);  // common.js

@@ -2,21 +2,6 @@
 // exponentials, see ftdesign/viewer/scene.py). Written for ftdesign; BSD-3-Clause.
 // The page embeds three.js (gzip + base64) and this script; it needs no network.
 
-async function gunzipText(id) {
-  const b64 = document.getElementById(id).textContent.trim();
-  const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
-  const stream = new Blob([bytes]).stream().pipeThrough(new DecompressionStream("gzip"));
-  return await new Response(stream).text();
-}
-
-async function loadThree() {
-  const core = await gunzipText("three-core");
-  const coreUrl = URL.createObjectURL(new Blob([core], { type: "text/javascript" }));
-  const main = (await gunzipText("three-module")).split("'./three.core.js'").join(`'${coreUrl}'`);
-  const mainUrl = URL.createObjectURL(new Blob([main], { type: "text/javascript" }));
-  return await import(mainUrl);
-}
-
 const JOINT_COLORS = [0x1f77b4, 0xff7f0e, 0x2ca02c, 0x9467bd, 0x8c564b, 0xe377c2, 0x17becf,
                       0xbcbd22, 0x7f7f7f, 0xd62728];
 
@@ -136,24 +121,7 @@ function buildRobot(THREE, root, S, render) {
     root.add(cloud);
   }
 
-  // kinematics: G_i = exp([S_1] dq_1) ... exp([S_i] dq_i)
-  function transforms(q) {
-    const G = [new THREE.Matrix4()];
-    for (let i = 0; i < n; i++) {
-      const dq = q[i] - S.joints[i].q0, E = new THREE.Matrix4();
-      if (S.joints[i].type === "revolute") {
-        const u = V(S.omega[i]), p = new THREE.Vector3().crossVectors(u, V(S.v[i]));
-        E.makeTranslation(p.x, p.y, p.z)
-          .multiply(new THREE.Matrix4().makeRotationAxis(u, dq))
-          .multiply(new THREE.Matrix4().makeTranslation(-p.x, -p.y, -p.z));
-      } else {
-        const t = V(S.v[i]).multiplyScalar(dq);
-        E.makeTranslation(t.x, t.y, t.z);
-      }
-      G.push(G[i].clone().multiply(E));
-    }
-    return G;
-  }
+  const transforms = screwTransforms(THREE, S);  // common.js
   function skeleton(q) {
     const G = transforms(q);
     const pts = S.points.map((p, k) => V(p).applyMatrix4(G[S.point_bodies[k]]));
@@ -272,54 +240,11 @@ async function main() {
   const root = new THREE.Group();  // the robot shown
   scene.add(root);
 
-  // camera: drag to orbit, wheel to zoom, shift-drag to pan
-  let azimuth = -0.9, elevation = 0.45, distance = 1;
-  const target = new THREE.Vector3();
-  function placeCamera() {
-    camera.position.set(target.x + distance * Math.cos(elevation) * Math.cos(azimuth),
-                        target.y + distance * Math.cos(elevation) * Math.sin(azimuth),
-                        target.z + distance * Math.sin(elevation));
-    camera.lookAt(target);
-  }
-  let drag = null;
-  canvas.addEventListener("pointerdown", (e) => { drag = { x: e.clientX, y: e.clientY,
-                                                           pan: e.shiftKey || e.button === 2 };
-                                                  canvas.setPointerCapture(e.pointerId); });
-  canvas.addEventListener("pointerup", () => { drag = null; });
-  canvas.addEventListener("contextmenu", (e) => e.preventDefault());
-  canvas.addEventListener("pointermove", (e) => {
-    if (!drag) return;
-    const dx = e.clientX - drag.x, dy = e.clientY - drag.y;
-    drag.x = e.clientX;
-    drag.y = e.clientY;
-    if (drag.pan) {
-      const right = new THREE.Vector3().setFromMatrixColumn(camera.matrixWorld, 0);
-      const up = new THREE.Vector3().setFromMatrixColumn(camera.matrixWorld, 1);
-      const k = distance / canvas.clientHeight;
-      target.addScaledVector(right, -dx * k).addScaledVector(up, dy * k);
-    } else {
-      azimuth -= dx * 0.008;
-      elevation = Math.min(Math.max(elevation + dy * 0.008, -1.5), 1.5);
-    }
-    placeCamera();
-    render();
-  });
-  canvas.addEventListener("wheel", (e) => {
-    e.preventDefault();
-    distance *= Math.exp(e.deltaY * 0.001);
-    placeCamera();
-    render();
-  }, { passive: false });
-
+  // camera: drag to orbit, wheel to zoom, shift-drag to pan (common.js)
+  const view = { azimuth: -0.9, elevation: 0.45, distance: 1, target: new THREE.Vector3() };
   function render() { renderer.render(scene, camera); }
-  function resize() {
-    const w = canvas.clientWidth, h = canvas.clientHeight;
-    renderer.setSize(w, h, false);
-    camera.aspect = w / Math.max(h, 1);
-    camera.updateProjectionMatrix();
-    render();
-  }
-  window.addEventListener("resize", resize);
+  const placeCamera = orbitCamera(THREE, canvas, camera, view, render);
+  const resize = fitToCanvas(renderer, canvas, camera, render);
 
   let robot = null;
   function show(S, index) {  // build the robot of scene S (member `index`) and frame it
@@ -329,8 +254,8 @@ async function main() {
     camera.near = robot.size * 1e-3;
     camera.far = robot.size * 200;
     camera.updateProjectionMatrix();
-    target.copy(robot.centre);
-    distance = robot.size * 2.6;
+    view.target.copy(robot.centre);
+    view.distance = robot.size * 2.6;
     placeCamera();
     robot.update();
     if (index !== null) document.body.dataset.member = String(index);
@@ -348,9 +273,4 @@ async function main() {
   document.body.dataset.ready = "1";
 }
 
-main().catch((err) => {
-  document.body.dataset.error = String(err && err.message ? err.message : err);
-  const box = document.getElementById("error");
-  box.textContent = `The 3-D view could not start: ${document.body.dataset.error}`;
-  box.style.display = "block";
-});
+startPage(main);  // common.js
