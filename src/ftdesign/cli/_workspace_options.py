@@ -38,6 +38,8 @@ class WorkspaceOptions:
     objective: str | None = None
     probabilities: tuple[str, ...] | None = None
     tasks_file: str | None = None
+    require_file: str | None = None
+    require_box: tuple[str, ...] | None = None
     resolution: int | None = None
     starts: int = DEFAULT_STARTS
     seed: int = DEFAULT_SEED
@@ -86,13 +88,18 @@ class WorkspaceOptions:
             raise UsageFailure("--objective tasks needs --tasks FILE")
         if self.workers is not None and self.scheduler is not None:
             raise UsageFailure("give either --workers or --scheduler, not both")
+        if self.require_file is not None and self.require_box is not None:
+            raise UsageFailure("give either --require or --require-box, not both")
 
     def refuse_without_effect(self, planar: bool) -> None:
         """Refuse the options that do nothing for this kind of arm (issue 25 item 10)."""
         if planar:
             spatial_only = [o for o, v in (("--lock-samples", self.lock_samples),
                                            ("--workers", self.workers),
-                                           ("--scheduler", self.scheduler)) if v is not None]
+                                           ("--scheduler", self.scheduler),
+                                           ("--require", self.require_file),
+                                           ("--require-box", self.require_box))
+                            if v is not None]
             if spatial_only:
                 raise UsageFailure(f"{spatial_only[0]} is for spatial arms; planar arms are "
                                    "computed in one process (exactly, or with their own lock "

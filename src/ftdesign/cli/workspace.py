@@ -14,6 +14,9 @@ from ._workspace_options import DEFAULT_SEED, DEFAULT_STARTS, WorkspaceOptions
 #: Default grid of planar arms (cells a side of the reach square; ftw's default too).
 PLANAR_RESOLUTION = 256
 
+#: Lattice points per edge of --require-box.
+REQUIRE_BOX_POINTS = 5
+
 #: The figures of --plot, by file stem (planar and spatial arms alike).
 WORKSPACE_FIGURES = ("workspace_sets", "workspace_reliability")
 
@@ -46,6 +49,14 @@ WORKSPACE_FIGURES = ("workspace_sets", "workspace_reliability")
 @click.option("--tasks", "tasks_file", type=click.Path(dir_okay=False),
               help="Task points X, one per row (x y, or x y z): .csv, .json or .npy; each "
                    "point is decided itself (planar: exactly; spatial: inverse kinematics).")
+@click.option("--require", "require_file", type=click.Path(dir_okay=False),
+              help="Spatial arms: required points, x y z per row (.csv, .json or .npy), "
+                   "decided at every lock angle (margins cover the gaps); with "
+                   "--optimize-limits, A is chosen to guarantee them.")
+@click.option("--require-box", cls=VariadicOption,
+              help="Spatial arms: a required box X0 X1 Y0 Y1 Z0 Z1 (metres), guaranteed at a "
+                   f"lattice of {REQUIRE_BOX_POINTS} points per edge (the spacing is "
+                   "reported).")
 @click.option("--resolution", type=click.IntRange(min=2), default=None,
               help=f"Grid cells along the longest axis [default: {PLANAR_RESOLUTION} planar; "
                    "the spatial default otherwise].")
@@ -80,6 +91,7 @@ def workspace(**options: Any) -> None:
     arm = _load(opts)
     opts.refuse_without_effect(arm.is_planar)
     tasks = _tasks(opts, arm)
+    required, box = _required(opts)
     if opts.resolution is not None:
         from ..limits import check_memory
 
@@ -93,7 +105,8 @@ def workspace(**options: Any) -> None:
     with progress_bar("workspace") as progress:
         if opts.optimize_limits:
             spatial = {} if arm.is_planar else {"workers": opts.workers or 1,
-                                                "scheduler": opts.scheduler}
+                                                "scheduler": opts.scheduler,
+                                                "require": required}
             optimization = optimize_limits(
                 arm, objective=opts.objective or "expected", tasks=tasks,
                 optimize_links=opts.optimize_links, progress=progress,
@@ -110,7 +123,10 @@ def workspace(**options: Any) -> None:
         evaluation = None if tasks is None else evaluate_tasks(
             arm, tasks, lock_samples=None if arm.is_planar else result.lock_samples,
             seed=opts.seed)
+        guarantee = None if required is None else _guarantee(arm, required, optimization)
     doc = _document(arm, result, evaluation, optimization)
+    if guarantee is not None:
+        doc["required"] = guarantee | ({} if box is None else {"box": box})
     if opts.plot_dir is not None:
         doc["plots"] = [str(p) for p in _plots(result, opts.plot_dir)]
     if opts.html_file is not None:
@@ -146,6 +162,44 @@ def _tasks(opts: WorkspaceOptions, arm: Any) -> Any:
                            f"({'x y' if dim == 2 else 'x y z'}), got {tasks.shape[1]} "
                            f"columns in {opts.tasks_file}")
     return tasks
+
+
+def _required(opts: WorkspaceOptions) -> tuple[Any, dict[str, Any] | None]:
+    """The required points of --require or --require-box (a lattice), and the box."""
+    import numpy as np
+
+    if opts.require_file is not None:
+        from ..interop.matrix import load_matrix
+
+        pts = load_matrix(opts.require_file)
+        if pts.ndim != 2 or pts.shape[1] != 3:
+            raise UsageFailure(f"--require must hold 3 coordinates per point (x y z), got "
+                               f"shape {pts.shape} in {opts.require_file}")
+        return pts, None
+    if opts.require_box is None:
+        return None, None
+    b = floats(opts.require_box, "--require-box")
+    if len(b) != 6 or not all(np.isfinite(b)) or any(b[2 * a] > b[2 * a + 1]
+                                                     for a in range(3)):
+        raise UsageFailure("--require-box takes X0 X1 Y0 Y1 Z0 Z1 (metres, finite, each "
+                           f"LO <= HI), got {' '.join(opts.require_box)}")
+    axes = [np.linspace(b[2 * a], b[2 * a + 1], REQUIRE_BOX_POINTS) for a in range(3)]
+    pts = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    spacing = [float((b[2 * a + 1] - b[2 * a]) / (REQUIRE_BOX_POINTS - 1)) for a in range(3)]
+    return pts, {"bounds": [float(v) for v in b], "points_per_edge": REQUIRE_BOX_POINTS,
+                 "spacing": spacing}
+
+
+def _guarantee(arm: Any, required: Any, optimization: Any) -> dict[str, Any]:
+    """Each required point's guarantee (the optimizer's, or decided at the arm's A)."""
+    if optimization is not None and "require" in optimization.settings:
+        return dict(optimization.settings["require"])
+    from ..ftw.spatial import guarantee_points
+
+    g = guarantee_points(arm.chain, required, physical_limits=arm.physical_limits,
+                         artificial_limits=arm.artificial_limits)
+    return g.to_dict() | {"all_guaranteed": bool(g.guaranteed.all()),
+                          "smallest_margin": float(g.margin.min())}
 
 
 def _document(arm: Any, result: Any, evaluation: Any, optimization: Any) -> dict[str, Any]:
@@ -250,5 +304,17 @@ def _summary(doc: dict) -> None:
         con.print(t)
         con.print(f"P(X, A) = {doc['task_probability']:.4g}"
                   + ("  (every task guaranteed)" if doc["all_guaranteed"] else ""))
+    if "required" in doc:
+        r = doc["required"]
+        ok = sum(1 for row in r["points"] if row["guaranteed"])
+        where = ""
+        if "box" in r:
+            spacing = ", ".join(f"{v:.3g}" for v in r["box"]["spacing"])
+            where = f" (box lattice, spacing {spacing} m)"
+        con.print(f"required points{where}: {ok} of {len(r['points'])} guaranteed, smallest "
+                  f"margin {r['smallest_margin']:.3g} m"
+                  + ("" if r["all_guaranteed"] else "; missed: " + ", ".join(
+                      f"({', '.join(f'{v:.3g}' for v in row['point'])})"
+                      for row in r["points"] if not row["guaranteed"])[:400]))
     for p in [*doc.get("plots", []), *([doc["html"]] if "html" in doc else [])]:
         con.print(f"wrote {p}")
