@@ -148,6 +148,31 @@ def run(ctx: ReportContext) -> SectionResult:
     cmp = compare_with_literature(designs=designs, resolution=cfg["resolution"],
                                   starts=cfg["starts"], joint_starts=cfg["joint_starts"],
                                   seed=ctx.seed, progress=ctx.progress, **cfg["search"])
+    rows += _literature_rows(cmp)
+
+    # R(A) against |FTW(A)|: unequal probabilities move the optimal limits
+    p = (0.5, 0.25, 0.25)
+    expected = optimize_limits(
+        arm_from_links(LOCAL_DESIGNS["Fig. 1, joint 1"], probabilities=p), objective="expected",
+        search=LimitSearch(resolution=cfg["resolution"], starts=cfg["starts"], seed=ctx.seed,
+                           **cfg["search"]))
+    figures = _figures(ctx, cmp, expected, p)
+    text = _text(ctx, cmp, expected, p, conv_text, lock_text)
+    params = {
+        "mode": ctx.mode, "seed": ctx.seed, "resolution": cfg["resolution"],
+        "starts": cfg["starts"], "joint_starts": cfg["joint_starts"],
+        "search": cfg["search"], "exact_resolution": cfg["exact_resolution"],
+        "convergence_resolutions": list(cfg["convergence"]),
+        "lock_samples": list(cfg["lock_samples"]), "designs": list(designs),
+    }
+    return SectionResult(SECTION_ID, TITLE, text=text, rows=rows, figures=figures,
+                         parameters=params)
+
+
+def _literature_rows(cmp) -> list[ResultRow]:
+    """The comparison with Bader & Maciejewski (2020): the jointly optimized planar 3R
+    against the Fig. 1 designs, and against every fixed design it contains."""
+    rows: list[ResultRow] = []
     ratios = cmp.ratios()
     fig1 = {k: v for k, v in ratios.items() if k.startswith("Fig. 1") and np.isfinite(v)}
     worst_fig1 = min(fig1.values())
@@ -166,15 +191,15 @@ def run(ctx: ReportContext) -> SectionResult:
         bool(cmp.joint.value >= best_area - cmp.joint.workspace.error_estimate),
         cmp.ratio_to_best()))
 
-    # R(A) against |FTW(A)|: unequal probabilities move the optimal limits
-    p = (0.5, 0.25, 0.25)
-    expected = optimize_limits(
-        arm_from_links(LOCAL_DESIGNS["Fig. 1, joint 1"], probabilities=p), objective="expected",
-        search=LimitSearch(resolution=cfg["resolution"], starts=cfg["starts"], seed=ctx.seed,
-                           **cfg["search"]))
+    return rows
+
+
+def _figures(ctx: ReportContext, cmp, expected, p) -> list:
+    """The comparison bars, the sets of the joint optimum and of the equal-link design, and
+    the reliability map for unequal probabilities."""
     names = list(cmp.local) + ["joint optimum"]
     areas = [v.value for v in cmp.local.values()] + [cmp.joint.value]
-    figures = [
+    return [
         ctx.save_figure(plot_design_comparison(
             [n.replace("Section IV, ", "IV ") for n in names], areas, highlight=len(names) - 1,
             title="FTW area with each design's own optimal artificial limits (total length 1)"
@@ -193,12 +218,20 @@ def run(ctx: ReportContext) -> SectionResult:
                         f"Reliability map of the paper's Fig. 1 joint-1 design with the limits "
                         f"that maximize R(A) for p = {list(p)}", where=WHERE),
     ]
+
+
+def _text(ctx: ReportContext, cmp, expected, p, conv_text: str, lock_text: str) -> str:
+    """The section's text, with the numbers of the comparison."""
+    ratios = cmp.ratios()
+    fig1 = {k: v for k, v in ratios.items() if k.startswith("Fig. 1") and np.isfinite(v)}
+    worst_fig1 = min(fig1.values())
+    best_name, _ = cmp.best_local()
     jl = ", ".join(f"{v:.3f}" for v in cmp.joint.lengths)
     ja = "; ".join(f"[{lo:.1f}, {hi:.1f}]" for lo, hi in np.degrees(cmp.joint.artificial_limits))
     local_lines = "\n".join(
         f"- {k}: |FTW| = {v.value:.4f} (starts {v.spread()['worst']:.4f} ... "
         f"{v.spread()['best']:.4f})" for k, v in cmp.local.items())
-    text = f"""
+    return f"""
 Section V of the paper names, as future work, joint limits and their effect on the
 workspace, and a fault-tolerance measure for a set of tasks that must stay possible after a
 failure. This section computes the failure-tolerant workspace (docs/workspace.md):
@@ -237,12 +270,3 @@ that maximize R(A) give R = {expected.value:.4f}, R/|W| =
 {expected.workspace.expected_fraction:.3f} (last figure).
 Mode `{ctx.mode}`, seed {ctx.seed}.
 """
-    params = {
-        "mode": ctx.mode, "seed": ctx.seed, "resolution": cfg["resolution"],
-        "starts": cfg["starts"], "joint_starts": cfg["joint_starts"],
-        "search": cfg["search"], "exact_resolution": cfg["exact_resolution"],
-        "convergence_resolutions": list(cfg["convergence"]),
-        "lock_samples": list(cfg["lock_samples"]), "designs": list(designs),
-    }
-    return SectionResult(SECTION_ID, TITLE, text=text, rows=rows, figures=figures,
-                         parameters=params)

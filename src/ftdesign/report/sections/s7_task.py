@@ -338,9 +338,30 @@ def run(ctx: ReportContext) -> SectionResult:
     again = evaluate_trajectory(track, path, plan.trajectory, w)
     placed = task_completion(arm, path, max_step=max_step, samples=cfg["samples"], place=True,
                              starts=cfg["starts"], seed=ctx.seed)
-    pl = placed.placement
     convergence = _convergence(arm, path, cfg["convergence"], max_step, cfg["samples"], plan)
 
+    rows = _planar_rows(track, path, naive, plan, again, placed, convergence)
+    figures = _figures(ctx, cfg, arm, path, naive, plan, placed, convergence)
+    spatial_rows, spatial_figures, spatial_text, spatial_params = _spatial_part(ctx, cfg)
+    rows += spatial_rows
+    figures += spatial_figures
+    text = _text(ctx, cfg, lengths, path, naive, plan, placed, spatial_text)
+    params = {"mode": ctx.mode, "seed": ctx.seed, "design": DESIGN,
+              "link_lengths": [float(v) for v in lengths],
+              "probabilities": list(FIG1_PROBABILITIES["equal"]),
+              "joint_limits_deg": [list(p) for p in JOINT_LIMITS_DEG],
+              "max_step_deg": MAX_STEP_DEG, "waypoints": path.size,
+              "samples": cfg["samples"], "starts": cfg["starts"],
+              "convergence_samples": convergence[0], "map_resolution": cfg["map_resolution"],
+              "spatial": spatial_params}
+    return SectionResult(SECTION_ID, TITLE, text=text, rows=rows, figures=figures,
+                         parameters=params)
+
+
+def _planar_rows(track, path, naive, plan, again, placed, convergence) -> list[ResultRow]:
+    """The planar part's checks: the plan's value, against the first feasible trajectory and
+    the placement, its recoveries, the convergence with the samples."""
+    pl = placed.placement
     gap_eval = abs(plan.probability - again.probability)
     rows = [
         _row("the plan's P(complete) equals P of its trajectory evaluated afresh (S_i(k) "
@@ -375,15 +396,17 @@ def run(ctx: ReportContext) -> SectionResult:
                          f"{finest - plan.probability:+.4f}",
                          all(0.0 <= p <= 1.0 for p in convergence[1]),
                          finest - plan.probability))
-    figures = _figures(ctx, cfg, arm, path, naive, plan, placed, convergence)
-    spatial_rows, spatial_figures, spatial_text, spatial_params = _spatial_part(ctx, cfg)
-    rows += spatial_rows
-    figures += spatial_figures
+    return rows
+
+
+def _text(ctx, cfg, lengths, path, naive, plan, placed, spatial_text) -> str:
+    """The section's text, from the planar results and the spatial part's text."""
+    pl = placed.placement
     lost = {REASONS[r]: int(c) for r, c in zip(*np.unique(
         plan.reasons[:-1][~plan.recoverable[:-1]], return_counts=True), strict=True)}
     per_joint = ", ".join(f"joint {i + 1}: {f:.3f}" for i, f in enumerate(plan.per_joint))
     lo = ", ".join(f"[{a:g}, {b:g}]" for a, b in JOINT_LIMITS_DEG)
-    text = f"""
+    return f"""
 The failure-tolerant workspace says where an arm still works after a joint locks, point by
 point. A task asks more: the arm follows a path, one joint may lock at any moment of it,
 and then the rest of the path must be tracked continuously with that joint frozen. This is
@@ -422,13 +445,3 @@ motion, or marks the waypoint where the task is lost and says why.
 {spatial_text}
 Mode `{ctx.mode}`, seed {ctx.seed}.
 """
-    params = {"mode": ctx.mode, "seed": ctx.seed, "design": DESIGN,
-              "link_lengths": [float(v) for v in lengths],
-              "probabilities": list(FIG1_PROBABILITIES["equal"]),
-              "joint_limits_deg": [list(p) for p in JOINT_LIMITS_DEG],
-              "max_step_deg": MAX_STEP_DEG, "waypoints": path.size,
-              "samples": cfg["samples"], "starts": cfg["starts"],
-              "convergence_samples": convergence[0], "map_resolution": cfg["map_resolution"],
-              "spatial": spatial_params}
-    return SectionResult(SECTION_ID, TITLE, text=text, rows=rows, figures=figures,
-                         parameters=params)
