@@ -166,7 +166,10 @@ def test_record_dict_and_consistency():
     assert d["joints"] == [1, 2, 3]
     assert d["artificial_limits"][0] == pytest.approx([-40.0, 70.0])
     assert d["joint_limits"][0] == [None, None]
-    assert "masks" not in d and "masks" in r.to_dict(masks=True)
+    assert "masks" not in d
+    masks = r.masks_dict()
+    assert np.array_equal(np.array(masks["ftw"], dtype=bool), r.ftw)
+    assert set(masks) == {"pre_failure", "tolerant", "ftw", "reliability"}
     assert r.expected_tolerant_measure == pytest.approx(float(r.weights @ r.tolerant_measure))
     assert r.expected_fraction == pytest.approx(r.expected_tolerant_measure / r.pre_failure_measure)
     assert np.allclose(r.weights, [1 / 6, 2 / 6, 3 / 6])

@@ -366,14 +366,9 @@ class FailureTolerantWorkspace:
         tol = self.tolerant[(slice(None), *key)] & inside[None, :]
         return TaskEvaluation.from_membership(p, in_w, tol, self.weights)
 
-    def to_dict(self, masks: bool = False) -> dict[str, Any]:
-        """JSON-ready dict: joints numbered from 1, angles in degrees.
-
-        Parameters
-        ----------
-        masks : bool, default False
-            Include the masks (nested lists of 0/1) and the reliability map.
-        """
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict: joints numbered from 1, angles in degrees (the masks themselves
+        are in :meth:`masks_dict`)."""
         doc: dict[str, Any] = {
             "dimension": self.grid.dim,
             "joints": list(range(1, self.n + 1)),
@@ -396,14 +391,17 @@ class FailureTolerantWorkspace:
         intervals = getattr(self.budget, "intervals", None)
         if intervals is not None:  # spatial results: [inner, outer] of every measure
             doc.update(intervals.keys())
-        if masks:
-            doc["masks"] = {
-                "pre_failure": self.pre_failure.astype(np.uint8).tolist(),
-                "tolerant": self.tolerant.astype(np.uint8).tolist(),
-                "ftw": self.ftw.astype(np.uint8).tolist(),
-                "reliability": self.reliability.tolist(),
-            }
         return doc
+
+    def masks_dict(self) -> dict[str, Any]:
+        """The masks as nested lists of 0/1 (``pre_failure``, ``tolerant``, ``ftw``) and the
+        reliability map, for a file of its own: a grid's worth of numbers per set."""
+        return {
+            "pre_failure": self.pre_failure.astype(np.uint8).tolist(),
+            "tolerant": self.tolerant.astype(np.uint8).tolist(),
+            "ftw": self.ftw.astype(np.uint8).tolist(),
+            "reliability": self.reliability.tolist(),
+        }
 
 
 @dataclass(frozen=True)
