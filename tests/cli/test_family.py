@@ -105,7 +105,9 @@ def test_positioning_member_through_the_spatial_route():
     assert 0 < v["collision_free_fraction"] < 1
     assert m.collision.joints == (1, 2, 3)  # the base segment lies on axis 1
     assert np.isfinite(v["fault_tolerance_mean"])
-    assert "coarse search" in m.ftw.method
+    assert "ftdesign.ftw.optimize_limits (spatial)" in m.ftw.method
+    assert "coarse" not in m.ftw.method and "coarse" not in m.expected.method
+    assert m.ftw.workspace.ftw_measure <= m.ftw.workspace.pre_failure_measure
 
 
 def test_sweep_document_gives_its_level_set_family(capsys, tmp_path):

@@ -16,10 +16,11 @@ scale_design`) :func:`characterize_member` computes
 - with physical joint limits, the same measures without them, and the ratios.
 
 Artificial limits. Planar arms use :func:`ftdesign.ftw.planar.optimize_planar_limits` (seeded
-multi-start differential evolution and Nelder-Mead). :mod:`ftdesign.ftw` has no optimizer
-for spatial arms, so positioning and spatial members try a few artificial limits centred on
-the design configuration with one common half-width (``settings.spatial_half_widths``) and
-keep the best for each objective: a coarse search, reported as such in ``method``.
+multi-start differential evolution and Nelder-Mead); positioning and spatial members use
+:func:`ftdesign.ftw.spatial.optimize_spatial_limits` (seeded multi-start differential
+evolution over lock-lattice indices on a coarse voxel grid, a polish on a finer one), its
+first start seeded with limits centred on the design configuration (the middle half-width
+of ``settings.spatial_half_widths``); ``method`` says which.
 
 :func:`characterize_family` runs the members in this process or through any
 :class:`concurrent.futures.Executor` (local processes or a dask.distributed cluster, as
@@ -37,9 +38,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..ftw import FailureTolerantWorkspace, LimitSearch, limits_to_degrees
+from ..ftw import FailureTolerantWorkspace, LimitSearch, SpatialLimitSearch, limits_to_degrees
 from ..ftw.planar import optimize_planar_limits, planar_ftw
-from ..ftw.spatial import spatial_workspace
+from ..ftw.spatial import optimize_spatial_limits, spatial_workspace
 from ..interop.dh import dh_chain
 from ..kinematics.task import robot_task
 from ..measures import analyze_jacobian
@@ -107,7 +108,8 @@ class FamilySettings:
     spatial_resolution, spatial_search_resolution, spatial_lock_samples : int
         Voxel grids of the final and the search evaluations, lock angles.
     spatial_half_widths : tuple of float
-        Half-widths (degrees) of the artificial limits tried for spatial members.
+        Half-widths (degrees); limits centred on a spatial member's design configuration
+        with the middle one seed the first start of its limit optimization.
     spatial_samples, spatial_voxels : int
         Spatial F distribution (Sobol configurations, voxels along the longest edge).
     exclusion_spatial_samples : int
@@ -398,22 +400,28 @@ def _spatial_workspace(design: RobotDesign, weights, A, C, resolution: int,
 
 def _spatial_limits(design: RobotDesign, weights, C, settings: FamilySettings
                     ) -> tuple[LimitChoice, LimitChoice]:
-    cands = [_centred_limits(np.asarray(design.q), np.radians(h), C)
-             for h in settings.spatial_half_widths]
-    evals = [_spatial_workspace(design, weights, A, C, settings.spatial_search_resolution,
-                                settings) for A in cands]
+    search_res = max(4, settings.spatial_search_resolution)
+    search = SpatialLimitSearch(
+        search_resolution=search_res,
+        refine_resolution=max(search_res, (search_res + settings.spatial_resolution) // 2),
+        resolution=max(4, settings.spatial_resolution),
+        lattice=int(min(17, max(5, 2 * settings.spatial_lock_samples + 1))),
+        starts=settings.starts, popsize=4, maxiter=settings.maxiter, sweeps=1,
+        lock_samples=max(2, settings.spatial_lock_samples), seed=settings.seed)
+    # the first start's population holds limits centred on the design configuration
+    half = settings.spatial_half_widths[len(settings.spatial_half_widths) // 2]
+    first = _centred_limits(np.asarray(design.q), np.radians(half), C)
     out = []
     for objective in ("ftw", "expected"):
-        vals = np.array([e.ftw_measure if objective == "ftw" else e.expected_tolerant_measure
-                         for e in evals])
-        best = int(np.argmax(vals))
-        ws = _spatial_workspace(design, weights, cands[best], C, settings.spatial_resolution,
-                                settings)
-        method = (f"coarse search: limits centred on the design configuration with half-width "
-                  f"in {list(settings.spatial_half_widths)} deg (best "
-                  f"{settings.spatial_half_widths[best]:g}), voxel grid "
-                  f"{settings.spatial_search_resolution} then {settings.spatial_resolution}")
-        out.append(LimitChoice(objective, cands[best], ws, _spread(vals), method))
+        opt = optimize_spatial_limits(dh_chain(design.robot), weights / weights.max(),
+                                      physical_limits=C, artificial_limits=first,
+                                      objective=objective, search=search)
+        method = (f"ftdesign.ftw.optimize_limits (spatial): {search.starts} start(s) of "
+                  f"differential evolution over {search.lattice}-point lock lattices on a "
+                  f"{search.search_resolution}^3 grid, a polish on "
+                  f"{search.refine_resolution}^3, final grid {search.resolution}^3")
+        out.append(LimitChoice(objective, opt.artificial_limits, opt.workspace, opt.spread(),
+                               method))
     return out[0], out[1]
 
 

@@ -390,9 +390,9 @@ Ranking of the Fig. 1(a) family (equal probabilities, total length 1, link radiu
 
 Recommended: {st3.ranking.reason}
 
-Positioning and spatial members: ftdesign.ftw has no optimizer of the artificial limits for
-spatial arms, so they try limits centred on the design configuration with one common
-half-width (a coarse search, stated in each member's record). Mode `{ctx.mode}`, seed
+Positioning and spatial members: their artificial limits come from the spatial optimizer of
+ftdesign.ftw (seeded differential evolution over lock-lattice indices on a coarse voxel
+grid, a polish on a finer one; stated in each member's record). Mode `{ctx.mode}`, seed
 {ctx.seed}; the sweep of the Section IV family used step {step:g}, {points} points,
 {samples} manifold samples per turn.
 """
