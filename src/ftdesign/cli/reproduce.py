@@ -69,7 +69,7 @@ def reproduce(out_dir: str, quick: bool, full: bool, only: tuple[str, ...], seed
               as_json: bool) -> None:
     """Reproduce the paper's results: writes DIR/report.html (self-contained),
     DIR/report.md, DIR/results.json and the figures as PNG and SVG. Without --quick or
-    --full the default resolutions finish in under 2 minutes.
+    --full the default resolutions take a few minutes on a 2-core machine.
 
     Exits with code 0 when every result that ran matches, 1 if a result does not match
     or a published result is missing, 2 for a usage error. A section that needs an
