@@ -98,3 +98,17 @@ def test_required_points_the_4r_cannot_guarantee_are_reported_missed(arm_4r):
     assert json.dumps(opt.to_dict())
     with pytest.raises(ValueError, match="require must be finite"):
         optimize_limits(arm_4r, require=[[0.6, 0.0]], search=SMALL)
+
+
+@pytest.mark.slow
+def test_starts_on_a_dask_scheduler_give_the_same_answer(arm_4r):
+    distributed = pytest.importorskip("distributed", reason="needs pip install ftdesign[dask]")
+    kw = {"objective": "expected", "joints": (3,), "min_width": np.radians(90),
+          "search": SMALL}
+    local = optimize_limits(arm_4r, **kw)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        remote = optimize_limits(arm_4r, scheduler=cluster.scheduler_address, **kw)
+    np.testing.assert_array_equal(local.artificial_limits, remote.artificial_limits)
+    np.testing.assert_array_equal(local.start_values, remote.start_values)
+    assert local.value == remote.value
