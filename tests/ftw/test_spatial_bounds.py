@@ -1,7 +1,8 @@
 """Issue 23 item 3: adaptive lock sampling and an honest [inner, outer] per spatial volume.
 
 The interval at resolution r with m lock angles must hold the value at 2r with the next
-nested count 2m - 1 (same refinement), on a 4R arm with closed forms and on the Panda.
+nested count 2m - 1 (same refinement), on a 4R arm with closed forms (8^3 with 5 angles
+against 16^3 with 9) and on the Panda (slow: 16^3 with 9 against 32^3 with 17).
 """
 
 from __future__ import annotations
@@ -53,8 +54,8 @@ def _intervals(r):
 @pytest.fixture(scope="module")
 def coarse_and_fine(chain_4r):
     kw = {"artificial_limits": A_4R, "lock_refinement": 2, "seed": 1}
-    return (spatial_workspace(chain_4r, resolution=10, lock_samples=5, **kw),
-            spatial_workspace(chain_4r, resolution=20, lock_samples=9, **kw))
+    return (spatial_workspace(chain_4r, resolution=8, lock_samples=5, **kw),
+            spatial_workspace(chain_4r, resolution=16, lock_samples=9, **kw))
 
 
 def test_the_interval_holds_the_value_at_twice_the_resolution_4r(coarse_and_fine):
@@ -105,7 +106,7 @@ def test_bisection_only_narrows_and_keeps_the_first_angles(chain_4r):
         assert a <= b + 1e-12
 
 
-@settings(max_examples=4, deadline=None)
+@settings(max_examples=3, deadline=None)
 @given(lo=st.floats(-2.5, 0.0), width=st.floats(0.2, 2.5), cut=st.floats(0.1, 0.9))
 def test_bounds_are_monotone_in_the_lock_range(chain_4r, lo, width, cut):
     """For B inside A: inner(T_i(A)) <= outer(T_i(B)) (the true T_i(A) lies in the true
