@@ -366,7 +366,8 @@ def optimize_spatial_limits(
     -------
     LimitOptimization
         ``value`` and ``workspace`` at the final resolution; ``start_values`` on the refine
-        grid; ``settings`` holds the search, the search-grid values and the timings.
+        grid (with ``require``, less the penalty of the required points outside the coarse
+        FTW); ``settings`` holds the search, the search-grid values and the timings.
         ``lengths`` is empty (a spatial arm is its chain).
     """
     t0 = time.perf_counter()
