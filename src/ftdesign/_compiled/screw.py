@@ -1,4 +1,5 @@
-"""Compiled (numba) kinematics of a chain in screw form: positions and rigid motions.
+"""Compiled (numba) kinematics of a chain in screw form: positions, rigid motions and
+position Jacobians.
 
 The chain is that of :class:`ftdesign.ftw.spatial._kinematics.ScrewChain`: joint ``j``
 moves points by the screw motion ``g_j(q)`` about the unit direction ``w_j`` through the
@@ -22,7 +23,7 @@ from numpy.typing import NDArray
 
 from ._threads import kernel_threads
 
-__all__ = ["screw_motions", "screw_positions"]
+__all__ = ["screw_motions", "screw_positions", "screw_positions_jacobians"]
 
 
 @njit(cache=True, nogil=True, inline="always")  # inlined: no reference counting per call
@@ -214,3 +215,113 @@ def screw_motions(
         (_motions_parallel if parallel else _motions_serial)(
             q, joints, directions, points, revolute, np.ascontiguousarray(K), KK, R, t)
     return R, t
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _position_jacobian(q, b, directions, points, revolute, tip, p_out,
+                       j_out):  # pragma: no cover - compiled
+    n = q.shape[1]
+    x0, x1, x2 = tip[0], tip[1], tip[2]
+    for j in range(n - 1, -1, -1):  # backward: y_j = g_j(q_j) y_(j+1), column in frame 0
+        qj = q[b, j]
+        w0, w1, w2 = directions[j, 0], directions[j, 1], directions[j, 2]
+        if not revolute[j]:
+            x0, x1, x2 = x0 + qj * w0, x1 + qj * w1, x2 + qj * w2
+            j_out[b, 0, j], j_out[b, 1, j], j_out[b, 2, j] = w0, w1, w2
+            continue
+        a0, a1, a2 = points[j, 0], points[j, 1], points[j, 2]
+        r0, r1, r2 = x0 - a0, x1 - a1, x2 - a2
+        c = math.cos(qj)
+        s = math.sin(qj)
+        k = (1.0 - c) * (r0 * w0 + r1 * w1 + r2 * w2)
+        x0 = a0 + c * r0 + s * (w1 * r2 - w2 * r1) + k * w0
+        x1 = a1 + c * r1 + s * (w2 * r0 - w0 * r2) + k * w1
+        x2 = a2 + c * r2 + s * (w0 * r1 - w1 * r0) + k * w2
+        y0, y1, y2 = x0 - a0, x1 - a1, x2 - a2
+        j_out[b, 0, j] = w1 * y2 - w2 * y1
+        j_out[b, 1, j] = w2 * y0 - w0 * y2
+        j_out[b, 2, j] = w0 * y1 - w1 * y0
+    p_out[b, 0], p_out[b, 1], p_out[b, 2] = x0, x1, x2
+    # forward: column j is turned by R_<j = R_0 ... R_(j-1)
+    m00, m01, m02 = 1.0, 0.0, 0.0
+    m10, m11, m12 = 0.0, 1.0, 0.0
+    m20, m21, m22 = 0.0, 0.0, 1.0
+    for j in range(1, n):
+        i = j - 1
+        if revolute[i]:
+            w0, w1, w2 = directions[i, 0], directions[i, 1], directions[i, 2]
+            c = math.cos(q[b, i])
+            s = math.sin(q[b, i])
+            v = 1.0 - c
+            e00, e01, e02 = c + v * (w0 * w0), v * (w0 * w1) - s * w2, v * (w0 * w2) + s * w1
+            e10, e11, e12 = v * (w1 * w0) + s * w2, c + v * (w1 * w1), v * (w1 * w2) - s * w0
+            e20, e21, e22 = v * (w2 * w0) - s * w1, v * (w2 * w1) + s * w0, c + v * (w2 * w2)
+            m00, m01, m02 = (m00 * e00 + m01 * e10 + m02 * e20, m00 * e01 + m01 * e11
+                             + m02 * e21, m00 * e02 + m01 * e12 + m02 * e22)
+            m10, m11, m12 = (m10 * e00 + m11 * e10 + m12 * e20, m10 * e01 + m11 * e11
+                             + m12 * e21, m10 * e02 + m11 * e12 + m12 * e22)
+            m20, m21, m22 = (m20 * e00 + m21 * e10 + m22 * e20, m20 * e01 + m21 * e11
+                             + m22 * e21, m20 * e02 + m21 * e12 + m22 * e22)
+        c0, c1, c2 = j_out[b, 0, j], j_out[b, 1, j], j_out[b, 2, j]
+        j_out[b, 0, j] = m00 * c0 + m01 * c1 + m02 * c2
+        j_out[b, 1, j] = m10 * c0 + m11 * c1 + m12 * c2
+        j_out[b, 2, j] = m20 * c0 + m21 * c1 + m22 * c2
+
+
+@njit(cache=True, nogil=True)
+def _positions_jacobians_serial(q, directions, points, revolute, tip, p_out,
+                                j_out):  # pragma: no cover - compiled
+    for b in range(q.shape[0]):
+        _position_jacobian(q, b, directions, points, revolute, tip, p_out, j_out)
+
+
+@njit(cache=True, nogil=True, parallel=True)
+def _positions_jacobians_parallel(q, directions, points, revolute, tip, p_out,
+                                  j_out):  # pragma: no cover - compiled
+    for b in prange(q.shape[0]):
+        _position_jacobian(q, b, directions, points, revolute, tip, p_out, j_out)
+
+
+def screw_positions_jacobians(
+    q: NDArray[np.float64], directions: NDArray[np.float64], points: NDArray[np.float64],
+    revolute: NDArray[np.bool_], tip: NDArray[np.float64],
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """End-effector positions and position Jacobians of every joint, for a batch.
+
+    The loop of :meth:`ftdesign.ftw.spatial._kinematics.ScrewChain.positions_and_jacobians`
+    per configuration: a backward pass moving the tip and forming each column in the frame
+    of its joint, then a forward pass turning column j by the rotations of joints 0..j-1.
+
+    Parameters
+    ----------
+    q : ndarray, shape (B, n)
+    directions, points : ndarray, shape (n, 3)
+    revolute : ndarray of bool, shape (n,)
+    tip : ndarray, shape (3,)
+
+    Returns
+    -------
+    p : ndarray, shape (B, 3)
+    J : ndarray, shape (B, 3, n)
+
+    Examples
+    --------
+    >>> p, J = screw_positions_jacobians(np.array([[0.0]]), np.array([[0.0, 0, 1]]),
+    ...                                  np.zeros((1, 3)), np.array([True]),
+    ...                                  np.array([1.0, 0, 0]))
+    >>> J[0, :, 0].tolist()
+    [0.0, 1.0, 0.0]
+    """
+    q = np.ascontiguousarray(q, dtype=np.float64)
+    n = directions.shape[0]
+    if q.ndim != 2 or q.shape[1] != n:
+        raise ValueError(f"q must have shape (B, {n}), got {q.shape}")
+    p = np.empty((q.shape[0], 3))
+    J = np.empty((q.shape[0], 3, n))
+    with kernel_threads(q.shape[0]) as parallel:
+        (_positions_jacobians_parallel if parallel else _positions_jacobians_serial)(
+            q, np.ascontiguousarray(directions, dtype=np.float64),
+            np.ascontiguousarray(points, dtype=np.float64),
+            np.ascontiguousarray(revolute, dtype=np.bool_),
+            np.ascontiguousarray(tip, dtype=np.float64), p, J)
+    return p, J

@@ -207,6 +207,11 @@ class ScrewChain:
         """
         q = np.atleast_2d(np.asarray(q, float))
         k, n = q.shape
+        if resolve_backend("auto", batch=k) == "numba":
+            from ..._compiled.screw import screw_positions_jacobians
+
+            return screw_positions_jacobians(q, self.directions, self.points, self.revolute,
+                                             self.tip)
         cols = np.empty((n, k, 3))
         y = np.broadcast_to(self.tip, (k, 3)).copy()
         for j in range(n - 1, -1, -1):
