@@ -44,6 +44,7 @@ class WorkspaceOptions:
     starts: int = DEFAULT_STARTS
     seed: int = DEFAULT_SEED
     lock_samples: int | None = None
+    lock_refinement: int | None = None
     workers: int | None = None
     scheduler: str | None = None
     plot_dir: str | None = None
@@ -95,6 +96,7 @@ class WorkspaceOptions:
         """Refuse the options that do nothing for this kind of arm (issue 25 item 10)."""
         if planar:
             spatial_only = [o for o, v in (("--lock-samples", self.lock_samples),
+                                           ("--lock-refinement", self.lock_refinement),
                                            ("--workers", self.workers),
                                            ("--scheduler", self.scheduler),
                                            ("--require", self.require_file),

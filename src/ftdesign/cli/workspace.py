@@ -67,6 +67,10 @@ WORKSPACE_FIGURES = ("workspace_sets", "workspace_reliability")
 @click.option("--lock-samples", type=click.IntRange(min=2), default=None, metavar="N",
               help="Spatial arms: lock angles sampled per joint [default: the spatial "
                    "default]; counts 2^m + 1 nest, so a refinement keeps the old angles.")
+@click.option("--lock-refinement", type=click.IntRange(min=0, max=8), default=None,
+              metavar="L", help="Spatial arms: bisect the lock-angle gaps that leave a voxel "
+                                "in doubt, L levels deep [default: 0]; every volume comes "
+                                "with its [inner, outer] interval either way.")
 @click.option("--workers", type=click.IntRange(min=1), default=None, metavar="N",
               help="Spatial arms: run the sampling and inverse-kinematics units on N local "
                    "processes (the same answer, bit for bit).")
@@ -119,7 +123,7 @@ def workspace(**options: Any) -> None:
             result = failure_tolerant_workspace(
                 arm, resolution=opts.resolution, lock_samples=opts.lock_samples,
                 seed=opts.seed, progress=progress, workers=opts.workers or 1,
-                scheduler=opts.scheduler)
+                scheduler=opts.scheduler, lock_refinement=opts.lock_refinement)
         evaluation = None if tasks is None else evaluate_tasks(
             arm, tasks, lock_samples=None if arm.is_planar else result.lock_samples,
             seed=opts.seed)
