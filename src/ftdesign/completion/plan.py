@@ -281,7 +281,9 @@ def plan_trajectory(track: PlanarTracking, path: TaskPath, weights: ArrayLike, *
                                     else 1.0})
 
 
-#: First horizon (waypoints walked) of the branch and bound; it grows fourfold per round.
+#: Horizon (waypoints walked) of the branch and bound's first round; the second walks to
+#: the end. (More rounds, growing fourfold, repeated the early waypoints of every search
+#: and cost 2.7 times as much on the benchmark's seam.)
 HORIZON_START = 8
 
 #: Values closer than this count as equal in the branch and bound.
@@ -332,8 +334,7 @@ def _branch_and_bound(track, path, samples, alive, w, graph, progress, backend):
     bound otherwise (it survived them). With these bounds, the best path through each sample
     (forward plus backward values) bounds every trajectory through it; a sample whose bound
     cannot beat the best trajectory evaluated exactly so far is searched no further. The
-    horizon grows fourfold per round until it reaches the end, so the answer is the exact
-    optimum over the samples.
+    second round walks to the end, so the answer is the exact optimum over the samples.
     """
     X, tau = path.waypoints, path.segment_weights
     K = path.size
@@ -345,7 +346,7 @@ def _branch_and_bound(track, path, samples, alive, w, graph, progress, backend):
     exact = np.zeros(kk.size, dtype=bool)
     searched = np.ones(kk.size, dtype=bool)
     best, best_value = None, -np.inf
-    horizon, rounds = HORIZON_START, int(np.ceil(np.log(max(K, 2)) / np.log(4))) + 2
+    horizon, rounds = HORIZON_START, 2
     for r in range(rounds + 1):
         progress(min(r, rounds), rounds)
         idx = np.flatnonzero(searched & ~exact)
@@ -373,6 +374,6 @@ def _branch_and_bound(track, path, samples, alive, w, graph, progress, backend):
         back, _ = graph.paths(reward, alive, reverse=True)
         through = V + back - reward
         searched = through[kk, ss] > best_value + ATOL_PLAN_VALUE
-        horizon *= 4
+        horizon = K
     progress(rounds, rounds)
     return best, best_value
