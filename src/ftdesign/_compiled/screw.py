@@ -23,7 +23,8 @@ from numpy.typing import NDArray
 
 from ._threads import kernel_threads
 
-__all__ = ["screw_motions", "screw_positions", "screw_positions_jacobians"]
+__all__ = ["screw_mark", "screw_motions", "screw_positions", "screw_positions_jacobians",
+           "screw_solve"]
 
 
 @njit(cache=True, nogil=True, inline="always")  # inlined: no reference counting per call
@@ -325,3 +326,228 @@ def screw_positions_jacobians(
             np.ascontiguousarray(revolute, dtype=np.bool_),
             np.ascontiguousarray(tip, dtype=np.float64), p, J)
     return p, J
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _dls(J, e0, e1, e2, mu, cols, out):  # pragma: no cover - compiled
+    """``out = J^T (J J^T + mu^2 I)^-1 e`` over the columns flagged in ``cols``."""
+    n = J.shape[1]
+    a00 = a01 = a02 = a11 = a12 = a22 = 0.0
+    for j in range(n):
+        if cols[j]:
+            u0, u1, u2 = J[0, j], J[1, j], J[2, j]
+            a00 += u0 * u0
+            a01 += u0 * u1
+            a02 += u0 * u2
+            a11 += u1 * u1
+            a12 += u1 * u2
+            a22 += u2 * u2
+    m = mu * mu
+    a00 += m
+    a11 += m
+    a22 += m
+    c00 = a11 * a22 - a12 * a12
+    c01 = a02 * a12 - a01 * a22
+    c02 = a01 * a12 - a02 * a11
+    det = a00 * c00 + a01 * c01 + a02 * c02
+    c11 = a00 * a22 - a02 * a02
+    c12 = a01 * a02 - a00 * a12
+    c22 = a00 * a11 - a01 * a01
+    y0 = (c00 * e0 + c01 * e1 + c02 * e2) / det
+    y1 = (c01 * e0 + c11 * e1 + c12 * e2) / det
+    y2 = (c02 * e0 + c12 * e1 + c22 * e2) / det
+    for j in range(n):
+        out[j] = (J[0, j] * y0 + J[1, j] * y1 + J[2, j] * y2) if cols[j] else 0.0
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _solve_one(b, x, q0, free, lo, hi, tol, scale, iterations, params, directions, points,
+               revolute, tip, q_out, err_out, qb, pb, Jb, qn, pn, Jn, step, cols
+               ):  # pragma: no cover - compiled
+    n = q0.shape[1]
+    damping0, damping_min, stall, stall_iterations, stationary_tol, at_bound = (
+        params[0], params[1], params[2], params[3], params[4], params[5])
+    for j in range(n):
+        qb[b, j] = min(max(q0[b, j], lo[j]), hi[j])
+    _position_jacobian(qb, b, directions, points, revolute, tip, pb, Jb)
+    for j in range(n):
+        if not free[j]:
+            Jb[b, 0, j] = Jb[b, 1, j] = Jb[b, 2, j] = 0.0
+    e0, e1, e2 = x[b, 0] - pb[b, 0], x[b, 1] - pb[b, 1], x[b, 2] - pb[b, 2]
+    err = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
+    mu = damping0 * scale
+    slow = 0
+    for _ in range(iterations):
+        if err <= tol:
+            break
+        e0, e1, e2 = x[b, 0] - pb[b, 0], x[b, 1] - pb[b, 1], x[b, 2] - pb[b, 2]
+        for j in range(n):
+            cols[b, j] = True
+        _dls(Jb[b], e0, e1, e2, mu, cols[b], step[b])
+        blocked = False
+        for j in range(n):
+            if ((qb[b, j] <= lo[j] + at_bound and step[b, j] < 0)
+                    or (qb[b, j] >= hi[j] - at_bound and step[b, j] > 0)):
+                cols[b, j] = False
+                blocked = True
+        if blocked:
+            _dls(Jb[b], e0, e1, e2, mu, cols[b], step[b])
+        g = 0.0
+        jn = 0.0
+        for j in range(n):
+            if cols[b, j]:
+                gj = Jb[b, 0, j] * e0 + Jb[b, 1, j] * e1 + Jb[b, 2, j] * e2
+                g += gj * gj
+                jn += Jb[b, 0, j] ** 2 + Jb[b, 1, j] ** 2 + Jb[b, 2, j] ** 2
+        stationary = math.sqrt(g) < stationary_tol * math.sqrt(jn) * err
+        for j in range(n):
+            qn[b, j] = min(max(qb[b, j] + step[b, j], lo[j]), hi[j])
+        _position_jacobian(qn, b, directions, points, revolute, tip, pn, Jn)
+        for j in range(n):
+            if not free[j]:
+                Jn[b, 0, j] = Jn[b, 1, j] = Jn[b, 2, j] = 0.0
+        d0, d1, d2 = x[b, 0] - pn[b, 0], x[b, 1] - pn[b, 1], x[b, 2] - pn[b, 2]
+        en = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+        slow = slow + 1 if en > (1.0 - stall) * err else 0
+        if en < err:
+            for j in range(n):
+                qb[b, j] = qn[b, j]
+                for a in range(3):
+                    Jb[b, a, j] = Jn[b, a, j]
+            for a in range(3):
+                pb[b, a] = pn[b, a]
+            err = en
+            mu = max(mu * 0.5, damping_min * scale)
+        else:
+            mu = mu * 4.0
+        if slow >= stall_iterations or stationary:
+            break
+    for j in range(n):
+        q_out[b, j] = qb[b, j]
+    err_out[b] = err
+
+
+@njit(cache=True, nogil=True)
+def _solve_serial(x, q0, free, lo, hi, tol, scale, iterations, params, directions, points,
+                  revolute, tip, q_out, err_out, qb, pb, Jb, qn, pn, Jn, step,
+                  cols):  # pragma: no cover - compiled
+    for b in range(x.shape[0]):
+        _solve_one(b, x, q0, free, lo, hi, tol, scale, iterations, params, directions,
+                   points, revolute, tip, q_out, err_out, qb, pb, Jb, qn, pn, Jn, step, cols)
+
+
+@njit(cache=True, nogil=True, parallel=True)
+def _solve_parallel(x, q0, free, lo, hi, tol, scale, iterations, params, directions, points,
+                    revolute, tip, q_out, err_out, qb, pb, Jb, qn, pn, Jn, step,
+                    cols):  # pragma: no cover - compiled
+    for b in prange(x.shape[0]):
+        _solve_one(b, x, q0, free, lo, hi, tol, scale, iterations, params, directions,
+                   points, revolute, tip, q_out, err_out, qb, pb, Jb, qn, pn, Jn, step, cols)
+
+
+def screw_solve(
+    x: NDArray[np.float64], q0: NDArray[np.float64], free: NDArray[np.bool_],
+    lo: NDArray[np.float64], hi: NDArray[np.float64], tol: float, scale: float,
+    iterations: int, params: NDArray[np.float64], directions: NDArray[np.float64],
+    points: NDArray[np.float64], revolute: NDArray[np.bool_], tip: NDArray[np.float64],
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Damped least squares toward each target from one start, inside joint bounds.
+
+    The per-problem loop of :func:`ftdesign.ftw.spatial._ik.solve` (its ``_solve_block``)
+    compiled: the same step (``J^T (J J^T + mu^2 I)^-1 e``, the 3x3 system solved by its
+    adjugate), the same active set at the bounds, acceptance, damping and stopping rules.
+
+    Parameters
+    ----------
+    x : ndarray, shape (B, 3)
+    q0 : ndarray, shape (B, n)
+    free : ndarray of bool, shape (n,)
+    lo, hi : ndarray, shape (n,)
+        Bounds (the joints that are not free get -inf / inf and keep their start values).
+    tol, scale : float
+    iterations : int
+    params : ndarray, shape (6,)
+        Initial damping, damping floor (fractions of ``scale``), stall fraction, stall
+        iterations, stationarity threshold, the at-bound distance.
+    directions, points, revolute, tip
+        The screw chain.
+
+    Returns
+    -------
+    q : ndarray, shape (B, n)
+    err : ndarray, shape (B,)
+    """
+    x = np.ascontiguousarray(x, dtype=np.float64)
+    q0 = np.ascontiguousarray(q0, dtype=np.float64)
+    B, n = q0.shape
+    q_out = np.empty((B, n))
+    err_out = np.empty(B)
+    work = (np.empty((B, n)), np.empty((B, 3)), np.empty((B, 3, n)), np.empty((B, n)),
+            np.empty((B, 3)), np.empty((B, 3, n)), np.empty((B, n)), np.empty((B, n), np.bool_))
+    with kernel_threads(B) as parallel:
+        (_solve_parallel if parallel else _solve_serial)(
+            x, q0, np.ascontiguousarray(free, dtype=np.bool_),
+            np.ascontiguousarray(lo, dtype=np.float64),
+            np.ascontiguousarray(hi, dtype=np.float64), float(tol), float(scale),
+            int(iterations), np.ascontiguousarray(params, dtype=np.float64),
+            np.ascontiguousarray(directions, dtype=np.float64),
+            np.ascontiguousarray(points, dtype=np.float64),
+            np.ascontiguousarray(revolute, dtype=np.bool_),
+            np.ascontiguousarray(tip, dtype=np.float64), q_out, err_out, *work)
+    return q_out, err_out
+
+
+@njit(cache=True, nogil=True)
+def _mark(Rs, shift, X, nx, ny, nz, hit, wit):  # pragma: no cover - compiled
+    m = X.shape[0]
+    outside = 0
+    for a in range(Rs.shape[0]):
+        r00, r01, r02 = Rs[a, 0, 0], Rs[a, 0, 1], Rs[a, 0, 2]
+        r10, r11, r12 = Rs[a, 1, 0], Rs[a, 1, 1], Rs[a, 1, 2]
+        r20, r21, r22 = Rs[a, 2, 0], Rs[a, 2, 1], Rs[a, 2, 2]
+        s0, s1, s2 = shift[a, 0], shift[a, 1], shift[a, 2]
+        base = a * m
+        for b in range(m):
+            x0, x1, x2 = X[b, 0], X[b, 1], X[b, 2]
+            i = math.floor(r00 * x0 + r01 * x1 + r02 * x2 + s0)
+            j = math.floor(r10 * x0 + r11 * x1 + r12 * x2 + s1)
+            k = math.floor(r20 * x0 + r21 * x1 + r22 * x2 + s2)
+            if i < 0 or i >= nx or j < 0 or j >= ny or k < 0 or k >= nz:
+                outside += 1
+                continue
+            flat = (i * ny + j) * nz + k
+            hit[flat] = True
+            wit[flat] = base + b
+    return outside
+
+
+def screw_mark(Rs: NDArray[np.float64], shift: NDArray[np.float64], X: NDArray[np.float64],
+               shape: tuple[int, int, int]) -> tuple[NDArray[np.bool_], NDArray[np.int64], int]:
+    """Mark the voxels hit by the points ``Rs[a] X[b] + shift[a]`` (voxel units).
+
+    The loop of :class:`ftdesign.ftw.spatial._marking._Marker` compiled: every motion a
+    (outer) and cloud point b (inner) marks its voxel, and a voxel's witness is the code
+    ``a * len(X) + b`` of the last point that hit it, in that order (as the numpy route).
+    Serial: a unit of work marks one set, and units run on separate workers.
+
+    Returns
+    -------
+    hit : ndarray of bool, shape (nx * ny * nz,)
+    wit : ndarray of int64, same shape (-1 where not hit)
+    outside : int
+        Points beyond the grid (dropped).
+
+    Examples
+    --------
+    >>> hit, wit, out = screw_mark(np.eye(3)[None], np.zeros((1, 3)),
+    ...                            np.array([[0.5, 0.5, 0.5], [5.0, 0.0, 0.0]]), (2, 2, 2))
+    >>> int(hit.sum()), int(wit[0]), out
+    (1, 0, 1)
+    """
+    nx, ny, nz = (int(v) for v in shape)
+    hit = np.zeros(nx * ny * nz, np.bool_)
+    wit = np.full(nx * ny * nz, -1, np.int64)
+    outside = _mark(np.ascontiguousarray(Rs, dtype=np.float64),
+                    np.ascontiguousarray(shift, dtype=np.float64),
+                    np.ascontiguousarray(X, dtype=np.float64), nx, ny, nz, hit, wit)
+    return hit, wit, int(outside)

@@ -9,7 +9,10 @@ it; that answer is certain (the configuration is a witness). "Not reachable" onl
 that no start converged, so the test can miss reachable points but never invents one.
 
 Every problem is iterated on its own (damping, acceptance and stopping are per problem), so
-a problem's answer does not depend on which other problems share its batch.
+a problem's answer does not depend on which other problems share its batch. Batches of at
+least ``AUTO_MIN_BATCH`` problems run the compiled twin
+(:func:`ftdesign._compiled.screw.screw_solve`) when numba is installed: the same rules, the
+3x3 system solved by its adjugate instead of LAPACK, so the two agree to rounding.
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from ..._compiled import resolve_backend
 from ._kinematics import ScrewChain
 
 __all__ = ["IK_ITERATIONS", "reachable", "solve"]
@@ -47,6 +51,11 @@ _AT_BOUND = 1e-12
 
 #: Problems evaluated per block (small blocks stay in the CPU cache).
 _BLOCK = 2048
+
+#: The constants above in the order of the compiled twin
+#: (:func:`ftdesign._compiled.screw.screw_solve`).
+_PARAMS = np.array([_DAMPING0, _DAMPING_MIN, _STALL, _STALL_ITERATIONS, _STATIONARY,
+                    _AT_BOUND])
 
 
 def _dls_step(J: NDArray[np.float64], e: NDArray[np.float64],
@@ -125,8 +134,18 @@ def solve(sc: ScrewChain, targets: NDArray[np.float64], starts: NDArray[np.float
     ok = np.zeros(k, bool)
     q = np.full((k, n), np.nan)
     err = np.full(k, np.inf)
+    compiled = resolve_backend("auto", batch=k) == "numba"
     for j in range(s):
         todo = np.flatnonzero(~ok & np.all(np.isfinite(starts[:, j]), axis=1))
+        if compiled and todo.size:
+            from ..._compiled.screw import screw_solve
+
+            qb, eb = screw_solve(targets[todo], starts[todo, j], free, lo, hi, tol, scale,
+                                 iterations, _PARAMS, sc.directions, sc.points, sc.revolute,
+                                 sc.tip)
+            q[todo], err[todo] = qb, eb
+            ok[todo] = eb <= tol
+            continue
         for a in range(0, todo.size, _BLOCK):
             rows = todo[a:a + _BLOCK]
             qb, eb = _solve_block(sc, targets[rows], starts[rows, j].copy(), free, lo, hi,

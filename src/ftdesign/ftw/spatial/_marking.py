@@ -26,6 +26,7 @@ from numpy.typing import NDArray
 from scipy import ndimage
 from scipy.stats import qmc
 
+from ..._compiled import resolve_backend
 from ..result import WorkspaceGrid
 from ._kinematics import ScrewChain
 
@@ -199,6 +200,12 @@ class _Marker:
     def mark(self, R: NDArray[np.float64], t: NDArray[np.float64], X: NDArray[np.float64]
              ) -> tuple[NDArray[np.bool_], NDArray[np.int64], int]:
         nx, ny, nz = (int(v) for v in self.shape)
+        shift = (t - self.origin) * self.inv  # (k, 3)
+        Rs = R * self.inv
+        if resolve_backend("auto", batch=R.shape[0] * X.shape[0]) == "numba":
+            from ..._compiled.screw import screw_mark
+
+            return screw_mark(Rs, shift, X, (nx, ny, nz))
         hit = np.zeros(nx * ny * nz, bool)
         wit = np.full(nx * ny * nz, -1, np.int64)
         m = X.shape[0]
@@ -206,8 +213,6 @@ class _Marker:
         dblock = min(m, BLOCK_POINTS)
         pblock = max(1, BLOCK_POINTS // dblock)
         outside = 0
-        shift = (t - self.origin) * self.inv  # (k, 3)
-        Rs = R * self.inv
         for a in range(0, R.shape[0], pblock):
             for b in range(0, m, dblock):
                 P = Rs[a:a + pblock] @ XT[:, b:b + dblock]  # (kp, 3, kd)

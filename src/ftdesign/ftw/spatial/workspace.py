@@ -301,8 +301,11 @@ def _adapt(ex: Executor | None, arm: SpatialArm, grid: WorkspaceGrid, plans: lis
         m = member_mask(st["hits"][k], nc, st["cells"], st["k"], st["result"], k)
         return margins(m if member is None else m | member, region[i], shape, h, pad)
 
-    deep = [[depth(sets[i], i, k) for k in range(sets[i]["hits"].shape[0])]
-            for i in range(n)]
+    # the first angles' depths, one unit of work per joint (the answer is the same)
+    jobs = [(sets[i]["hits"], nc, sets[i]["cells"], sets[i]["k"], sets[i]["result"],
+             region[i], shape, h, pad) for i in range(n)]
+    total[0] += len(jobs)
+    deep = _run(ex, _depths_unit, jobs, tick)
     min_gap = tuple(first[i] / 2 ** depth_levels for i in range(n))
     undecided = [np.zeros(nc, bool) for _ in range(n)]
     added = [0] * n
@@ -362,6 +365,14 @@ def _adapt(ex: Executor | None, arm: SpatialArm, grid: WorkspaceGrid, plans: lis
             added[i] += int(p.lock_values.size)
     return _Adapted(tuple(np.sort(v) for v in lams), tuple(undecided), min_gap, levels,
                     depth_levels, tuple(added), ik)
+
+
+def _depths_unit(hits: NDArray[np.uint8], n_cells: int, cells: NDArray[np.intp],
+                 ks: NDArray[np.intp], result: NDArray[np.int8], region: NDArray[np.intp],
+                 shape: tuple[int, ...], cell: float, pad: int) -> list[NDArray[np.float32]]:
+    """The depths of ``region`` at every lock angle of one set (:func:`._bounds.margins`)."""
+    return [margins(member_mask(hits[k], n_cells, cells, ks, result, k), region, shape, cell,
+                    pad) for k in range(hits.shape[0])]
 
 
 def _failed_cells(st: dict[str, Any], n_cells: int) -> NDArray[np.bool_]:
