@@ -38,7 +38,6 @@ def dh_file(tmp_path):
     return path
 
 
-@pytest.mark.slow
 def test_optimize_limits_runs_for_a_dh_arm_and_the_document_validates(dh_file, capsys,
                                                                       monkeypatch):
     monkeypatch.setattr("ftdesign.ftw.optimize.SpatialLimitSearch", _Small)

@@ -86,7 +86,6 @@ def test_starts_on_worker_processes_give_the_same_answer(arm_4r):
     assert local.value == spread.value
 
 
-@pytest.mark.slow
 def test_required_points_the_4r_cannot_guarantee_are_reported_missed(arm_4r):
     """Joint 1 locked leaves the 4R one vertical plane (T_1 has no interior), so no A
     guarantees a point off the axis: the result says so and names the joint."""
