@@ -31,6 +31,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from scipy import ndimage
 from scipy.optimize import differential_evolution
 
 from ...executor import make_executor
@@ -182,13 +183,19 @@ class _Model:
     def value(self, A: NDArray[np.float64], index: NDArray[np.intp], objective: str
               ) -> float:
         """The objective of A, whose ends are the lattice points ``index (n, 2)``, less
-        |W(C)|'s box volume per required point whose voxel is outside FTW(A)."""
+        the grid box's volume per required point whose voxel is outside FTW(A), and half
+        of it per one in FTW(A) but not a voxel deep."""
         v = self._objective(A, index, objective)
         if self.require_cells is None:
             return v
         cells, inside = self.require_cells
+        # a required point should lie in the coarse FTW, and better a voxel deep in it: its
+        # guarantee needs a margin, and the coarse voxels are larger than the margin
         ftw = self._last_ftw
-        missing = int((~inside).sum() + (~ftw[cells[inside]]).sum())
+        deep = ndimage.binary_erosion(ftw.reshape(self.grid.shape), np.ones((3, 3, 3), bool),
+                                      border_value=0).reshape(-1)
+        c = cells[inside]
+        missing = float((~inside).sum() + (~ftw[c]).sum() + 0.5 * (ftw[c] & ~deep[c]).sum())
         return v - missing * self.size()
 
     def _objective(self, A: NDArray[np.float64], index: NDArray[np.intp], objective: str
