@@ -40,6 +40,7 @@ __all__ = [
     "LimitOptimization",
     "LimitSearch",
     "TaskEvaluation",
+    "check_search_counts",
     "limits_to_degrees",
 ]
 
@@ -404,6 +405,17 @@ class FailureTolerantWorkspace:
         }
 
 
+def check_search_counts(record: Any, least: dict[str, int]) -> None:
+    """Check that each field of a frozen search record named in ``least`` is an integer of
+    at least its value, and store it as a plain int (the one checker of the search
+    records :class:`LimitSearch` and :class:`~ftdesign.ftw.spatial.SpatialLimitSearch`)."""
+    for name, low in least.items():
+        v = getattr(record, name)
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < low:
+            raise ValueError(f"{name} must be an integer >= {low}, got {v!r}")
+        object.__setattr__(record, name, int(v))
+
+
 @dataclass(frozen=True)
 class LimitSearch:
     """How :func:`~ftdesign.ftw.optimize_limits` searches: grids, starts and search sizes.
@@ -446,14 +458,10 @@ class LimitSearch:
     seed: int = 0
 
     def __post_init__(self) -> None:
-        least = {"resolution": 2, "search_resolution": 2, "refine_resolution": 2,
-                 "starts": 1, "popsize": 1, "maxiter": 1, "refine_iterations": 0,
-                 "lock_samples": 2, "seed": 0}
-        for name, low in least.items():
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < low:
-                raise ValueError(f"{name} must be an integer >= {low}, got {v!r}")
-            object.__setattr__(self, name, int(v))
+        check_search_counts(self, {"resolution": 2, "search_resolution": 2,
+                                   "refine_resolution": 2, "starts": 1, "popsize": 1,
+                                   "maxiter": 1, "refine_iterations": 0, "lock_samples": 2,
+                                   "seed": 0})
 
     def to_dict(self) -> dict[str, int]:
         return {"seed": self.seed, "starts": self.starts, "popsize": self.popsize,

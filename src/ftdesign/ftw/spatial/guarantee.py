@@ -169,13 +169,12 @@ def guarantee_points(
 
     Examples
     --------
-    >>> from ftdesign.kinematics import DHLink, DHRobot
     >>> from ftdesign.interop.dh import dh_chain
-    >>> arm = DHRobot((DHLink(0.0, np.pi / 2, 0.0), DHLink(0.5, 0.0, 0.0),
-    ...                DHLink(0.4, 0.0, 0.0), DHLink(0.1, 0.0, 0.0)))
+    >>> from ftdesign.kinematics import DHLink, DHRobot
+    >>> links = [DHLink(0.0, np.pi / 2, 0.0)] + [DHLink(a, 0.0, 0.0) for a in (0.5, 0.4, 0.1)]
     >>> A = [[-0.5, 0.5], [-0.5, 1.0], [-1.0, 1.0], [-0.6, 0.6]]
-    >>> g = guarantee_points(dh_chain(arm), [[0.9, 0.0, 0.2]], artificial_limits=A,
-    ...                      lock_samples=3, levels=2)
+    >>> g = guarantee_points(dh_chain(DHRobot(tuple(links))), [[0.9, 0.0, 0.2]],
+    ...                      artificial_limits=A, lock_samples=3, levels=2)
     >>> g.guaranteed.tolist(), g.failed_joint.tolist()  # joint 1 moves the arm's plane
     ([False], [0])
     """

@@ -38,7 +38,7 @@ from ...executor import make_executor
 from ...kinematics.chain import KinematicChain
 from ...probabilities import probabilities_or_equal, weights_from_probabilities
 from ...progress import ProgressCallback, no_progress
-from ..result import LimitOptimization
+from ..result import LimitOptimization, check_search_counts
 from ._arm import SpatialArm, check_spatial_arm, moving_joints, spatial_grid
 from ._marking import SetPlan, _Marker, _Parts, mark_unit
 from .guarantee import guarantee_points
@@ -80,8 +80,9 @@ class SpatialLimitSearch:
 
     Examples
     --------
-    >>> SpatialLimitSearch(starts=2).starts
-    2
+    >>> s = SpatialLimitSearch(starts=3, lattice=9)
+    >>> (s.starts, s.lattice, s.refine_resolution)
+    (3, 9, 24)
     >>> SpatialLimitSearch(lattice=2)
     Traceback (most recent call last):
     ...
@@ -102,14 +103,10 @@ class SpatialLimitSearch:
     seed: int = 0
 
     def __post_init__(self) -> None:
-        least = {"search_resolution": 4, "refine_resolution": 4, "resolution": 4,
-                 "lattice": 3, "starts": 1, "popsize": 1, "maxiter": 1, "sweeps": 0,
-                 "points_per_voxel": 1, "lock_samples": 2, "lock_refinement": 0, "seed": 0}
-        for name, low in least.items():
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < low:
-                raise ValueError(f"{name} must be an integer >= {low}, got {v!r}")
-            object.__setattr__(self, name, int(v))
+        check_search_counts(self, {
+            "search_resolution": 4, "refine_resolution": 4, "resolution": 4, "lattice": 3,
+            "starts": 1, "popsize": 1, "maxiter": 1, "sweeps": 0, "points_per_voxel": 1,
+            "lock_samples": 2, "lock_refinement": 0, "seed": 0})
 
     def to_dict(self) -> dict[str, int]:
         return {f: getattr(self, f) for f in (
