@@ -31,7 +31,7 @@ def test_spatial_document_has_intervals_and_the_refinement(tmp_path, capsys):
         assert lo <= value <= hi, key
     for (lo, hi), v in zip(doc["tolerant_area_interval"], doc["tolerant_area"], strict=True):
         assert lo <= v <= hi
-    pytest.importorskip("jsonschema", reason="needs the test extra")
+    pytest.importorskip("jsonschema", reason="needs pip install ftdesign[test]")
     from ftdesign.schemas import validate
 
     validate(doc)

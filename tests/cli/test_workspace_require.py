@@ -39,7 +39,7 @@ def test_required_point_is_decided_and_the_document_validates(dh_file, tmp_path,
     r = doc["required"]
     assert r["all_guaranteed"] is False and r["points"][0]["failed_joint"] == 1
     assert r["points"][0]["in_pre_failure"] is True
-    pytest.importorskip("jsonschema", reason="needs the test extra")
+    pytest.importorskip("jsonschema", reason="needs pip install ftdesign[test]")
     from ftdesign.schemas import validate
 
     validate(doc)

@@ -99,7 +99,7 @@ def resolve_backend(backend: str = "auto", batch: int | None = None) -> str:
         try:
             if not numba_available():
                 raise ModuleNotFoundError("No module named 'numba'", name="numba")
-            importlib.import_module("numba")
+            import numba  # noqa: F401  (the statement, so that a broken install fails here)
         except ImportError as exc:
             raise ImportError(f"backend 'numba' needs numba: pip install 'ftdesign[fast]' "
                               f"({exc})") from exc
