@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ._common import UsageFailure
+from ._options import typed_options
 
 
 @dataclass(frozen=True)
@@ -58,12 +59,7 @@ class AnalyzeOptions:
     @classmethod
     def from_click(cls, ctx: Any, values: dict[str, Any]) -> AnalyzeOptions:
         """The options of a click call: ``values`` and which of them the user typed."""
-        import click
-
-        typed = frozenset(name for name in values
-                          if ctx.get_parameter_source(name) not in (
-                              click.core.ParameterSource.DEFAULT, None))
-        return cls(**values, given=typed)
+        return cls(**values, given=typed_options(ctx, values))
 
     def robot_input(self) -> Any:
         """The robot options as a :class:`~ftdesign.interop.arm.RobotInput`."""

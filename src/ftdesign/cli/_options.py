@@ -8,7 +8,7 @@ import click
 
 from ._common import UsageFailure
 
-__all__ = ["OutputPath", "VariadicOption", "floats", "ints"]
+__all__ = ["OutputPath", "VariadicOption", "floats", "ints", "typed_options"]
 
 
 class OutputPath(click.ParamType):
@@ -114,3 +114,11 @@ def ints(values: tuple[str, ...] | None, name: str) -> list[int] | None:
         except ValueError:
             raise UsageFailure(f"{name} must be integers, got {v!r}") from None
     return out
+
+
+def typed_options(ctx: Any, values: dict[str, Any]) -> frozenset[str]:
+    """The parameter names of ``values`` that the user typed (not defaults) in the click
+    call ``ctx``: what an options record refuses when they have no effect."""
+    return frozenset(name for name in values
+                     if ctx.get_parameter_source(name) not in (
+                         click.core.ParameterSource.DEFAULT, None))

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ._common import UsageFailure
-from ._options import floats
+from ._options import floats, typed_options
 
 #: Defaults of the options whose default is shown in the help (given or not, they are used).
 DEFAULT_STARTS = 4
@@ -55,12 +55,7 @@ class WorkspaceOptions:
     @classmethod
     def from_click(cls, ctx: Any, values: dict[str, Any]) -> WorkspaceOptions:
         """The options of a click call: ``values`` and which of them the user typed."""
-        import click
-
-        typed = frozenset(name for name in values
-                          if ctx.get_parameter_source(name) not in (
-                              click.core.ParameterSource.DEFAULT, None))
-        return cls(**values, given=typed)
+        return cls(**values, given=typed_options(ctx, values))
 
     def robot_input(self) -> Any:
         """The robot options as a :class:`~ftdesign.interop.arm.RobotInput`."""
