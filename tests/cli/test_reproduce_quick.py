@@ -39,9 +39,12 @@ from ftdesign.cli.main import main
 from ftdesign.report import row_close
 from tests.report.test_build import complete_sections, fake_section, passing_row
 
-#: CPU seconds the quick report may take in total (the whole suite has ~5 minutes in CI);
-#: CPU rather than wall-clock time, so that a loaded machine does not fail the test.
-QUICK_BUDGET_CPU_S = 60
+#: CPU seconds the quick report may take in total: a guard against a runaway section, not
+#: a benchmark. A warm run takes about 45 CPU seconds on a 2-core machine; a fresh machine
+#: also compiles every numba kernel once (its cache is empty), which took CI to 68 s. CPU
+#: rather than wall-clock time, so that a loaded machine (or pytest-xdist's other worker)
+#: does not fail the test.
+QUICK_BUDGET_CPU_S = 120
 #: Browser time-outs, seconds.
 BROWSER_TIMEOUT_S = 120
 #: Viewport width of the screenshot, CSS pixels; its height is the page height (capped).

@@ -33,22 +33,37 @@ def test_4r_points_fail_at_joint_1_or_outside_w():
         guarantee_points(dh_chain(ARM_4R), [[0.5, 0.0]])
 
 
-def _independent(chain, C, x, joint, lam, rng, starts=24):
+def _independent(chain, C, x, joint, lams, rng, starts=24):
+    """Largest IK residual over the lock angles ``lams`` of ``joint`` (scipy, own loop).
+
+    Each angle starts from the previous angle's solution (continuation along the lock
+    grid), then from random configurations inside C until one reaches ``x``.
+    """
     free = [j for j in range(chain.n) if j != joint]
     lo, hi = C[free, 0], C[free, 1]
+    worst, warm = 0.0, None
+    for lam in lams:
+        def full(z, lam=lam):
+            q = np.empty(chain.n)
+            q[free], q[joint] = z, lam
+            return q
 
-    def f(z):
-        q = np.empty(chain.n)
-        q[free], q[joint] = z, lam
-        return chain.forward_kinematics(q)[:3, 3] - x
+        def f(z):
+            return chain.forward_kinematics(full(z))[:3, 3] - x
 
-    best = np.inf
-    for _ in range(starts):
-        z = lo + rng.random(len(free)) * (hi - lo)
-        best = min(best, float(np.linalg.norm(least_squares(f, z, bounds=(lo, hi)).fun)))
-        if best < 1e-7:
-            break
-    return best
+        def jac(z):  # the chain's own (pinocchio) Jacobian, linear rows, free columns
+            return chain.jacobian(full(z))[:3, free]
+
+        best, seeds = np.inf, ([] if warm is None else [warm])
+        seeds += [lo + rng.random(len(free)) * (hi - lo) for _ in range(starts)]
+        for z in seeds:
+            sol = least_squares(f, z, jac=jac, bounds=(lo, hi))
+            if float(np.linalg.norm(sol.fun)) < best:
+                best, warm = float(np.linalg.norm(sol.fun)), sol.x
+            if best < 1e-7:
+                break
+        worst = max(worst, best)
+    return worst
 
 
 @pytest.mark.slow
@@ -75,6 +90,6 @@ def test_panda_guaranteed_points_pass_an_independent_check():
     for j in np.flatnonzero(g.guaranteed):
         for i in range(chain.n):
             lams = np.linspace(A[i, 0], A[i, 1], 33 if A[i, 1] > A[i, 0] else 1)
-            worst = max(_independent(chain, C, g.points[j], i, lam, rng) for lam in lams)
+            worst = _independent(chain, C, g.points[j], i, lams, rng)
             assert worst < 1e-6, (j, i, worst)
     assert g.margin[g.guaranteed].min() > 0
