@@ -152,10 +152,51 @@ def test_mjcf_arm_with_a_prismatic_joint(capsys, tmp_path):
     assert np.all(traj <= arm.physical_limits[:, 1] + 1e-9)
 
 
-def test_plot_writes_the_path_and_the_strip_chart(capsys, tmp_path, dh_arm):
+def test_plot_writes_the_path_the_strip_chart_and_the_convergence(capsys, tmp_path, dh_arm):
+    from ftdesign.plotting.completion import plot_completion_convergence
+    from ftdesign.report import lint_figure
+
     f, p, _, _ = dh_arm
     out = tmp_path / "figs"
     doc = run_json(capsys, "--dh", str(f), "--path", str(p), "--self-motion-samples", "2",
                    "--plot", str(out))
-    assert sorted(x.name for x in out.iterdir()) == ["task_path.png", "task_recoverable.png"]
-    assert len(doc["plots"]) == 2
+    assert sorted(x.name for x in out.iterdir()) == ["task_convergence.png", "task_path.png",
+                                                      "task_recoverable.png"]
+    assert len(doc["plots"]) == 3
+    c = doc["convergence"]
+    # 1/4 and 1/2 of 2 samples are 2 too: one plan each of 2 and 4 samples
+    assert c["samples"] == [2, 4]
+    lower, upper = np.array(c["probability"]), np.array(c["probability_upper"])
+    assert lower[0] == doc["probability_lower"] and upper[0] == doc["probability_upper"]
+    assert np.all(lower <= upper) and np.all(np.diff(lower) >= -1e-12)  # nested samples
+    ax = plot_completion_convergence(c["samples"], lower, upper=upper)
+    assert lint_figure(ax.figure) == []
+
+
+def test_place_moves_a_spatial_path_rigidly_and_never_loses(capsys, dh_arm):
+    f, p, X, chain = dh_arm
+    args = ["--dh", str(f), "--path", str(p), "--self-motion-samples", "2", "--seed", "4"]
+    doc = run_json(capsys, *args, "--place", "--starts", "1", "--place-budget", "3")
+    pl = doc["placement"]
+    assert len(pl["centre"]) == 3 and pl["budget"] == 3 and pl["evaluations"] <= 3
+    assert pl["seed"] == doc["seed"] == 4 and pl["coarse_samples"] == 2
+    unplaced = run_json(capsys, *args)
+    assert pl["baseline"] == unplaced["probability_lower"]
+    assert doc["probability_lower"] == pl["probability"] >= pl["baseline"]
+    assert pl["gain"] == pytest.approx(pl["probability"] - pl["baseline"], abs=1e-12)
+    W = np.array(doc["waypoints"])
+    np.testing.assert_allclose(W.mean(axis=0), pl["centre"], atol=1e-12)
+    dist = np.linalg.norm(W[:, None] - W[None], axis=-1)
+    np.testing.assert_allclose(dist, np.linalg.norm(X[:, None] - X[None], axis=-1),
+                               atol=1e-12)
+    q = np.array(doc["trajectory"])
+    assert np.abs(chain.forward_kinematics(q)[:, :3, 3] - W).max() < 1e-6
+    assert main(["task", *args, "--place", "--starts", "1", "--place-budget", "3"]) == 0
+    assert "turned" in capsys.readouterr().out
+
+
+def test_place_budget_goes_with_place(capsys, dh_arm):
+    f, p, _, _ = dh_arm
+    assert main(["task", "--dh", str(f), "--path", str(p), "--place-budget", "3"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "--place-budget goes with --place" in err and "\n" not in err

@@ -63,10 +63,16 @@ CONVERGENCE_FRACTIONS = (0.25, 0.5, 1.0, 2.0)
               metavar="N", help="Self-motion samples of a locked 4R arm (a 3R arm locked is "
                                 "exact).")
 @click.option("--place", is_flag=True,
-              help="Search the rigid placement of the path (turn and move it in the plane) "
-                   "that maximizes the planned P; seeded, multi-start.")
+              help="Search the rigid placement of the path that maximizes the planned P "
+                   "(planar: turn and move it in the plane; spatial: move it in x, y, z and "
+                   "turn it about the base z axis, maximizing the lower bound); seeded, "
+                   "multi-start.")
 @click.option("--starts", type=click.IntRange(min=0), default=None, metavar="N",
-              help="With --place: random starts besides the given placement [default: 8].")
+              help="With --place: random starts besides the given placement [default: 8 "
+                   "planar, 4 spatial].")
+@click.option("--place-budget", type=click.IntRange(min=1), default=None, metavar="N",
+              help="With --place: the most coarse plans the search computes [default: no "
+                   "limit planar, 24 spatial].")
 @click.option("--seed", type=click.IntRange(min=0), default=None,
               help="Seed of the random starts of --place, and of a spatial arm's self-motion "
                    "samples [default: 0].")
@@ -88,8 +94,9 @@ def task(**opts: Any) -> None:
     C)? S_i(k) for every joint and waypoint; with --trajectory that trajectory is
     evaluated, without it the command plans. See docs/task.md."""
     if not opts["place"]:
-        if opts["starts"] is not None:
-            raise UsageFailure("--starts goes with --place")
+        for option in ("starts", "place_budget"):
+            if opts[option] is not None:
+                raise UsageFailure(f"--{option.replace('_', '-')} goes with --place")
     elif opts["trajectory_file"] is not None:
         raise UsageFailure("--place moves the path, so it plans: give either --trajectory or "
                            "--place")
@@ -117,7 +124,7 @@ def task(**opts: Any) -> None:
     if not arm.is_planar and not opts.get("place"):
         kw["seed"] = opts.get("seed") or 0
     place = {} if not opts["place"] else {
-        "place": True, "starts": 8 if opts["starts"] is None else opts["starts"],
+        "place": True, "starts": opts["starts"], "place_budget": opts["place_budget"],
         "seed": opts["seed"] or 0}
     try:
         with progress_bar("task") as progress:
@@ -128,7 +135,7 @@ def task(**opts: Any) -> None:
     path = result.path if result.path is not None else path
     doc = _document(arm, path, result, source, opts)
     if opts["plot_dir"] is not None:
-        doc["plots"] = _plots(arm, path, result, opts["plot_dir"], kw)
+        doc["plots"], doc["convergence"] = _plots(arm, path, result, opts["plot_dir"], kw)
     if opts["html_file"] is not None:
         from ..viewer.task import write_task_html
 
@@ -254,31 +261,51 @@ def _document(arm: Any, path: Any, result: Any, source: dict[str, Any],
     return doc
 
 
-def _plots(arm: Any, path: Any, result: Any, folder: str, kw: dict[str, Any]) -> list[str]:
-    from ..completion import task_completion
+def _plots(arm: Any, path: Any, result: Any, folder: str, kw: dict[str, Any]
+           ) -> tuple[list[str], dict[str, Any]]:
+    """The figures written, and the numbers of the convergence figure for the document."""
     from ..ftw import failure_tolerant_workspace
     from ..plotting.completion import task_figures
 
-    if not arm.is_planar:  # the path seen from above, and the strip chart (lower bound)
-        from dataclasses import replace
+    convergence = _convergence(arm, path, result, kw)
+    numbers = {"samples": convergence[0], "probability": convergence[1]}
+    if not arm.is_planar:  # the path seen from above, the strip chart (lower bound), the
+        from dataclasses import replace  # convergence of both bounds
 
+        numbers["probability_upper"] = convergence[2]
         above = replace(path, waypoints=path.waypoints[:, :2])
-        return [str(p) for p in task_figures(result, above, folder)]
-    ftw = failure_tolerant_workspace(arm, resolution=128)
-    counts, values = [], []
+        files = task_figures(result, above, folder, convergence=convergence)
+    else:
+        ftw = failure_tolerant_workspace(arm, resolution=128)
+        files = task_figures(result, path, folder, workspace=ftw, convergence=convergence)
+    return [str(p) for p in files], numbers
+
+
+def _convergence(arm: Any, path: Any, result: Any, kw: dict[str, Any]) -> tuple[Any, ...]:
+    """The plan's P (a spatial arm's P_lower and P_upper) at CONVERGENCE_FRACTIONS of the
+    self-motion samples, on the run's own path (the placed one after --place) and seed."""
+    from ..completion import task_completion
+    from ..completion.spatial_plan import DEFAULT_SPATIAL_SAMPLES
+
+    samples = kw["samples"] or (DEFAULT_SPATIAL_SAMPLES if not arm.is_planar else 720)
+    seed = result.settings.get("seed", kw.get("seed", 0))
+    extra = {} if arm.is_planar else {"seed": seed}
+    counts, lower, upper = [], [], []
     for frac in CONVERGENCE_FRACTIONS:
-        n = max(2, int(round(kw["samples"] * frac)))
+        n = max(2, int(round(samples * frac)))
+        if n in counts:
+            continue
         if frac == 1.0 and result.mode == "plan":
-            p = result.probability
+            p = result
         else:
             try:
-                p = task_completion(arm, path, **{**kw, "samples": n}).probability
+                p = task_completion(arm, path, **{**kw, **extra, "samples": n})
             except ValueError:  # too coarse for a trajectory within the step bound
                 continue
         counts.append(n)
-        values.append(p)
-    return [str(p) for p in task_figures(result, path, folder, workspace=ftw,
-                                         convergence=(counts, values))]
+        lower.append(p.probability)
+        upper.append(p.probability_upper)
+    return (counts, lower) if arm.is_planar else (counts, lower, upper)
 
 
 def _summary(doc: dict[str, Any]) -> None:
@@ -306,10 +333,15 @@ def _summary(doc: dict[str, Any]) -> None:
                   f"(+{doc['plan_gain']:.4f})")
     if "placement" in doc:
         pl = doc["placement"]
-        con.print(f"placement: centroid to ({pl['centre'][0]:.4g}, {pl['centre'][1]:.4g}), "
-                  f"turned {pl['rotation']:.1f} deg: P {pl['baseline']:.4f} -> "
+        spatial = len(pl["centre"]) == 3
+        con.print(f"placement: centroid to ({', '.join(f'{v:.4g}' for v in pl['centre'])}), "
+                  f"turned {pl['rotation']:.1f} deg{' about z' if spatial else ''}: "
+                  f"P{'_lower' if spatial else ''} {pl['baseline']:.4f} -> "
                   f"{pl['probability']:.4f} (+{pl['gain']:.4f}; {len(pl['starts'])} starts, "
-                  f"{pl['evaluations']} coarse plans, seed {pl['seed']})")
+                  f"{pl['evaluations']} coarse plans"
+                  f"{'' if 'budget' not in pl else ' of ' + str(pl['budget'])}"
+                  f"{'' if 'coarse_samples' not in pl else ' at ' + str(pl['coarse_samples'])}"
+                  f"{'' if 'coarse_samples' not in pl else ' samples'}, seed {pl['seed']})")
     if "mission" in doc:
         m = doc["mission"]
         con.print(f"P(success) = {m['success']:.6f}: no failure {m['no_failure']:.6f}, "

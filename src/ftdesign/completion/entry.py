@@ -41,8 +41,8 @@ def check_task_arm(arm: Arm) -> Arm:
 def task_completion(arm: Arm, path: TaskPath, *, trajectory: ArrayLike | None = None,
                     max_step: float = np.radians(DEFAULT_MAX_STEP_DEG),
                     samples: int | None = None,
-                    locked_samples: int = 72, place: bool = False, starts: int = 8,
-                    seed: int = 0, backend: str = "auto",
+                    locked_samples: int = 72, place: bool = False, starts: int | None = None,
+                    place_budget: int | None = None, seed: int = 0, backend: str = "auto",
                     progress: Callable[[int, int], None] = no_progress) -> TaskCompletion:
     """P(complete) of ``arm`` along ``path``: of ``trajectory`` when given, else of the plan
     that maximizes it on the self-motion samples.
@@ -66,13 +66,16 @@ def task_completion(arm: Arm, path: TaskPath, *, trajectory: ArrayLike | None = 
         Self-motion samples per waypoint of the healthy arm (default 720 planar, 32
         spatial), and of a locked 4R arm.
     place : bool
-        Search the rigid placement of the path (turn and move in the plane) that maximizes
-        the planned P (:func:`~ftdesign.completion.placement.place_path`); the result then
-        plans (or evaluates ``trajectory``, which must track the placed path: give no
-        trajectory with ``place``) at the best placement.
+        Search the rigid placement of the path that maximizes the planned P (planar: turn
+        and move in the plane, :func:`~ftdesign.completion.placement.place_path`; spatial:
+        translation and yaw about the base z axis maximizing the planned lower bound,
+        :func:`~ftdesign.completion.placement.place_spatial_path`); the result is the plan
+        at the best placement (give no trajectory with ``place``).
     starts, seed : int
-        Random starts of the placement search and their seed (the seed also draws a
-        spatial arm's self-motion samples).
+        Random starts of the placement search (default 8 planar, 4 spatial) and their seed
+        (the seed also draws a spatial arm's self-motion samples).
+    place_budget : int, optional
+        The most coarse plans of the placement search (default: none planar, 24 spatial).
     backend : {"auto", "numba", "numpy"}
     progress : callable, optional
 
@@ -98,9 +101,16 @@ def task_completion(arm: Arm, path: TaskPath, *, trajectory: ArrayLike | None = 
     1.0
     """
     check_task_arm(arm)
+    if place and trajectory is not None:
+        raise ValueError("a placement search moves the path, so it plans: give no "
+                         "trajectory with place")
     if not arm.is_planar:
         if place:
-            raise ValueError("the placement search is for planar arms")
+            from .placement import place_spatial
+
+            return place_spatial(arm, path, max_step=max_step, samples=samples,
+                                 starts=starts, budget=place_budget, seed=seed,
+                                 backend=backend, progress=progress)
         from .spatial_plan import spatial_task_completion
 
         return spatial_task_completion(arm, path, trajectory=trajectory, max_step=max_step,
@@ -114,11 +124,8 @@ def task_completion(arm: Arm, path: TaskPath, *, trajectory: ArrayLike | None = 
                            samples=samples, locked_samples=locked_samples)
     w = arm.weights
     if place:
-        if trajectory is not None:
-            raise ValueError("a placement search moves the path, so it plans: give no "
-                             "trajectory with place")
-        return _placed(arm, path, track, w, starts=starts, seed=seed, backend=backend,
-                       progress=progress)
+        return _placed(arm, path, track, w, starts=8 if starts is None else starts, seed=seed,
+                       budget=place_budget, backend=backend, progress=progress)
     if trajectory is None:
         return replace(plan_trajectory(track, path, w, progress=progress, backend=backend),
                        path=path)
@@ -132,7 +139,7 @@ def task_completion(arm: Arm, path: TaskPath, *, trajectory: ArrayLike | None = 
                           locked_samples=plan.locked_samples, settings=settings, path=path)
 
 
-def _placed(arm, path, track, w, *, starts, seed, backend, progress):
+def _placed(arm, path, track, w, *, starts, seed, budget, backend, progress):
     from .placement import place_path, placed_path
 
     def solve(p: TaskPath, samples: int) -> float:
@@ -143,7 +150,7 @@ def _placed(arm, path, track, w, *, starts, seed, backend, progress):
             return 0.0
 
     found = place_path(arm, path, solve=solve, samples=track.samples, starts=starts,
-                       seed=seed, progress=progress)
+                       seed=seed, budget=budget, progress=progress)
     moved = placed_path(path, found.centre, found.rotation)
     return replace(plan_trajectory(track, moved, w, backend=backend), path=moved,
                    placement=found)

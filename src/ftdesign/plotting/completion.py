@@ -93,21 +93,62 @@ def plot_recoverable(result: TaskCompletion, ax: Any = None) -> Any:
 
 
 def plot_completion_convergence(samples: Sequence[int], probabilities: Sequence[float],
-                                ax: Any = None) -> Any:
-    """The planned P against the number of self-motion samples per waypoint."""
+                                ax: Any = None, *,
+                                upper: Sequence[float] | None = None) -> Any:
+    """The planned P against the number of self-motion samples per waypoint.
+
+    Parameters
+    ----------
+    samples : sequence of int
+        Self-motion samples per waypoint of each plan.
+    probabilities : sequence of float
+        The planned P (a spatial arm's lower bound P_lower), one per entry of ``samples``.
+    ax : matplotlib Axes, optional
+    upper : sequence of float, optional
+        A spatial arm's upper bound P_upper of the same plans: drawn too, with the bracket
+        between the bounds shaded.
+
+    Returns
+    -------
+    matplotlib Axes
+
+    Examples
+    --------
+    >>> ax = plot_completion_convergence([8, 16, 32], [0.62, 0.7, 0.7], upper=[0.9, 0.9, 0.95])
+    >>> len(ax.lines)
+    2
+    """
     ax = _axes(ax, (5.0, 3.4))
-    ax.plot(samples, probabilities, "o-", color="#1f4e79")
+    spatial = upper is not None
+    ax.plot(samples, probabilities, "o-", color="#1f4e79",
+            label="P_lower (verified recoveries)" if spatial else None)
     for s, p in zip(samples, probabilities, strict=True):
-        ax.annotate(f"{p:.3f}", (s, p), xytext=(0, 6), textcoords="offset points",
-                    ha="center", fontsize=7)
+        ax.annotate(f"{p:.3f}", (s, p), xytext=(0, -11 if spatial else 6),
+                    textcoords="offset points", ha="center", fontsize=7)
+    values = list(probabilities)
+    if spatial:
+        ax.plot(samples, upper, "s--", color="#c55a11", ms=4,
+                label="P_upper (locks proven lost only)")
+        ax.fill_between(samples, probabilities, upper, color="#c55a11", alpha=0.12, lw=0)
+        for s, p in zip(samples, upper, strict=True):
+            ax.annotate(f"{p:.3f}", (s, p), xytext=(0, 6), textcoords="offset points",
+                        ha="center", fontsize=7, color="#c55a11")
+        values += list(upper)
+        ax.legend(loc="best", fontsize=7, frameon=False)
     ax.set_xscale("log", base=2)
     ax.set_xticks(list(samples), [str(s) for s in samples])
     ax.minorticks_off()
-    ax.set_xlabel("self-motion samples per waypoint (grid points; x2 elbow branches)")
-    ax.set_ylabel("planned P(complete)")
-    lo, hi = min(probabilities), max(probabilities)
+    ax.set_xlabel("self-motion samples per waypoint" + (
+        "" if spatial else " (grid points; x2 elbow branches)"))
+    ax.set_ylabel("planned P(complete)" + (": bounds" if spatial else ""))
+    lo, hi = min(values), max(values)
     pad = max(0.02, 0.1 * (hi - lo))
-    ax.set_ylim(max(0.0, lo - pad), min(1.0, hi + pad) + 1e-9)
+    if spatial:  # room for the labels of both bounds, no tick above P = 1
+        ax.set_ylim(max(0.0, lo - pad) - 0.03, min(1.0, hi + pad) + 0.03)
+        ax.set_yticks([t for t in ax.get_yticks()
+                       if 0.0 <= t <= 1.0 + 1e-9 and t >= ax.get_ylim()[0]])
+    else:
+        ax.set_ylim(max(0.0, lo - pad), min(1.0, hi + pad) + 1e-9)
     ax.grid(alpha=0.3)
     ax.set_title("convergence of the plan with the discretization", fontsize=9)
     return ax
@@ -115,12 +156,18 @@ def plot_completion_convergence(samples: Sequence[int], probabilities: Sequence[
 
 def task_figures(result: TaskCompletion, path: TaskPath,
                  directory: str | os.PathLike[str], *, workspace: Any = None,
-                 convergence: tuple[Sequence[int], Sequence[float]] | None = None,
+                 convergence: tuple[Sequence[int], Sequence[float]]
+                 | tuple[Sequence[int], Sequence[float], Sequence[float]] | None = None,
                  fmt: str = "png") -> list[Path]:
     """Write ``task_path``, ``task_recoverable`` and (given ``convergence``)
-    ``task_convergence`` into ``directory``; returns the files."""
+    ``task_convergence`` into ``directory``; returns the files.
+
+    ``convergence`` is ``(samples, P)`` for a planar arm, ``(samples, P_lower, P_upper)``
+    for a spatial one (:func:`plot_completion_convergence`)."""
     figures = {"path": plot_task_path(result, path, workspace=workspace).figure,
                "recoverable": plot_recoverable(result).figure}
     if convergence is not None:
-        figures["convergence"] = plot_completion_convergence(*convergence).figure
+        counts, lower, *upper = convergence
+        figures["convergence"] = plot_completion_convergence(
+            counts, lower, upper=upper[0] if upper else None).figure
     return save_figures(figures, directory, prefix="task", fmt=fmt)
