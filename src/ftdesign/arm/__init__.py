@@ -20,7 +20,7 @@ Examples
 """
 
 from ._build import arm_from_chain, arm_from_links, arm_with, check_limits_inside
-from ._record import ARM_KINDS, JOINT_UNITS, SOURCE_OPTIONS, Arm, ArmSource
+from ._record import ARM_KINDS, JOINT_UNITS, SOURCE_OPTIONS, Arm, ArmSource, limits_to_user
 
 __all__ = [
     "ARM_KINDS",
@@ -32,4 +32,5 @@ __all__ = [
     "arm_from_links",
     "arm_with",
     "check_limits_inside",
+    "limits_to_user",
 ]

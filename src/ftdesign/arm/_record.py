@@ -13,7 +13,8 @@ from ..kinematics.chain import KinematicChain
 from ..kinematics.task import TaskSpace
 from ..probabilities import probabilities_or_equal
 
-__all__ = ["ARM_KINDS", "JOINT_UNITS", "SOURCE_OPTIONS", "Arm", "ArmSource"]
+__all__ = ["ARM_KINDS", "JOINT_UNITS", "SOURCE_OPTIONS", "Arm", "ArmSource",
+           "limits_to_user"]
 
 #: Kinds of arm: a planar nR arm given by its link lengths, or a spatial kinematic chain.
 ARM_KINDS = ("planar", "spatial")
@@ -24,6 +25,34 @@ JOINT_UNITS = {"revolute": "deg", "prismatic": "m"}
 #: What an arm can be read from: the robot options of the command line (without ``--``),
 #: and ``"python"`` for an arm built in Python.
 SOURCE_OPTIONS = ("links", "dh", "urdf", "mjcf", "xacro", "design", "python")
+
+
+def limits_to_user(limits: NDArray[np.float64], joint_types: tuple[str, ...] | list[str]
+                   ) -> NDArray[np.float64]:
+    """``(n, 2)`` joint limits in the user's units (:data:`JOINT_UNITS`): degrees for
+    revolute joints, metres for prismatic ones; the inverse of
+    :func:`ftdesign.interop.arm.limits_from_user`.
+
+    Parameters
+    ----------
+    limits : ndarray, shape (n, 2)
+        Radians for revolute joints, metres for prismatic ones.
+    joint_types : sequence of str, length n
+
+    Returns
+    -------
+    ndarray, shape (n, 2)
+
+    Examples
+    --------
+    >>> limits_to_user(np.array([[-np.pi, np.pi], [-0.1, 0.1]]), ("revolute", "prismatic")
+    ...                ).tolist()
+    [[-180.0, 180.0], [-0.1, 0.1]]
+    """
+    out = np.array(limits, dtype=float)
+    revolute = np.array([t == "revolute" for t in joint_types], dtype=bool)
+    out[revolute] = np.degrees(out[revolute])
+    return out
 
 
 @dataclass(frozen=True)

@@ -210,22 +210,14 @@ def _document(arm: Any, result: Any, evaluation: Any, optimization: Any) -> dict
     """The JSON document: the result's keys, the arm's, tasks and optimization."""
     import numpy as np
 
-    from ..interop.arm import limits_to_user
-
     extra: dict[str, Any] = {"robot": arm.kind, "input": arm.source.to_dict()}
     if arm.is_planar:
         extra["links"] = [float(v) for v in arm.link_lengths]
     extra["probabilities"] = [float(v) for v in (
         arm.probabilities if arm.probabilities is not None else np.full(arm.n, 1.0 / arm.n))]
-    doc = document("workspace", result.to_dict(), extra)
-    doc["joint_units"] = list(arm.joint_units)
+    doc = document("workspace", result.to_dict(), extra)  # limits in joint_units already
     if hasattr(arm.chain, "ignored_constraints_dict"):  # an MJCF model's off-chain couplings
         doc["ignored_constraints"] = arm.chain.ignored_constraints_dict()
-    for key, limits in (("joint_limits", result.physical_limits),
-                        ("artificial_limits", result.artificial_limits)):
-        user = limits_to_user(np.asarray(limits, float), arm.joint_types)
-        doc[key] = [[None if not np.isfinite(v) else round(float(v), 10) for v in pair]
-                    for pair in user]
     if evaluation is not None:
         ev = evaluation.to_dict()
         doc["tasks"] = ev["points"]

@@ -18,7 +18,8 @@ records through :meth:`FailureTolerantWorkspace.from_masks` and
 search settings :class:`LimitSearch`.
 
 Angles are radians in the records and degrees in :meth:`~FailureTolerantWorkspace.to_dict`
-(as the CLI shows them); joints are numbered from 0 in the API and from 1 in the dict.
+(as the CLI shows them; a prismatic joint's limits are metres in both); joints are
+numbered from 0 in the API and from 1 in the dict.
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..arm import JOINT_UNITS, limits_to_user
 from ..checks import check_weights
 from ..display import displayed
 from .budget import PlanarErrorBudget, ReferenceRun, SpatialErrorBudget, SpatialRun
@@ -51,13 +53,23 @@ __all__ = [
 ESTIMATE_DIRECTIONS = ("exact", "outer", "inner", "two-sided")
 
 
-def limits_to_degrees(limits: NDArray[np.float64]) -> list[list[float | None]]:
-    """``[lo, hi]`` pairs in degrees; an infinite bound (unlimited) becomes ``None``."""
+def limits_to_degrees(limits: NDArray[np.float64], joint_types: tuple[str, ...] = ()
+                      ) -> list[list[float | None]]:
+    """``[lo, hi]`` pairs in the user's units: degrees for revolute joints, metres for
+    prismatic ones (``joint_types``; empty: every joint revolute); an infinite bound
+    (unlimited) becomes ``None``.
+
+    Examples
+    --------
+    >>> limits_to_degrees(np.array([[-np.pi, np.inf], [-0.1, 0.1]]), ("revolute", "prismatic"))
+    [[-180.0, None], [-0.1, 0.1]]
+    """
+    limits = np.asarray(limits, float)
+    types = tuple(joint_types) or ("revolute",) * len(limits)
     out: list[list[float | None]] = []
-    for lo, hi in np.asarray(limits, float):
-        # rounded to 10 decimals: degrees -> radians -> degrees should read as typed
-        out.append([None if not np.isfinite(v) else round(float(np.degrees(v)), 10)
-                    for v in (lo, hi)])
+    # rounded to 10 decimals: degrees -> radians -> degrees should read as typed
+    for lo, hi in limits_to_user(limits, types):
+        out.append([None if not np.isfinite(v) else round(float(v), 10) for v in (lo, hi)])
     return out
 
 
@@ -197,6 +209,9 @@ class FailureTolerantWorkspace:
     warnings : tuple of str
         What the caller should know about the estimate (for example a set thinner than a
         grid cell); the command line prints each on one line.
+    joint_types : tuple of str
+        ``"revolute"`` or ``"prismatic"`` per joint (empty: every joint revolute, as a
+        planar arm's); :meth:`to_dict` gives limits in degrees or metres accordingly.
     """
 
     grid: WorkspaceGrid
@@ -222,11 +237,17 @@ class FailureTolerantWorkspace:
     budget: PlanarErrorBudget | SpatialErrorBudget | None = None
     run: SpatialRun | ReferenceRun | None = None
     warnings: tuple[str, ...] = ()
+    joint_types: tuple[str, ...] = ()
 
     @property
     def n(self) -> int:
         """Number of joints."""
         return int(self.weights.size)
+
+    @property
+    def joint_units(self) -> tuple[str, ...]:
+        """Each joint's unit in :meth:`to_dict` (``"deg"`` revolute, ``"m"`` prismatic)."""
+        return tuple(JOINT_UNITS[t] for t in (self.joint_types or ("revolute",) * self.n))
 
     @property
     def measure_name(self) -> str:
@@ -256,6 +277,7 @@ class FailureTolerantWorkspace:
         budget: PlanarErrorBudget | SpatialErrorBudget | None = None,
         run: SpatialRun | ReferenceRun | None = None,
         warnings: tuple[str, ...] = (),
+        joint_types: tuple[str, ...] = (),
     ) -> FailureTolerantWorkspace:
         """Count measures, FTW(A) and rho from the masks W(A) and T_i(A).
 
@@ -327,6 +349,7 @@ class FailureTolerantWorkspace:
             budget=budget,
             run=run,
             warnings=tuple(warnings),
+            joint_types=tuple(joint_types),
         )
 
     def details(self) -> dict[str, Any]:
@@ -379,8 +402,9 @@ class FailureTolerantWorkspace:
             "ftw_area": self.ftw_measure,
             "expected_tolerant_area": self.expected_tolerant_measure,
             "expected_fraction": self.expected_fraction,
-            "artificial_limits": limits_to_degrees(self.artificial_limits),
-            "joint_limits": limits_to_degrees(self.physical_limits),
+            "artificial_limits": limits_to_degrees(self.artificial_limits, self.joint_types),
+            "joint_limits": limits_to_degrees(self.physical_limits, self.joint_types),
+            "joint_units": list(self.joint_units),
             "resolution": self.resolution,
             "lock_samples": self.lock_samples,
             "error_estimate": self.error_estimate,
@@ -516,15 +540,18 @@ class LimitOptimization:
                 "worst": float(v.min()), "std": float(v.std())}
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict (angles in degrees, as the CLI shows them)."""
+        """JSON-ready dict (limits in degrees for revolute joints and metres for prismatic
+        ones, as the CLI shows them)."""
+        types = self.workspace.joint_types
         return {
             "objective": self.objective,
             "value": self.value,
             "links": self.lengths.tolist(),
-            "artificial_limits": np.degrees(self.artificial_limits).tolist(),
+            "artificial_limits": limits_to_degrees(self.artificial_limits, types),
+            "joint_units": list(self.workspace.joint_units),
             "starts": [
                 {"value": float(v), "links": ln.tolist(),
-                 "artificial_limits": np.degrees(a).tolist()}
+                 "artificial_limits": limits_to_degrees(a, types)}
                 for v, ln, a in zip(self.start_values, self.start_lengths, self.start_limits,
                                     strict=True)
             ],

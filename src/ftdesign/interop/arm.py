@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..arm import Arm, ArmSource, arm_from_chain, arm_from_links
+from ..arm import Arm, ArmSource, arm_from_chain, arm_from_links, limits_to_user
 from ..checks import JointLimitsError, check_probabilities, short_repr
 from ..kinematics.task import TaskSpace, robot_task
 
@@ -235,23 +235,6 @@ def check_user_limits(values: Sequence[float] | None, joint_types: Sequence[str]
         exc.name = "physical_limits"
         raise ValueError(_limits_message(exc, tuple(joint_types), values, None, None, None)
                          ) from None
-
-
-def limits_to_user(limits: NDArray[np.float64], joint_types: Sequence[str]
-                   ) -> NDArray[np.float64]:
-    """The inverse of :func:`limits_from_user`: ``(n, 2)`` limits in degrees for revolute
-    joints and metres for prismatic ones.
-
-    Examples
-    --------
-    >>> limits_to_user(np.array([[-np.pi, np.pi], [-0.1, 0.1]]), ("revolute", "prismatic")
-    ...                ).tolist()
-    [[-180.0, 180.0], [-0.1, 0.1]]
-    """
-    out = np.array(limits, dtype=float)
-    revolute = np.array([t == "revolute" for t in joint_types])
-    out[revolute] = np.degrees(out[revolute])
-    return out
 
 
 def check_design_document(doc: Any, label: str = "the design document") -> Any:

@@ -72,3 +72,25 @@ def test_analyze_table_says_metres(urdf, capsys):
     j3 = next(r for r in rows if "j3" in r)
     assert "-57.3" in j1 and "deg" in j1
     assert "-0.1" in j3 and " m " in j3
+
+
+def test_library_records_give_metres_for_the_prismatic_joint(urdf):
+    """The library's own ``to_dict`` (not only the command line) writes a prismatic joint's
+    limits in metres and says so in ``joint_units``, for the workspace and its optimization."""
+    from ftdesign.arm import arm_from_chain
+    from ftdesign.ftw import SpatialLimitSearch, failure_tolerant_workspace, optimize_limits
+    from ftdesign.interop import load_urdf
+
+    arm = arm_from_chain(load_urdf(urdf, "tool"))
+    doc = failure_tolerant_workspace(arm, resolution=8, lock_samples=3).to_dict()
+    assert doc["joint_units"] == ["deg", "deg", "m", "deg"]
+    assert doc["joint_limits"][2] == pytest.approx([-0.1, 0.1])
+    assert doc["artificial_limits"][2] == pytest.approx([-0.1, 0.1])
+    assert doc["joint_limits"][0] == pytest.approx([-57.29577951, 57.29577951])
+    opt = optimize_limits(arm, search=SpatialLimitSearch(
+        search_resolution=6, refine_resolution=6, resolution=6, lattice=3, starts=1,
+        popsize=2, maxiter=1, sweeps=1, points_per_voxel=2, lock_samples=3))
+    od = opt.to_dict()
+    assert od["joint_units"] == ["deg", "deg", "m", "deg"]
+    lo, hi = od["artificial_limits"][2]
+    assert -0.1 - 1e-9 <= lo <= hi <= 0.1 + 1e-9  # metres inside C, not radians as degrees

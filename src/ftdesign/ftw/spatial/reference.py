@@ -91,6 +91,7 @@ def spatial_reference(
     return FailureTolerantWorkspace.from_masks(
         grid, Wm, Tm, w, physical_limits=C, artificial_limits=A,
         lock_samples=int(lock_samples), estimate_direction="two-sided",
+        joint_types=tuple(arm.chain.joint_types),
         method=f"reference: inverse kinematics at every voxel centre and lock angle "
                f"({starts} starts from a pool of {pool})",
         error_estimate=grid_error_estimate(counted, cm),

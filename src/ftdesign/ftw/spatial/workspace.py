@@ -578,7 +578,7 @@ def spatial_workspace(
         grid, W, T, w, physical_limits=arm.physical_limits,
         artificial_limits=arm.artificial_limits, lock_samples=int(lock_samples),
         estimate_direction="two-sided", method=method, error_estimate=budget.total,
-        budget=budget, run=run)
+        budget=budget, run=run, joint_types=tuple(arm.chain.joint_types))
 
 
 def _plans(arm: SpatialArm, grid: WorkspaceGrid, lock_samples: int, n_points: int,
