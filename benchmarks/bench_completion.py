@@ -11,6 +11,7 @@ Run::
 
     python benchmarks/bench_completion.py               # K = 500, 720 samples
     python benchmarks/bench_completion.py --growth      # plus the cost growth in K and samples
+    python benchmarks/bench_completion.py --spatial-place   # the Panda's placement search
 """
 
 from __future__ import annotations
@@ -61,7 +62,13 @@ def main() -> None:
     ap.add_argument("--growth", action="store_true")
     ap.add_argument("--spatial", action="store_true",
                     help="the Panda's position task instead (spatial_main below)")
+    ap.add_argument("--spatial-place", action="store_true",
+                    help="the placement search on the Panda's 30-waypoint seam of docs/task.md "
+                         "(spatial_place_main below)")
     args = ap.parse_args()
+    if args.spatial_place:
+        spatial_place_main()
+        return
     if args.spatial:
         spatial_main(args.growth)
         return
@@ -223,6 +230,47 @@ def spatial_main(growth: bool, K: int = 100, samples: int = 32) -> None:
                                                                            arm.weights), 1)
             tp, r = best_of(lambda tr2=tr2, p2=p2: plan_spatial(tr2, p2, arm.weights), 1)
             print(f"  {K2:<5d} {S2:<8d} {te:12.2f}  {tp:8.1f}  {r.probability:.4f}")
+    print(f"(machine load: {' '.join(f'{v:.1f}' for v in _load())})")
+
+
+def spatial_place_main(K: int = 30) -> None:
+    """The spatial placement search with its defaults (4 starts, 24 coarse plans of 8
+    samples, 32 samples at full resolution) on the seam of docs/task.md: the Panda's tool
+    point at q = (0, -0.3, 0, -2.2, 0, 2.0, 0.78) moved by (0.3, 0.1, -0.1) m over K
+    waypoints. Checked first: the placed path keeps its shape, the planned trajectory
+    reaches it, P_lower is at least the plan at the given placement (the baseline, planned
+    again here with the same seed), and a second run gives the same placement."""
+    from ftdesign.arm import arm_from_chain
+    from ftdesign.completion import task_completion
+    from ftdesign.interop import load_urdf
+    from ftdesign.interop.examples import example_urdf
+
+    chain = load_urdf(example_urdf("panda"), "panda_hand_tcp")
+    arm = arm_from_chain(chain, task="position")
+    q0 = np.array([0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.78])
+    X = chain.forward_kinematics(q0)[:3, 3] + np.linspace(0.0, 1.0, K)[:, None] * [0.3, 0.1,
+                                                                                 -0.1]
+    path = check_path(X, dim=3)
+    kw = {"max_step": np.radians(10.0)}
+    task_completion(arm, check_path(X[:6], dim=3), samples=2, **kw)  # warm the kernels
+    t_plan, plan = best_of(lambda: task_completion(arm, path, **kw), 1)
+    t_place, placed = best_of(lambda: task_completion(arm, path, place=True, **kw), 1)
+    again = task_completion(arm, path, place=True, **kw)
+    pl = placed.placement
+    assert pl.baseline == plan.probability and placed.probability >= plan.probability
+    np.testing.assert_array_equal(again.placement.centre, pl.centre)
+    W = placed.path.waypoints
+    np.testing.assert_allclose(np.linalg.norm(W[:, None] - W[None], axis=-1),
+                               np.linalg.norm(X[:, None] - X[None], axis=-1), atol=1e-12)
+    assert np.abs(chain.forward_kinematics(placed.trajectory)[:, :3, 3] - W).max() <= 1e-6
+    print(f"Panda, position task, K = {K} waypoints, max step 10 deg, 32 samples")
+    print(f"  plan at the given placement: {t_plan:.1f} s, P in [{plan.probability:.4f}, "
+          f"{plan.probability_upper:.4f}]")
+    print(f"  placement search: {t_place:.1f} s ({len(pl.starts)} starts, {pl.evaluations} "
+          f"coarse plans of {pl.budget} at {pl.coarse_samples} samples, seed {pl.seed}): "
+          f"P_lower {pl.baseline:.4f} -> {pl.probability:.4f}, centroid to "
+          f"({', '.join(f'{v:.4f}' for v in pl.centre)}), yaw "
+          f"{np.degrees(pl.rotation):.1f} deg")
     print(f"(machine load: {' '.join(f'{v:.1f}' for v in _load())})")
 
 
