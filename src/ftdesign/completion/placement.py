@@ -229,8 +229,9 @@ def place_spatial_path(arm: Arm, path: TaskPath, *, solve: Callable[[TaskPath, i
     that order; the best of them (the earliest on ties, so the given placement wins a tie)
     is improved by a pattern search (steps of a tenth of the reach in x, y, z and of 22.5
     degrees in yaw, halved when none improves, :data:`PLACEMENT_HALVINGS` times) until
-    ``budget`` coarse plans are spent. The best placement is planned at full resolution and
-    kept only if it is at least the plan of the given placement.
+    ``budget`` coarse plans are spent. A coarse P_lower of 1 ends the search at once (the
+    later starts are then not planned). The best placement is planned at full resolution
+    and kept only if it is at least the plan of the given placement.
 
     Parameters
     ----------
@@ -302,16 +303,19 @@ def place_spatial_path(arm: Arm, path: TaskPath, *, solve: Callable[[TaskPath, i
         seeds.append(np.array([*(base + r * d / np.linalg.norm(d)),
                                rng.uniform(-np.pi, np.pi)]))
     progress(0, total)
+    ceiling = 1.0 - ATOL_PLACEMENT_CEILING
     values = []
     for x0 in seeds:
         v = value(x0)
         if not np.isfinite(v):
             break
         values.append(v)
+        if v >= ceiling:  # nothing can be better: the later starts are not planned
+            break
     first = int(np.argmax(values))
     step = np.array([0.1 * reach] * 3 + [np.pi / 8])
     best_x, best_v = _pattern_search(value, seeds[first], step, known=values[first],
-                                     ceiling=1.0 - ATOL_PLACEMENT_CEILING)
+                                     ceiling=ceiling)
     records = [{"start": x0.tolist(), "centre": x0[:3].tolist(),
                 "rotation": float(np.degrees(x0[3])), "coarse_probability": v}
                for x0, v in zip(seeds, values, strict=False)]
