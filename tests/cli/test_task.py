@@ -127,9 +127,22 @@ def test_place_moves_the_path_and_never_loses(capsys, path_csv):
                                atol=1e-9)
 
 
+def test_place_budget_caps_the_planar_search(capsys, path_csv):
+    f, _ = path_csv
+    doc = run_json(capsys, "--links", *LINKS, "--path", str(f), "--max-step", "15",
+                   "--self-motion-samples", "48", "--place", "--starts", "3",
+                   "--place-budget", "5")
+    pl = doc["placement"]
+    assert pl["budget"] == 5 and pl["evaluations"] == 5 and "coarse_samples" not in pl
+    # the first start's pattern search alone needs more than 5 plans: the others never run
+    assert len(pl["starts"]) == 1
+    assert pl["probability"] >= pl["baseline"] - 1e-12
+
+
 @pytest.mark.parametrize(("args", "message"), [
     (["--seed", "1"], "--seed goes with --place"),
     (["--starts", "2"], "--starts goes with --place"),
+    (["--place-budget", "2"], "--place-budget goes with --place"),
     (["--place", "--trajectory", "q.csv"], "give either --trajectory or --place"),
 ])
 def test_placement_options_without_effect_are_refused(capsys, path_csv, args, message):
