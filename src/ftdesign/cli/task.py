@@ -8,7 +8,7 @@ import click
 
 from ._common import UsageFailure, check_figure_paths, console, document, emit_json, progress_bar
 from ._options import OutputPath, VariadicOption, floats
-from ._robot_input import robot_file_options
+from ._robot_input import arm_options
 
 #: The figures of --plot, by file stem.
 TASK_FIGURES = ("task_path", "task_recoverable", "task_convergence")
@@ -19,14 +19,10 @@ CONVERGENCE_FRACTIONS = (0.25, 0.5, 1.0, 2.0)
 
 
 @click.command("task")
-@click.option("--links", cls=VariadicOption,
-              help="Planar arm: link lengths L1 ... Ln (n = 3 or 4).")
-@click.option("--dh", "dh_file", type=click.Path(dir_okay=False),
-              help="Spatial arm: a DH table.")
-@robot_file_options("Spatial arm")
-@click.option("--design", "design_file", type=click.Path(dir_okay=False),
-              help="The JSON document of 'ftdesign design' (planar, or a positioning or "
-                   "spatial design: a spatial arm).")
+@arm_options(dh_help="Spatial arm: a DH table.",
+             design_help="The JSON document of 'ftdesign design' (planar, or a positioning "
+                         "or spatial design: a spatial arm).",
+             after_lock="After a lock the healthy joints use all of C.")
 @click.option("--task", "task_rows", type=click.Choice(["position", "full"]),
               default="position", show_default=True,
               help="Spatial arms: track positions (x y z) or poses (x y z and a rotation "
@@ -37,12 +33,6 @@ CONVERGENCE_FRACTIONS = (0.25, 0.5, 1.0, 2.0)
 @click.option("--trajectory", "trajectory_file", type=click.Path(dir_okay=False),
               help="Evaluate this trajectory (radians, one row per waypoint, as 'analyze "
                    "--configurations'); without it the command plans.")
-@click.option("--joint-limits", cls=VariadicOption,
-              help="Physical joint ranges C: LO1 HI1 ... LOn HIn, degrees (default: "
-                   "unlimited). After a lock the healthy joints use all of C.")
-@click.option("--artificial-limits", cls=VariadicOption,
-              help="Artificial limits A inside C, degrees: the trajectory before a failure "
-                   "stays inside them.")
 @click.option("--probabilities", cls=VariadicOption,
               help="Joint failure probabilities P1 ... Pn (default: equal, or the design's).")
 @click.option("--mtbf", cls=VariadicOption, metavar="M1 ... Mn",
@@ -299,7 +289,9 @@ def _convergence(arm: Any, path: Any, result: Any, kw: dict[str, Any]) -> tuple[
             p = result
         else:
             try:
-                p = task_completion(arm, path, **{**kw, **extra, "samples": n})
+                with progress_bar(f"convergence, {n} samples") as progress:
+                    p = task_completion(arm, path, **{**kw, **extra, "samples": n},
+                                        progress=progress)
             except ValueError:  # too coarse for a trajectory within the step bound
                 continue
         counts.append(n)

@@ -8,7 +8,7 @@ import click
 
 from ._common import UsageFailure, check_figure_paths, console, document, emit_json, progress_bar
 from ._options import OutputPath, VariadicOption, floats
-from ._robot_input import robot_file_options
+from ._robot_input import arm_options
 from ._workspace_options import DEFAULT_SEED, DEFAULT_STARTS, WorkspaceOptions
 
 #: Default grid of planar arms (cells a side of the reach square; ftw's default too).
@@ -22,22 +22,13 @@ WORKSPACE_FIGURES = ("workspace_sets", "workspace_reliability")
 
 
 @click.command("workspace")
-@click.option("--links", cls=VariadicOption,
-              help="Planar arm: link lengths L1 ... Ln (n = 3 or 4).")
-@click.option("--dh", "dh_file", type=click.Path(dir_okay=False),
-              help="Spatial arm: a DH table (.json or .csv, as for 'analyze --dh').")
-@robot_file_options("Spatial arm")
-@click.option("--design", "design_file", type=click.Path(dir_okay=False),
-              help="The JSON document of 'ftdesign design' (planar, positioning or spatial).")
-@click.option("--joint-limits", cls=VariadicOption,
-              help="Physical joint ranges C: LO1 HI1 ... LOn HIn, degrees for a revolute "
-                   "joint and metres for a prismatic one (default: unlimited, or the file's "
-                   "limits).")
-@click.option("--artificial-limits", cls=VariadicOption,
-              help="Artificial limits A inside C: LO1 HI1 ... LOn HIn, degrees (revolute) or "
-                   "metres (prismatic) (default: A = C, a full turn for an unlimited joint).")
+@arm_options(dh_help="Spatial arm: a DH table (.json or .csv, as for 'analyze --dh').",
+             design_help="The JSON document of 'ftdesign design' (planar, positioning or "
+                         "spatial).",
+             after_lock="After a lock the healthy joints use all of C.")
 @click.option("--optimize-limits", is_flag=True,
-              help="Choose A to maximize --objective (planar arms; seeded multi-start).")
+              help="Choose A to maximize --objective (planar and spatial arms; seeded "
+                   "multi-start, coarse to fine for a spatial arm).")
 @click.option("--optimize-links", is_flag=True,
               help="With --optimize-limits: optimize the link lengths too, at the same total "
                    "length.")
