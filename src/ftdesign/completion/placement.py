@@ -292,9 +292,10 @@ def place_spatial_path(arm: Arm, path: TaskPath, *, solve: Callable[[TaskPath, i
         nonlocal evaluations
         if evaluations >= budget:
             return -np.inf  # spent: no probe improves any more
+        v = solve(placed_path(path, x[:3], float(x[3])), coarse)
         evaluations += 1
         progress(evaluations, total)
-        return solve(placed_path(path, x[:3], float(x[3])), coarse)
+        return v
 
     seeds = [np.array([*centroid, 0.0])]
     for _ in range(starts):
