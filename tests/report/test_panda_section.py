@@ -87,7 +87,8 @@ def test_a_wrong_value_fails_its_row(runs):
 
 def _box_runs(guaranteed, sampled, p_opt=0.9, p_heuristic=0.5):
     k = len(guaranteed)
-    points = [{"guaranteed": g, "failed_joint": None if g else 2} for g in guaranteed]
+    points = [{"guaranteed": g, "margin": 0.01 if g else 0.0,
+               "failed_joint": None if g else 2} for g in guaranteed]
     tasks = SimpleNamespace(value=p_opt, tasks=SimpleNamespace(guaranteed=np.array(sampled)),
                             settings={"require": {"points": points, "smallest_margin": 0.01,
                                                   "all_guaranteed": all(guaranteed)}})

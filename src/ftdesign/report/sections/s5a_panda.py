@@ -26,9 +26,10 @@ from ...ftw import (
 from ...interop.examples import panda_dh
 from ...kinematics import DHRobot, forward_kinematics
 from ...plotting.ftw_spatial import (
+    AXES,
+    plot_reliability_slice,
     plot_set_slice,
     slice_point,
-    spatial_reliability_figure,
     spatial_sets_figure,
 )
 from ..core import ReportContext, ResultRow, SectionResult
@@ -51,9 +52,9 @@ SETTINGS: dict[str, dict[str, Any]] = {
                          "points_per_voxel": 4},
               "box_points": None, "figures": "z slices"},
     "default": {"resolution": 24, "lock_samples": 9,
-                "search": {"search_resolution": 12, "refine_resolution": 16, "lattice": 9,
-                           "maxiter": 8, "popsize": 4, "starts": 1, "sweeps": 1},
-                "box_points": 3, "figures": "all"},
+                "search": {"search_resolution": 12, "refine_resolution": 16, "lattice": 7,
+                           "maxiter": 6, "popsize": 4, "starts": 1, "sweeps": 1},
+                "box_points": 2, "figures": "all"},
     "full": {"resolution": 64, "lock_samples": 17, "search": {}, "box_points": 5,
              "figures": "all"},
 }
@@ -186,6 +187,11 @@ def _row(item: str, want: str, got: str, tolerance: str, ok: bool,
     return ResultRow(SECTION_ID, WHERE, item, want, got, tolerance, bool(ok), gap)
 
 
+def _ratio(a: float, b: float) -> float:
+    """``a / b``, infinite for ``b = 0`` (a factor over an empty set)."""
+    return a / b if b > 0 else float("inf")
+
+
 def _iv(pair) -> str:
     return f"[{pair[0]:.3f}, {pair[1]:.3f}]"
 
@@ -230,9 +236,8 @@ def rows(runs: PandaRuns, mode: str) -> list[ResultRow]:
                         H.ftw_measure - HEURISTIC_FTW_64))
     f, e = runs.ftw, runs.expected
     f_ws, e_ws = f.workspace, e.workspace
-    factor_f = f.value / H.ftw_measure if H.ftw_measure > 0 else np.inf
-    factor_e = e.value / H.expected_tolerant_measure if H.expected_tolerant_measure > 0 \
-        else np.inf
+    factor_f = _ratio(f.value, H.ftw_measure)
+    factor_e = _ratio(e.value, H.expected_tolerant_measure)
     sure_f = _intervals(f_ws).ftw[0] > iv_h.ftw[1]
     sure_e = _intervals(e_ws).expected_tolerant[0] > iv_h.expected_tolerant[1]
     out += [
@@ -270,11 +275,16 @@ def _box_rows(runs: PandaRuns) -> list[ResultRow]:
         _row(f"required box {_box_text()}: lattice points guaranteed (every lock angle, with "
              "margin), each also in the sampled FTW(A) of the same A",
              "guaranteed ⊆ sampled FTW", f"{int(guaranteed.sum())} of {k} guaranteed "
-             f"(spacing {runs.spacing[0] * 100:.1f} cm, smallest margin "
-             f"{t.settings['require']['smallest_margin'] * 1000:.1f} mm); missed: {missed}; "
+             f"(spacing {runs.spacing[0] * 100:.1f} cm, smallest margin of a guaranteed point "
+             f"{_margin(req) * 1000:.1f} mm); missed: {missed}; "
              f"{stray} guaranteed outside the sampled FTW",
              "subset (the guarantee is the stronger test)", stray == 0, float(stray)),
     ]
+
+
+def _margin(req: list[dict[str, Any]]) -> float:
+    """The smallest margin of a guaranteed point (nan when none is), metres."""
+    return min((p["margin"] for p in req if p["guaranteed"]), default=float("nan"))
 
 
 def _box_text() -> str:
@@ -321,10 +331,21 @@ def _figures(ctx: ReportContext, runs: PandaRuns, cfg: dict[str, Any]) -> list:
         ctx.save_figure(spatial_sets_figure(runs.ftw.workspace, point), "s5a_panda_sets_ftw",
                         "The Panda with the A that maximizes |FTW(A)|: the same slices",
                         where=WHERE),
-        ctx.save_figure(spatial_reliability_figure(runs.expected.workspace, point),
+        ctx.save_figure(_reliability_figure(runs.expected.workspace, point),
                         "s5a_panda_reliability_expected", "The Panda with the A that "
-                        "maximizes R(A): the reliability map rho on W(A)", where=WHERE),
+                        f"maximizes R(A): the reliability map rho on W(A) in the slices "
+                        f"through ({where}) m", where=WHERE),
     ]
+
+
+def _reliability_figure(r: FailureTolerantWorkspace, point) -> Figure:
+    fig = Figure(figsize=(14.0, 4.6), layout="constrained")
+    for j, (axis, ax) in enumerate(zip("xyz", fig.subplots(1, 3), strict=True)):
+        plot_reliability_slice(r, ax, axis=axis, value=float(point[AXES[axis][0]]),
+                               colorbar=j == 2)
+    fig.suptitle(f"R(A) = {r.expected_tolerant_measure:.3g} m³ "
+                 f"({100 * r.expected_fraction:.1f} % of |W(A)|)")
+    return fig
 
 
 def run(ctx: ReportContext) -> SectionResult:
@@ -365,7 +386,7 @@ box {_box_text()} (spacing {runs.spacing[0] * 100:.1f} cm), those points also re
 heuristic: {runs.heuristic_tasks.task_probability:.4f}), A = {_deg(t.artificial_limits)} deg.
 Decided point by point at every lock angle with a margin, {n_ok} of {len(req['points'])} are
 guaranteed{short};
-smallest margin {req['smallest_margin'] * 1000:.1f} mm. Then |FTW(A)| =
+smallest margin of a guaranteed point {_margin(req['points']) * 1000:.1f} mm. Then |FTW(A)| =
 {t.workspace.ftw_measure:.3f} and R(A) = {t.workspace.expected_tolerant_measure:.3f} m³.
 """
     else:
@@ -383,19 +404,22 @@ URDF chain to 1e-9. Equal failure probabilities. Every set is evaluated on a gri
 {g.shape[0]} x {g.shape[1]} x {g.shape[2]} voxels with {C.lock_samples} lock angles per joint;
 each volume is given with its interval [inner, outer] (docs/workspace.md).
 
-- A = C{_line('', C)[5:]}. FTW(C) is empty because T_4 is: joints 1-3 turn about the
+{_line('A = C', C)}. FTW(C) is empty because T_4 is: joints 1-3 turn about the
   shoulder, so the elbow angle alone fixes the shoulder-wrist distance D, which runs from
-  {d_lo:.3f} to {d_hi:.3f} m over C_4, while the tool point stays {r:.3f} m from the wrist
-  point; no distance from the shoulder is within r of every D.
+  {d_lo:.3f} to {d_hi:.3f} m over C_4, while the tool point stays r = {r:.3f} m from the
+  wrist point; no distance from the shoulder is within r of every D.
 {_line('Middle 30 % of each range', H)}.
 {_line('Optimized for |FTW| (`ftw`)', f.workspace)}; A = {_deg(f.artificial_limits)} deg.
 {_line('Optimized for R (`expected`)', e.workspace)}; A = {_deg(e.artificial_limits)} deg.
 
-So the `ftw` objective beats the heuristic on |FTW| by a factor
-{f.value / max(H.ftw_measure, 1e-300):.2f}, and the `expected` objective beats it on R by
-{e.value / max(H.expected_tolerant_measure, 1e-300):.2f} (and A = C by
-{e.value / max(C.expected_tolerant_measure, 1e-300):.2f}), at this grid; the full mode
-evaluates at 64 voxels a side, where docs/workspace.md gives the heuristic |FTW| = 0.379 m³.
+At this grid the `ftw` objective beats the heuristic on |FTW| by a factor
+{_ratio(f.value, H.ftw_measure):.2f}, and the `expected` objective beats it on R by
+{_ratio(e.value, H.expected_tolerant_measure):.2f}; its R is
+{_ratio(e.value, C.expected_tolerant_measure):.2f}
+times that of A = C. The coarse grids of the quick mode give coarse numbers (there the
+optimizer's lattice has 3 lock angles per joint, so its optima are rough and need not beat
+A = C); the full mode evaluates at 64 voxels a side, where docs/workspace.md gives the
+heuristic |FTW| = {HEURISTIC_FTW_64} m³ on the URDF chain.
 {box}
 Mode `{ctx.mode}`, seed {ctx.seed}.
 """
