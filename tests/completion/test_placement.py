@@ -164,3 +164,29 @@ def test_the_convergence_figure_of_both_bounds_passes_the_lint():
     assert [ln.get_label() for ln in ax.lines] == ["P_lower (verified recoveries)",
                                                   "P_upper (locks proven lost only)"]
     assert ax.get_ylim()[1] <= 1.0 + 0.1 and max(ax.get_yticks()) <= 1.0
+
+
+def test_placing_a_pose_path_turns_the_poses_the_arm_tracks():
+    """The full task on a 7R arm (that of test_spatial.py): the plan at the placement meets
+    the placed poses, whose orientations turned by the yaw."""
+    robot = DHRobot((DHLink(0.0, np.pi / 2, 0.3), DHLink(0.0, -np.pi / 2, 0.0),
+                     DHLink(0.05, np.pi / 2, 0.4), DHLink(-0.05, -np.pi / 2, 0.0),
+                     DHLink(0.0, np.pi / 2, 0.35), DHLink(0.0, -np.pi / 2, 0.0),
+                     DHLink(0.0, 0.0, 0.1)))
+    chain = dh_chain(robot, [-np.pi] * 7, [np.pi] * 7)
+    T0 = chain.forward_kinematics(np.array([0.2, 0.6, -0.3, -1.2, 0.4, 0.8, 0.1]))
+    rv = Rotation.from_matrix(T0[:3, :3]).as_rotvec()
+    s = np.linspace(0, 1, 4)[:, None]
+    X = np.hstack([T0[:3, 3] + s * [0.03, 0.02, 0.0], np.tile(rv, (4, 1))])
+    path = check_path(X, dim=6)
+    res = task_completion(arm_from_chain(chain, task="full"), path, samples=2, place=True,
+                          starts=2, place_budget=3, seed=2)
+    pl = res.placement
+    assert res.probability == pl.probability >= pl.baseline
+    T = chain.forward_kinematics(res.trajectory)
+    W = res.path.waypoints
+    assert np.abs(T[:, :3, 3] - W[:, :3]).max() <= 1e-6
+    Rz = Rotation.from_rotvec([0.0, 0.0, pl.rotation]).as_matrix()
+    R = np.broadcast_to(Rz @ Rotation.from_rotvec(rv).as_matrix(), (4, 3, 3))
+    np.testing.assert_allclose(T[:, :3, :3], R, atol=2e-6)
+    assert pl.rotation != 0.0  # this seed moves the path: the turn is tested
