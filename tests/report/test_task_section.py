@@ -15,7 +15,7 @@ from ftdesign.report.sections import s7_task
 
 #: Cheaper than quick mode: the rows are the same checks.
 TINY = {"waypoints": 40, "samples": 60, "starts": 0, "convergence": (60,),
-        "map_resolution": None, "spatial": (16, 8)}
+        "map_resolution": None, "spatial": (16, 8), "spatial_place": (0, 3)}
 
 
 @pytest.fixture
@@ -111,3 +111,23 @@ def test_spatial_rows_pass_and_fail_on_wrong_values(spatial):
     upside = replace(naive, probability_upper=naive.probability - 0.1)
     bad = _failed(s7_task.spatial_rows(track, path, upside, plan, again))
     assert len(bad) == 1 and "lower <= upper" in bad[0]
+
+
+def test_spatial_placement_rows_pass_and_fail_on_wrong_values(spatial):
+    track, path, naive, plan, again = spatial
+    arm = s7_task.srs_arm()
+    placed = s7_task.place_spatial(arm, path, max_step=np.radians(s7_task.SRS_MAX_STEP_DEG),
+                                   samples=TINY["spatial"][1], starts=0, budget=2, seed=0)
+    rows = s7_task.placement_rows(path, plan, placed)
+    assert len(rows) == 3 and not _failed(rows), [(r.item, r.computed) for r in rows]
+    pl = placed.placement
+    worse = replace(placed, probability=plan.probability - 0.05)
+    assert _failed(s7_task.placement_rows(path, plan, worse)) == [rows[1].item]
+    other = replace(placed, placement=replace(pl, baseline=pl.baseline + 0.1))
+    assert _failed(s7_task.placement_rows(path, plan, other)) == [rows[0].item]
+    X = placed.path.waypoints.copy()
+    X[3, 0] += 1e-3  # one waypoint moved off the rigid motion
+    bent = replace(placed, path=replace(placed.path, waypoints=X))
+    assert _failed(s7_task.placement_rows(path, plan, bent)) == [rows[2].item]
+    turned = replace(placed, placement=replace(pl, rotation=pl.rotation + 0.01))
+    assert _failed(s7_task.placement_rows(path, plan, turned)) == [rows[2].item]

@@ -18,6 +18,7 @@ from ...completion import (
     recovery_trajectory,
     task_completion,
 )
+from ...completion.placement import place_spatial
 from ...completion.spatial import targets_from_path, verify_recovery
 from ...completion.spatial_plan import check_spatial_tracking, evaluate_spatial, plan_spatial
 from ...ftw import failure_tolerant_workspace
@@ -38,16 +39,17 @@ WHERE = "beyond the paper"
 
 #: Per mode: waypoints of the seam, self-motion samples per waypoint, random starts of
 #: the placement search, the sample counts of the convergence figure, the grid of the
-#: reliability map drawn under the path (None: the arm alone, quick mode's CPU budget).
+#: reliability map drawn under the path (None: the arm alone, quick mode's CPU budget), the
+#: 7R's waypoints and samples, and its placement search (random starts, coarse plans).
 SETTINGS: dict[str, dict[str, Any]] = {
     "quick": {"waypoints": 60, "samples": 90, "starts": 0, "convergence": (90,),
-              "map_resolution": None, "spatial": (16, 8)},
+              "map_resolution": None, "spatial": (16, 8), "spatial_place": (0, 3)},
     "default": {"waypoints": 60, "samples": 180, "starts": 2,
                 "convergence": (45, 90, 180, 360), "map_resolution": 128,
-                "spatial": (30, 16)},
+                "spatial": (30, 16), "spatial_place": (4, 24)},
     "full": {"waypoints": 100, "samples": 360, "starts": 8,
              "convergence": (90, 180, 360, 720), "map_resolution": 192,
-             "spatial": (60, 32)},
+             "spatial": (60, 32), "spatial_place": (8, 40)},
 }
 
 #: The arm: the paper's Fig. 1 design for equal failure probabilities (total length 1).
@@ -250,19 +252,26 @@ def _spatial_part(ctx, cfg):
     plan = plan_spatial(track, path, w)
     again = evaluate_spatial(track, path, plan.trajectory, w)
     rows = spatial_rows(track, path, naive, plan, again)
+    starts, budget = cfg["spatial_place"]
+    placed = place_spatial(arm, path, max_step=np.radians(SRS_MAX_STEP_DEG), samples=samples,
+                           starts=starts, budget=budget, seed=ctx.seed)
+    rows += placement_rows(path, plan, placed)
+    pl = placed.placement
     held = len(plan.recoveries or {})
     reach = _shoulder_wrist(path)
-    strips = Figure(figsize=(7.5, 6.4), layout="constrained")
-    s1, s2 = strips.subplots(2, 1)
-    for ax, res, label in ((s1, naive, "first feasible trajectory"), (s2, plan, "plan")):
+    strips = Figure(figsize=(7.5, 9.0), layout="constrained")
+    s1, s2, s3 = strips.subplots(3, 1)
+    for ax, res, label in ((s1, naive, "first feasible trajectory"), (s2, plan, "plan"),
+                           (s3, placed, "plan at the best placement")):
         plot_recoverable(res, ax)
         ax.set_ylabel("locked joint (fraction)")
         ax.set_title(f"7R, {label}: S_i(k) of the lower bound, P in [{res.probability:.3f}, "
                      f"{res.probability_upper:.3f}]", fontsize=9)
-    _one_legend(strips, (s1, s2))
+    _one_legend(strips, (s1, s2, s3))
     fig = ctx.save_figure(strips, "s7_task_7r_recoverable", "The 7R tracking poses along its "
                           "seam: S_i(k) of the lower bound (a recovery found and verified) for "
-                          "the first feasible trajectory and for the plan", where=WHERE)
+                          "the first feasible trajectory, for the plan, and for the plan "
+                          "at the best placement", where=WHERE)
     text = f"""
 **A 7R arm.** An anthropomorphic 7R (standard DH, spherical shoulder and wrist, the geometry
 of a KUKA LBR iiwa 7 R800; C = +-{', '.join(f'{v:g}' for v in SRS_LIMITS_DEG)} deg, equal
@@ -281,13 +290,51 @@ loses it only where a later pose is proven out of the locked arm's reach.
   wrist centre (axes 5-7 meet); along the seam that distance runs from {reach[0]:.3f} to
   {reach[1]:.3f} m, so those locks are truly lost. The lower bound counts them lost; the
   upper bound, whose reach shells prove only what is beyond the locked arm's reach, cannot.
-- The placement search moves planar paths only (turn and move in the plane), so the 7R has
-  no placement gain here.
+- Placing the seam (a rigid motion: its centroid moved to ({pl.centre[0]:.3f},
+  {pl.centre[1]:.3f}, {pl.centre[2]:.3f}) m and the poses turned {np.degrees(pl.rotation):.1f}
+  deg about the vertical through it; {len(pl.starts)} starts, {pl.evaluations} coarse plans,
+  seed {pl.seed}) gives P(complete) in [**{placed.probability:.4f}**,
+  {placed.probability_upper:.4f}] (+{pl.gain:.4f} on the lower bound, which the search
+  maximizes: only verified recoveries count).
 """
     params = {"arm": "SRS 7R (standard DH)", "dh": [list(r) for r in SRS_7R],
               "joint_limits_deg": list(SRS_LIMITS_DEG), "task": "full", "waypoints": K,
-              "samples": samples, "max_step_deg": SRS_MAX_STEP_DEG}
+              "samples": samples, "max_step_deg": SRS_MAX_STEP_DEG,
+              "placement_starts": starts, "placement_budget": budget}
     return rows, [fig], text, params
+
+
+def placement_rows(path, plan, placed) -> list[ResultRow]:
+    """The 7R's placement: its baseline is the plan at the given placement, the best one is
+    never worse, and the placed seam is the given one moved rigidly (the same distances
+    between waypoints and the same relative orientations)."""
+    from scipy.spatial.transform import Rotation
+
+    pl = placed.placement
+    X, Y = path.waypoints, placed.path.waypoints
+    dist = np.abs(np.linalg.norm(X[:, None, :3] - X[None, :, :3], axis=-1)
+                  - np.linalg.norm(Y[:, None, :3] - Y[None, :, :3], axis=-1)).max()
+    rx, ry = Rotation.from_rotvec(X[:, 3:6]), Rotation.from_rotvec(Y[:, 3:6])
+    turn = (ry * rx.inv()).as_rotvec()
+    expect = np.tile([0.0, 0.0, pl.rotation], (len(X), 1))
+    twist = float(np.abs((turn - expect + np.pi) % (2 * np.pi) - np.pi).max())
+    rigid = max(float(dist), twist)
+    return [
+        _row("7R: the placement search starts from the given placement: its baseline is the "
+             "plan there (lower bound)", f"{plan.probability:.6f}", f"{pl.baseline:.6f}",
+             f"abs {ATOL_EXACT_CONSTRUCTION:g}",
+             abs(pl.baseline - plan.probability) <= ATOL_EXACT_CONSTRUCTION,
+             abs(pl.baseline - plan.probability)),
+        _row(f"7R: the best placement ({len(pl.starts)} starts, seed {pl.seed}) is never "
+             "worse than the given one (lower bound)", ">= the plan",
+             f"{placed.probability:.4f} >= {plan.probability:.4f} (+{pl.gain:.4f})",
+             "exact on the samples",
+             placed.probability >= plan.probability - ATOL_EXACT_CONSTRUCTION, pl.gain),
+        _row("7R: the placed seam is the given one moved rigidly (distances between "
+             "waypoints, every pose turned by the yaw about z)", "0 (metres, radians)",
+             f"{rigid:.1e}", f"abs {ATOL_COMPLETION_FK:g}", rigid <= ATOL_COMPLETION_FK,
+             rigid),
+    ]
 
 
 def _shoulder_wrist(path) -> tuple[float, float]:
