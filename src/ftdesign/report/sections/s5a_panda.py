@@ -377,13 +377,15 @@ def _text(ctx: ReportContext, runs: PandaRuns) -> str:
         t = runs.tasks
         req = t.settings["require"]
         n_ok = sum(p["guaranteed"] for p in req["points"])
+        n_in = int(np.sum(runs.heuristic_tasks.in_pre_failure))
         short = "" if req["all_guaranteed"] else \
             f" (not all: the best A found still misses {_missed(req['points'])})"
         box = f"""
 **A required box.** The `tasks` objective on the {len(req['points'])} lattice points of the
 box {_box_text()} (spacing {runs.spacing[0] * 100:.1f} cm), those points also required
 (the search penalizes each outside the coarse FTW(A)): P(X, A) = {t.value:.4f} (the
-heuristic: {runs.heuristic_tasks.task_probability:.4f}), A = {_deg(t.artificial_limits)} deg.
+heuristic: {runs.heuristic_tasks.task_probability:.4f}, with {n_in} of the points inside its
+W(A)), A = {_deg(t.artificial_limits)} deg.
 Decided point by point at every lock angle with a margin, {n_ok} of {len(req['points'])} are
 guaranteed{short};
 smallest margin of a guaranteed point {_margin(req['points']) * 1000:.1f} mm. Then |FTW(A)| =
