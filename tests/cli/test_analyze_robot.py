@@ -162,9 +162,10 @@ FLOATING = """<robot name="flying"><link name="b"/><link name="l1"/><link name="
     (["--dh", "{tmp}/none.json", "--ee", "tool"], "--ee goes with --urdf"),
     (["--jacobian", "J.json", "--urdf", PANDA], "give either --jacobian or a robot"),
     (["--jacobian", "J.json", "--threshold", "0.1"],
-     "--threshold need a robot .--urdf, --mjcf, --xacro or --dh., not --jacobian"),
-    ([], "give --jacobian FILE, or a robot: --urdf, --mjcf or --xacro FILE --ee FRAME, or "
-         "--dh FILE"),
+     "--threshold need a robot .--urdf, --mjcf, --xacro, --dh, --design or --links., not "
+     "--jacobian"),
+    ([], "give --jacobian FILE, or a robot: --urdf, --mjcf or --xacro FILE --ee FRAME, --dh "
+         "FILE, --design FILE or --links L1 .. Ln"),
     (["--urdf", PANDA, "--ee", EE, "--samples", "3", "--configurations", "{tmp}/q.csv"],
      "give either --samples or --configurations"),
     (["--urdf", PANDA, "--ee", EE, "--configurations", "{tmp}/q.csv"],

@@ -16,8 +16,8 @@ class AnalyzeOptions:
     Values are as click parsed them: variadic options (``probabilities``, ``mtbf``,
     ``failure_rates``, ``optimize_pose``) are tuples of strings, ``None`` when not given.
     The Jacobian path (``jacobian_file``) reads ``probabilities`` and ``failures``; every
-    other input belongs to the robot path (``urdf_file``, ``mjcf_file``, ``xacro_file`` or
-    ``dh_file``), and
+    other input belongs to the robot path (``urdf_file``, ``mjcf_file``, ``xacro_file``,
+    ``dh_file``, ``design_file`` or ``links``), and
     :meth:`robot_only_given` names the ones given without a robot.
     """
 
@@ -28,6 +28,8 @@ class AnalyzeOptions:
     xacro_args: tuple[str, ...] = ()
     ee_frame: str | None = None
     dh_file: str | None = None
+    links: tuple[str, ...] | None = None
+    design_file: str | None = None
     task: str = "full"
     task_mask: str | None = None
     length_scale: float = 1.0
@@ -64,10 +66,13 @@ class AnalyzeOptions:
     def robot_input(self) -> Any:
         """The robot options as a :class:`~ftdesign.interop.arm.RobotInput`."""
         from ..interop.arm import RobotInput
+        from ._options import floats
 
-        return RobotInput(dh=self.dh_file, urdf=self.urdf_file, mjcf=self.mjcf_file,
-                          xacro=self.xacro_file, xacro_args=tuple(self.xacro_args),
-                          ee=self.ee_frame)
+        links = None if self.links is None else tuple(floats(self.links, "--links"))
+        return RobotInput(links=links, dh=self.dh_file, urdf=self.urdf_file,
+                          mjcf=self.mjcf_file, xacro=self.xacro_file,
+                          xacro_args=tuple(self.xacro_args), ee=self.ee_frame,
+                          design=self.design_file)
 
     def refuse_without_effect(self) -> None:
         """Refuse the robot-path options that would do nothing (issue 25 item 10)."""
@@ -98,9 +103,11 @@ class AnalyzeOptions:
             raise UsageFailure("--mission-time goes with --mtbf or --failure-rates")
 
     def robots_given(self) -> list[str]:
-        """The robot options given: ``--urdf``, ``--mjcf``, ``--xacro``, ``--dh``."""
+        """The robot options given: ``--urdf``, ``--mjcf``, ``--xacro``, ``--dh``,
+        ``--design``, ``--links``."""
         return [o for o, v in (("--urdf", self.urdf_file), ("--mjcf", self.mjcf_file),
-                               ("--xacro", self.xacro_file), ("--dh", self.dh_file))
+                               ("--xacro", self.xacro_file), ("--dh", self.dh_file),
+                               ("--design", self.design_file), ("--links", self.links))
                 if v is not None]
 
     def robot_only_given(self) -> list[str]:

@@ -37,6 +37,11 @@ DEFAULT_SAMPLES = 2000
 @click.option("--dh", "dh_file", type=click.Path(dir_okay=False),
               help="Robot DH table: .json (DHRobot document, links may hold 'qlim') or .csv "
                    "(header a,alpha,d[,offset,qmin,qmax]); standard DH, SI units, radians.")
+@click.option("--links", cls=VariadicOption, metavar="L1 ... Ln",
+              help="Robot: a planar nR arm of these link lengths (metres; task planar).")
+@click.option("--design", "design_file", type=click.Path(dir_okay=False),
+              help="Robot: the JSON document of 'ftdesign design' (its DH table, its "
+                   "probabilities, and the task of its kind unless --task is given).")
 @click.option("--task", type=click.Choice(list(TASK_PRESETS)), default="full",
               show_default=True,
               help="Task preset, the rows the robot is asked to control: full [v; omega] (6), "
@@ -114,14 +119,16 @@ def analyze(**options: Any) -> None:
     """Fault tolerance of a Jacobian (Section II): post-failure sigma_min for every failure
     set, the measure F of eq. (3), the worst case and the reduced manipulabilities.
 
-    With --urdf FILE --ee FRAME (or --mjcf, --xacro) or --dh FILE: the same for a robot
+    With --urdf FILE --ee FRAME (or --mjcf, --xacro), --dh FILE, --design FILE or
+    --links L1 ... Ln: the same for a robot
     across its workspace (sampled or given configurations), compared with the optimal bound
     sigma_1 F*(w) (single failures; no bound is claimed for --failures K > 1), and
     optionally the most fault-tolerant configuration at an end-effector pose.
 
     The task (--task) is what the robot is asked to do; a robot designed by 'ftdesign
     design --robot KIND' is built for the task of its kind: planar -> planar,
-    positioning -> position, spatial -> full."""
+    positioning -> position, spatial -> full (--design takes it unless --task is given;
+    --links is a planar arm)."""
     opts = AnalyzeOptions.from_click(click.get_current_context(), options)
     robots = opts.robots_given()
     if opts.jacobian_file is not None and robots:
@@ -132,10 +139,11 @@ def analyze(**options: Any) -> None:
         return
     if opts.jacobian_file is None:
         raise UsageFailure("give --jacobian FILE, or a robot: --urdf, --mjcf or --xacro "
-                           "FILE --ee FRAME, or --dh FILE")
+                           "FILE --ee FRAME, --dh FILE, --design FILE or --links L1 .. Ln")
     extra = opts.robot_only_given()
     if extra:
-        raise UsageFailure(f"{', '.join(extra)} need a robot (--urdf, --mjcf, --xacro or --dh), "
+        raise UsageFailure(f"{', '.join(extra)} need a robot (--urdf, --mjcf, --xacro, --dh, "
+                           f"--design or --links), "
                            f"not --jacobian")
     from ..interop.matrix import load_jacobian
     from ..measures import analyze_jacobian
@@ -195,7 +203,7 @@ VELOCITY_FIGURE = "velocity_against_sigma"
 
 def _load_arm(opts: AnalyzeOptions) -> tuple[Any, dict]:
     """The checked arm (chain, task rows, probabilities) and ``probability_source``."""
-    from ..arm import arm_with
+    from ..arm import arm_from_chain, arm_with
     from ..interop.arm import load_arm
     from ..kinematics.task import task_space
 
@@ -203,9 +211,13 @@ def _load_arm(opts: AnalyzeOptions) -> tuple[Any, dict]:
     if len(robots) > 1:
         raise UsageFailure(f"give either {' or '.join(robots)}, not both" if len(robots) == 2
                            else f"give only one of {', '.join(robots)}")
+    own = opts.task_mask is None and "task" not in opts.given and (
+        opts.design_file is not None or opts.links is not None)
     try:
         task = task_space(opts.task_mask if opts.task_mask is not None else opts.task,
                           opts.length_scale)
+        if own:  # the design's own task (or a planar arm's), at the length scale given
+            task = None
     except ValueError:
         if opts.task_mask is None:
             raise UsageFailure(f"--length-scale must be a positive finite length in metres, "
@@ -214,8 +226,12 @@ def _load_arm(opts: AnalyzeOptions) -> tuple[Any, dict]:
                            f"(e.g. x,y,rz) or give six 0/1 values (e.g. 110001), got "
                            f"{opts.task_mask}") from None
     try:
-        arm = load_arm(opts.robot_input(), allowed=("--dh", "--urdf", "--mjcf", "--xacro"),
-                       noun="robot", task=task)
+        arm = load_arm(opts.robot_input(), noun="robot", task=task, planar_chain=True)
+        if own and opts.length_scale != 1.0:
+            arm = arm_from_chain(arm.chain, task=task_space(arm.task.name, opts.length_scale),
+                                 physical_limits=arm.physical_limits,
+                                 artificial_limits=arm.limits_A,
+                                 probabilities=arm.probabilities, source=arm.source)
         p, source = _probabilities(arm, opts)
         return arm_with(arm, probabilities=p), source
     except ValueError as exc:
@@ -416,6 +432,8 @@ def _inputs(opts: AnalyzeOptions, arm: Any, p_source: dict, q_source: dict) -> d
                  "ee_frame": src.ee, "joints": joint_limits_table(arm.chain)}
     if src.option == "xacro":
         robot_doc["xacro_args"] = dict(src.xacro_args)
+    if src.option == "links":
+        robot_doc["links"] = [float(v) for v in src.links]
     if hasattr(arm.chain, "ignored_constraints_dict"):  # an MJCF model's off-chain couplings
         robot_doc["ignored_constraints"] = arm.chain.ignored_constraints_dict()
     return {"robot": robot_doc, "probability_source": p_source, "configurations": q_source}

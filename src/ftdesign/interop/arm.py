@@ -86,10 +86,11 @@ def load_arm(
     *,
     allowed: Sequence[str] = ROBOT_OPTIONS,
     noun: str = "arm",
-    task: str | TaskSpace = "position",
+    task: str | TaskSpace | None = "position",
     joint_limits: Sequence[float] | None = None,
     artificial_limits: Sequence[float] | None = None,
     probabilities: Sequence[float] | None = None,
+    planar_chain: bool = False,
 ) -> Arm:
     """The checked arm of the one robot option given.
 
@@ -101,14 +102,20 @@ def load_arm(
         The robot options the command has (a subset of :data:`ROBOT_OPTIONS`).
     noun : str
         What the command calls the robot in messages (``"arm"``, ``"robot"``).
-    task : str or TaskSpace
-        The task rows of a spatial arm (a planar arm's task is ``x, y``).
+    task : str or TaskSpace or None
+        The task rows of a spatial arm (a planar arm's task is ``x, y``). None: the task a
+        design document's robot is designed for (:func:`~ftdesign.kinematics.task.robot_task`:
+        planar, position or full), ``"full"`` for a robot file.
     joint_limits, artificial_limits : sequence of float, optional
         ``--joint-limits`` (C) and ``--artificial-limits`` (A): ``LO HI`` per joint in
         degrees for a revolute joint, metres for a prismatic one. Default: the file's
         limits (unlimited for ``--links`` and designs), and A = C.
     probabilities : sequence of float, optional
         ``--probabilities``; default the design document's, else equal.
+    planar_chain : bool
+        Give a planar arm (``--links``, a planar design) as a chain too: standard DH links
+        ``(a = L_i, alpha = 0, d = 0)`` with the planar task ``x, y``, for the commands that
+        work on chains (``analyze``).
 
     Returns
     -------
@@ -130,9 +137,13 @@ def load_arm(
     Traceback (most recent call last):
     ...
     ValueError: --joint-limits of joint 1 must have LO <= HI, got 90 -90 (deg)
+    >>> arm = load_arm(RobotInput(links=(1.0, 1.0, 1.0)), task=None, planar_chain=True)
+    >>> arm.kind, arm.task.name, arm.chain.jacobian([0.0, 0.0, 0.0])[:2].tolist()
+    ('spatial', 'planar', [[0.0, 0.0, 0.0], [3.0, 2.0, 1.0]])
     """
     option = _one_option(robot, allowed, noun)
     doc_probabilities = None
+    design_kind = None
     if option == "--links":
         links = tuple(robot.links or ())
         source = ArmSource("links", links=links)
@@ -163,13 +174,26 @@ def load_arm(
                     or not sum(links) > 0:
                 raise ValueError(f"--links must be finite, non-negative and not all zero, "
                                  f"got {' '.join(f'{v:g}' for v in links)}")
-            return arm_from_links(links, physical_limits=C, artificial_limits=A,
-                                  probabilities=p, source=source)
+            if not planar_chain:
+                return arm_from_links(links, physical_limits=C, artificial_limits=A,
+                                      probabilities=p, source=source)
+            chain, design_kind = _planar_dh_chain(links), "planar"
+        if task is None:
+            task = robot_task(design_kind) if design_kind is not None else "full"
         return arm_from_chain(chain, task=task, physical_limits=C, artificial_limits=A,
                               probabilities=p, source=source)
     except JointLimitsError as exc:
         raise ValueError(_limits_message(exc, types, joint_limits, artificial_limits, C, chain)
                          ) from None
+
+
+def _planar_dh_chain(links: Sequence[float]) -> Any:
+    """A planar nR arm as a standard-DH chain: ``a = L_i``, ``alpha = d = 0``, unlimited."""
+    from ..kinematics import DHLink, DHRobot
+    from .dh import dh_chain
+
+    return dh_chain(DHRobot(tuple(DHLink(float(v), 0.0, 0.0) for v in links),
+                            name=f"planar {len(links)}R"))
 
 
 def limits_from_user(values: Sequence[float] | None, joint_types: Sequence[str], option: str
