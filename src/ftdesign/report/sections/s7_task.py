@@ -304,6 +304,23 @@ loses it only where a later pose is proven out of the locked arm's reach.
     return rows, [fig], text, params
 
 
+def _placement_rows(prefix: str, suffix: str, plan, placed) -> list[ResultRow]:
+    """A placement search's two rows: its baseline is the plan at the given placement, and
+    the best placement is never worse than it."""
+    pl = placed.placement
+    gap = abs(pl.baseline - plan.probability)
+    return [
+        _row(f"{prefix}the placement search starts from the given placement: its baseline is "
+             f"the plan there{suffix}", f"{plan.probability:.6f}", f"{pl.baseline:.6f}",
+             f"abs {ATOL_EXACT_CONSTRUCTION:g}", gap <= ATOL_EXACT_CONSTRUCTION, gap),
+        _row(f"{prefix}the best placement ({len(pl.starts)} starts, seed {pl.seed}) is never "
+             f"worse than the given one{suffix}", ">= the plan",
+             f"{placed.probability:.4f} >= {plan.probability:.4f} (+{pl.gain:.4f})",
+             "exact on the samples",
+             placed.probability >= plan.probability - ATOL_EXACT_CONSTRUCTION, pl.gain),
+    ]
+
+
 def placement_rows(path, plan, placed) -> list[ResultRow]:
     """The 7R's placement: its baseline is the plan at the given placement, the best one is
     never worse, and the placed seam is the given one moved rigidly (the same distances
@@ -320,16 +337,7 @@ def placement_rows(path, plan, placed) -> list[ResultRow]:
     twist = float(np.abs((turn - expect + np.pi) % (2 * np.pi) - np.pi).max())
     rigid = max(float(dist), twist)
     return [
-        _row("7R: the placement search starts from the given placement: its baseline is the "
-             "plan there (lower bound)", f"{plan.probability:.6f}", f"{pl.baseline:.6f}",
-             f"abs {ATOL_EXACT_CONSTRUCTION:g}",
-             abs(pl.baseline - plan.probability) <= ATOL_EXACT_CONSTRUCTION,
-             abs(pl.baseline - plan.probability)),
-        _row(f"7R: the best placement ({len(pl.starts)} starts, seed {pl.seed}) is never "
-             "worse than the given one (lower bound)", ">= the plan",
-             f"{placed.probability:.4f} >= {plan.probability:.4f} (+{pl.gain:.4f})",
-             "exact on the samples",
-             placed.probability >= plan.probability - ATOL_EXACT_CONSTRUCTION, pl.gain),
+        *_placement_rows("7R: ", " (lower bound)", plan, placed),
         _row("7R: the placed seam is the given one moved rigidly (distances between "
              "waypoints, every pose turned by the yaw about z)", "0 (metres, radians)",
              f"{rigid:.1e}", f"abs {ATOL_COMPLETION_FK:g}", rigid <= ATOL_COMPLETION_FK,
@@ -408,7 +416,6 @@ def run(ctx: ReportContext) -> SectionResult:
 def _planar_rows(track, path, naive, plan, again, placed, convergence) -> list[ResultRow]:
     """The planar part's checks: the plan's value, against the first feasible trajectory and
     the placement, its recoveries, the convergence with the samples."""
-    pl = placed.placement
     gap_eval = abs(plan.probability - again.probability)
     rows = [
         _row("the plan's P(complete) equals P of its trajectory evaluated afresh (S_i(k) "
@@ -421,15 +428,7 @@ def _planar_rows(track, path, naive, plan, again, placed, convergence) -> list[R
              f"(+{plan.probability - naive.probability:.4f})", "exact on the samples",
              plan.probability >= naive.probability - ATOL_EXACT_CONSTRUCTION,
              plan.probability - naive.probability),
-        _row("the placement search starts from the given placement: its baseline is the plan "
-             "there", f"{plan.probability:.6f}", f"{pl.baseline:.6f}",
-             f"abs {ATOL_EXACT_CONSTRUCTION:g}",
-             abs(pl.baseline - plan.probability) <= ATOL_EXACT_CONSTRUCTION,
-             abs(pl.baseline - plan.probability)),
-        _row(f"the best placement ({len(pl.starts)} starts, seed {pl.seed}) is never worse "
-             "than the given one", ">= the plan", f"{placed.probability:.4f} >= "
-             f"{plan.probability:.4f} (+{pl.gain:.4f})", "exact on the samples",
-             placed.probability >= plan.probability - ATOL_EXACT_CONSTRUCTION, pl.gain),
+        *_placement_rows("", "", plan, placed),
         _recoveries_row(track, path, plan, "plan"),
         _recoveries_row(track, path, naive, "first feasible trajectory"),
     ]
