@@ -55,12 +55,6 @@ def test_section_sits_between_v_and_v_b():
     assert s5a_panda.SECTION_ID.startswith(s5_ftw.SECTION_ID + ".")
 
 
-@pytest.mark.slow
-def test_quick_rows_pass(runs):
-    rows = s5a_panda.rows(runs, "quick")
-    assert not _failed(rows), [(r.item, r.computed) for r in rows if not r.passed]
-    assert len(rows) == 4 and all(r.section == "V.A" for r in rows)
-    assert runs.C.ftw_measure == 0 and runs.tasks is None  # the box: default and full
 
 
 def _ws_mutations(runs):
@@ -71,7 +65,7 @@ def _ws_mutations(runs):
         "A = C: T_4": replace(runs, C=replace(C, tolerant_measure=t)),
         "A = C: T_4 ": replace(runs, shells=(0.3, 0.5, 0.2281)),  # the shells would meet
         "middle 30 %": replace(runs, heuristic=replace(
-            H, expected_tolerant_measure=H.budget.intervals.expected_tolerant[1] + 0.1)),
+            H, expected_tolerant_measure=H.budget.intervals.expected_tolerant[0] - 0.1)),
         "the `ftw` optimum": replace(runs, ftw=replace(runs.ftw, value=0.9 * H.ftw_measure)),
         "the `expected` optimum": replace(runs, expected=replace(
             runs.expected, value=0.9 * H.expected_tolerant_measure)),
@@ -79,7 +73,13 @@ def _ws_mutations(runs):
 
 
 @pytest.mark.slow
-def test_a_wrong_value_fails_its_row(runs):
+def test_quick_rows_pass_and_a_wrong_value_fails_its_row(runs):
+    # one test on the one computation (under pytest-xdist a second test could compute the
+    # module fixture again on the other worker)
+    rows = s5a_panda.rows(runs, "quick")
+    assert not _failed(rows), [(r.item, r.computed) for r in rows if not r.passed]
+    assert len(rows) == 4 and all(r.section == "V.A" for r in rows)
+    assert runs.C.ftw_measure == 0 and runs.tasks is None  # the box: default and full
     for start, bad in _ws_mutations(runs).items():
         failed = _failed(s5a_panda.rows(bad, "quick"))
         assert failed and all(f.startswith(start.strip()) for f in failed), (start, failed)
