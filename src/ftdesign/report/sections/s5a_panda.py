@@ -368,6 +368,18 @@ def _line(name: str, r: FailureTolerantWorkspace) -> str:
             f"{_iv(iv.expected_tolerant)} m³")
 
 
+def _grid_note(mode: str) -> str:
+    """What the mode's grid allows to compare (the published 64^3 value only in full mode)."""
+    at_64 = (f"docs/workspace.md gives the heuristic |FTW| = {HEURISTIC_FTW_64} m³ at 64 "
+             "voxels a side on the URDF chain")
+    if mode == "full":
+        return f"At this grid {at_64} (a row checks it)."
+    coarse = ("The quick mode's grids give coarse numbers, and its optimizer's lattice of 3 "
+              "lock angles per joint rough optima that need not beat A = C; "
+              if mode == "quick" else "")
+    return f"{coarse}{'t' if coarse else 'T'}he full mode compares with the value {at_64}."
+
+
 def _text(ctx: ReportContext, runs: PandaRuns) -> str:
     C, H, f, e = runs.C, runs.heuristic, runs.ftw, runs.expected
     d_lo, d_hi, r = runs.shells
@@ -418,10 +430,7 @@ At this grid the `ftw` objective beats the heuristic on |FTW| by a factor
 {_ratio(f.value, H.ftw_measure):.2f}, and the `expected` objective beats it on R by
 {_ratio(e.value, H.expected_tolerant_measure):.2f}; its R is
 {_ratio(e.value, C.expected_tolerant_measure):.2f}
-times that of A = C. The coarse grids of the quick mode give coarse numbers (there the
-optimizer's lattice has 3 lock angles per joint, so its optima are rough and need not beat
-A = C); the full mode evaluates at 64 voxels a side, where docs/workspace.md gives the
-heuristic |FTW| = {HEURISTIC_FTW_64} m³ on the URDF chain.
+times that of A = C. {_grid_note(ctx.mode)}
 {box}
 Mode `{ctx.mode}`, seed {ctx.seed}.
 """
