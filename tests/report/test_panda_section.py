@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
+from ftdesign.ftw.spatial import box_lattice
 from ftdesign.interop.examples import panda_dh
 from ftdesign.report.sections import s5_ftw, s5a_panda, s6_family
 
@@ -45,9 +46,11 @@ def test_elbow_shells_match_the_hand_derivation():
 def test_middle_of_ranges_and_box_lattice():
     C = np.array([[-1.0, 1.0], [0.0, 2.0]])
     assert_allclose(s5a_panda.middle_of_ranges(C, 0.3), [[-0.3, 0.3], [0.7, 1.3]], atol=1e-15)
-    pts, spacing = s5a_panda.box_lattice((0, 1, 0, 2, 0, 4), 3)
+    pts, spacing = box_lattice((0, 1, 0, 2, 0, 4), 3)
     assert pts.shape == (27, 3) and spacing == [0.5, 1.0, 2.0]
     assert pts.min(axis=0).tolist() == [0, 0, 0] and pts.max(axis=0).tolist() == [1, 2, 4]
+    with pytest.raises(ValueError, match="lo <= hi"):
+        box_lattice((1, 0, 0, 1, 0, 1), 3)
 
 
 def test_section_sits_between_v_and_v_b():

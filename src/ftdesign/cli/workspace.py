@@ -178,9 +178,9 @@ def _required(opts: WorkspaceOptions) -> tuple[Any, dict[str, Any] | None]:
                                                      for a in range(3)):
         raise UsageFailure("--require-box takes X0 X1 Y0 Y1 Z0 Z1 (metres, finite, each "
                            f"LO <= HI), got {' '.join(opts.require_box)}")
-    axes = [np.linspace(b[2 * a], b[2 * a + 1], REQUIRE_BOX_POINTS) for a in range(3)]
-    pts = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
-    spacing = [float((b[2 * a + 1] - b[2 * a]) / (REQUIRE_BOX_POINTS - 1)) for a in range(3)]
+    from ..ftw.spatial import box_lattice
+
+    pts, spacing = box_lattice(b, REQUIRE_BOX_POINTS)
     return pts, {"bounds": [float(v) for v in b], "points_per_edge": REQUIRE_BOX_POINTS,
                  "spacing": spacing}
 

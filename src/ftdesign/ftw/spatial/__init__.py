@@ -30,7 +30,7 @@ from ._arm import (
     reachable_box,
     spatial_grid,
 )
-from .guarantee import PointGuarantee, guarantee_points
+from .guarantee import PointGuarantee, box_lattice, guarantee_points
 from .optimize import SPATIAL_OBJECTIVES, SpatialLimitSearch, optimize_spatial_limits
 from .reference import spatial_reference
 from .tasks import spatial_tasks
@@ -45,6 +45,7 @@ __all__ = [
     "POINTS_PER_VOXEL",
     "SpatialArm",
     "SpatialLimitSearch",
+    "box_lattice",
     "check_spatial_arm",
     "guarantee_points",
     "optimize_spatial_limits",

@@ -39,7 +39,42 @@ from ._arm import (
 from ._ik import solve
 from ._pointwise import ESCALATION_POOL_FACTOR, _Pool, _reach, point_memberships
 
-__all__ = ["DIRECTIONS", "PointGuarantee", "guarantee_points"]
+__all__ = ["DIRECTIONS", "PointGuarantee", "box_lattice", "guarantee_points"]
+
+def box_lattice(box: tuple[float, ...] | list[float], points_per_edge: int
+                ) -> tuple[NDArray[np.float64], list[float]]:
+    """The points at which a required box is decided (``--require-box``): the
+    ``k x k x k`` lattice of ``(x0, x1, y0, y1, z0, z1)``, corners included, and its spacing.
+
+    Parameters
+    ----------
+    box : sequence of 6 float
+        ``x0, x1, y0, y1, z0, z1``, metres, each ``lo <= hi``.
+    points_per_edge : int
+        ``k``, at least 2.
+
+    Returns
+    -------
+    points : ndarray, shape (k**3, 3)
+    spacing : list of 3 float
+        The lattice spacing along x, y and z, metres.
+
+    Examples
+    --------
+    >>> pts, spacing = box_lattice((0, 1, 0, 2, 0, 4), 3)
+    >>> pts.shape, spacing
+    ((27, 3), [0.5, 1.0, 2.0])
+    """
+    b = [float(v) for v in box]
+    k = int(points_per_edge)
+    if len(b) != 6 or k < 2 or not all(np.isfinite(b)) or any(b[2 * a] > b[2 * a + 1]
+                                                               for a in range(3)):
+        raise ValueError(f"a box is x0 x1 y0 y1 z0 z1 (finite, each lo <= hi) with at least "
+                         f"2 points per edge, got {b} and {points_per_edge}")
+    axes = [np.linspace(b[2 * a], b[2 * a + 1], k) for a in range(3)]
+    pts = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    return pts, [(b[2 * a + 1] - b[2 * a]) / (k - 1) for a in range(3)]
+
 
 #: Probe directions: the 6 axes and the 8 cube diagonals.
 DIRECTIONS = np.concatenate([np.eye(3), -np.eye(3),

@@ -23,6 +23,7 @@ from ...ftw import (
     failure_tolerant_workspace,
     optimize_limits,
 )
+from ...ftw.spatial import box_lattice
 from ...interop.examples import panda_dh
 from ...kinematics import DHRobot, forward_kinematics
 from ...plotting.ftw_spatial import (
@@ -83,14 +84,6 @@ def middle_of_ranges(C: NDArray[np.float64], fraction: float) -> NDArray[np.floa
     """The middle ``fraction`` of each range of ``C`` (n, 2), radians."""
     mid, half = C.mean(axis=1), fraction * (C[:, 1] - C[:, 0]) / 2
     return np.stack([mid - half, mid + half], axis=1)
-
-
-def box_lattice(box: tuple[float, ...], k: int) -> tuple[NDArray[np.float64], list[float]]:
-    """The ``k`` x ``k`` x ``k`` lattice of a box ``(x0, x1, y0, y1, z0, z1)`` (as
-    ``--require-box`` decides it), and its spacing per axis."""
-    axes = [np.linspace(box[2 * a], box[2 * a + 1], k) for a in range(3)]
-    pts = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
-    return pts, [float((box[2 * a + 1] - box[2 * a]) / (k - 1)) for a in range(3)]
 
 
 def elbow_shells(chain) -> tuple[float, float, float]:
