@@ -155,18 +155,41 @@ def _sobol_box(bounds: NDArray[np.float64], count: int, seed: int) -> NDArray[np
     return bounds[:, 0] + u * (bounds[:, 1] - bounds[:, 0])
 
 
+#: Boxes already found, by the chain's screw data, the joint box, seed and samples: the
+#: box is a pure function of them, and an optimizer or a report asks for the same one many
+#: times (the Panda's section of the report, eight times per run).
+_BOXES: dict[bytes, tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
+
+#: Boxes kept at most (the oldest go first).
+BOX_CACHE_SIZE = 64
+
+
 def reachable_box(sc: ScrewChain, bounds: NDArray[np.float64], seed: int = 0,
                   samples: int = BOX_SAMPLES) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Bounding box of the end-effector points over the joint box ``bounds``.
 
     The extremes of ``samples`` Sobol configurations along each of the six axis directions
     are polished by projected gradient ascent (four starts each), so the box misses the
-    true one only by what the local ascent cannot climb.
+    true one only by what the local ascent cannot climb. The answer depends on nothing
+    else, so it is remembered (:data:`BOX_CACHE_SIZE` boxes) and copied out.
 
     Returns
     -------
     lower, upper : ndarray, shape (3,)
     """
+    bounds = np.asarray(bounds, dtype=float)
+    key = b"".join(np.ascontiguousarray(a, dtype=float).tobytes() for a in (
+        sc.directions, sc.points, sc.revolute, sc.tip, bounds, [seed, samples]))
+    if key not in _BOXES:
+        if len(_BOXES) >= BOX_CACHE_SIZE:
+            _BOXES.pop(next(iter(_BOXES)))
+        _BOXES[key] = _reachable_box(sc, bounds, seed, samples)
+    lo, hi = _BOXES[key]
+    return lo.copy(), hi.copy()
+
+
+def _reachable_box(sc: ScrewChain, bounds: NDArray[np.float64], seed: int, samples: int
+                   ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     q = _sobol_box(bounds, samples, seed)
     p = sc.positions(q)
     lo, hi = p.min(axis=0), p.max(axis=0)
