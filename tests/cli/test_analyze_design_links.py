@@ -19,7 +19,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from ftdesign.cli.main import main
-from ftdesign.schemas import validate
+from tests._extras import needs
 
 
 def run(capsys, *args):
@@ -31,9 +31,7 @@ def run(capsys, *args):
 def run_json(capsys, *args):
     code, out, err = run(capsys, *args, "--json")
     assert code == 0, err
-    doc = json.loads(out)
-    validate(doc)
-    return doc
+    return json.loads(out)
 
 
 @pytest.fixture(scope="module")
@@ -103,3 +101,13 @@ def test_robot_inputs_are_refused_together_and_with_a_jacobian(capsys, designs, 
     assert code == 2 and "not both" in err
     code, _, err = run(capsys, "analyze", "--links", 1, 1, 1, "--task", "full")
     assert code == 2 and "6 rows" in err and "3 joints" in err
+
+
+@needs("jsonschema")
+def test_the_documents_follow_the_analyze_schema(capsys, designs):
+    from ftdesign.schemas import validate
+
+    for robot in (["--design", designs["positioning"]], ["--links", 1, 1, 1]):
+        doc = run_json(capsys, "analyze", *robot, "--samples", 20)
+        validate(doc)
+        assert doc["schema"] == "ftdesign/analyze/2"
