@@ -157,11 +157,32 @@ def cli() -> None:
 USER_ERRORS = (ValueError, TypeError, OSError, MemoryError, RecursionError)
 
 
-def _error_text(exc: BaseException) -> str:
+#: The options that set how much a command computes, named when it runs out of memory.
+SIZE_OPTIONS = {
+    "analyze": "--samples or a shorter --configurations file",
+    "design": "--starts",
+    "family": "--preset quick or --members",
+    "feasibility-7r": "--samples or --starts",
+    "jacobian": "a smaller m or n",
+    "reproduce": "--quick or --only SECTION",
+    "sweep": "--points, a larger --step or a smaller --chunk-size",
+    "task": "--self-motion-samples or a shorter --path",
+    "workspace": "--resolution or --lock-samples",
+}
+
+
+def _command_of(argv: list[str] | None) -> str | None:
+    """The command named in ``argv`` (the first word that is one), if any."""
+    words = sys.argv[1:] if argv is None else argv
+    return next((w for w in words if w in SIZE_OPTIONS), None)
+
+
+def _error_text(exc: BaseException, command: str | None = None) -> str:
     from ..outputs import OutputError
 
     if isinstance(exc, MemoryError):
-        return "out of memory; use smaller sizes (--samples, --points, ...)"
+        sizes = SIZE_OPTIONS.get(command or "", "the sizes of the run")
+        return f"out of memory; make the run smaller ({sizes})"
     if isinstance(exc, RecursionError):  # e.g. a JSON input nested 100,000 levels deep
         return "an input is nested too deeply to be read (RecursionError)"
     if isinstance(exc, OSError) and not isinstance(exc, OutputError) and exc.strerror \
@@ -232,7 +253,7 @@ def _main(argv: list[str] | None) -> int:
         click.echo(one_line(exc.format_message()), err=True)
         return exc.exit_code
     except USER_ERRORS as exc:
-        click.echo(one_line(_error_text(exc)), err=True)
+        click.echo(one_line(_error_text(exc, _command_of(argv))), err=True)
         return 2
     except ImportError as exc:
         click.echo(one_line(str(exc)), err=True)
