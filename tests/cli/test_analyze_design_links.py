@@ -20,18 +20,7 @@ from numpy.testing import assert_allclose
 
 from ftdesign.cli.main import main
 from tests._extras import needs
-
-
-def run(capsys, *args):
-    code = main([str(a) for a in args])
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def run_json(capsys, *args):
-    code, out, err = run(capsys, *args, "--json")
-    assert code == 0, err
-    return json.loads(out)
+from tests.cli.test_analyze_robot import run, run_json
 
 
 @pytest.fixture(scope="module")

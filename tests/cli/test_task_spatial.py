@@ -3,14 +3,12 @@ the JSON document (schema ftdesign/task/1), one-line errors."""
 
 from __future__ import annotations
 
-import json
-
 import numpy as np
 import pytest
 
 from ftdesign.cli.main import main
 from ftdesign.interop.dh import load_dh
-from ftdesign.schemas import validate
+from tests.cli.test_task import run_json
 
 #: A spatial 5R arm (standard DH a, alpha, d, offset, qmin, qmax; radians).
 DH_5R = ("a,alpha,d,offset,qmin,qmax\n"
@@ -33,16 +31,6 @@ def dh_arm(tmp_path):
     p = tmp_path / "path.csv"
     np.savetxt(p, X, delimiter=",")
     return f, p, X, chain
-
-
-def run_json(capsys, *args):
-    pytest.importorskip("jsonschema", reason="needs pip install ftdesign[test]")  # validate
-    code = main(["task", *args, "--json"])
-    out = capsys.readouterr()
-    assert code == 0, out.err
-    doc = json.loads(out.out)
-    validate(doc)
-    return doc
 
 
 def test_plan_and_evaluate_a_dh_arm(capsys, tmp_path, dh_arm):

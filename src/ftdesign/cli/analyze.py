@@ -203,7 +203,7 @@ VELOCITY_FIGURE = "velocity_against_sigma"
 
 def _load_arm(opts: AnalyzeOptions) -> tuple[Any, dict]:
     """The checked arm (chain, task rows, probabilities) and ``probability_source``."""
-    from ..arm import arm_from_chain, arm_with
+    from ..arm import arm_with
     from ..interop.arm import load_arm
     from ..kinematics.task import task_space
 
@@ -226,12 +226,8 @@ def _load_arm(opts: AnalyzeOptions) -> tuple[Any, dict]:
                            f"(e.g. x,y,rz) or give six 0/1 values (e.g. 110001), got "
                            f"{opts.task_mask}") from None
     try:
-        arm = load_arm(opts.robot_input(), noun="robot", task=task, planar_chain=True)
-        if own and opts.length_scale != 1.0:
-            arm = arm_from_chain(arm.chain, task=task_space(arm.task.name, opts.length_scale),
-                                 physical_limits=arm.physical_limits,
-                                 artificial_limits=arm.limits_A,
-                                 probabilities=arm.probabilities, source=arm.source)
+        arm = load_arm(opts.robot_input(), noun="robot", task=task, planar_chain=True,
+                       length_scale=opts.length_scale)
         p, source = _probabilities(arm, opts)
         return arm_with(arm, probabilities=p), source
     except ValueError as exc:

@@ -174,7 +174,7 @@ SIZE_OPTIONS = {
 def _command_of(argv: list[str] | None) -> str | None:
     """The command named in ``argv`` (the first word that is one), if any."""
     words = sys.argv[1:] if argv is None else argv
-    return next((w for w in words if w in SIZE_OPTIONS), None)
+    return next((w for w in words if w in COMMANDS), None)
 
 
 def _error_text(exc: BaseException, command: str | None = None) -> str:

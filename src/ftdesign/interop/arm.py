@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 
 from ..arm import Arm, ArmSource, arm_from_chain, arm_from_links, limits_to_user
 from ..checks import JointLimitsError, check_probabilities, short_repr
-from ..kinematics.task import TaskSpace, robot_task
+from ..kinematics.task import TaskSpace, robot_task, task_space
 
 __all__ = [
     "ROBOT_OPTIONS",
@@ -91,6 +91,7 @@ def load_arm(
     artificial_limits: Sequence[float] | None = None,
     probabilities: Sequence[float] | None = None,
     planar_chain: bool = False,
+    length_scale: float = 1.0,
 ) -> Arm:
     """The checked arm of the one robot option given.
 
@@ -116,6 +117,8 @@ def load_arm(
         Give a planar arm (``--links``, a planar design) as a chain too: standard DH links
         ``(a = L_i, alpha = 0, d = 0)`` with the planar task ``x, y``, for the commands that
         work on chains (``analyze``).
+    length_scale : float
+        The characteristic length of the task chosen when ``task`` is None, metres.
 
     Returns
     -------
@@ -179,7 +182,8 @@ def load_arm(
                                       probabilities=p, source=source)
             chain, design_kind = _planar_dh_chain(links), "planar"
         if task is None:
-            task = robot_task(design_kind) if design_kind is not None else "full"
+            name = robot_task(design_kind).name if design_kind is not None else "full"
+            task = task_space(name, length_scale)
         return arm_from_chain(chain, task=task, physical_limits=C, artificial_limits=A,
                               probabilities=p, source=source)
     except JointLimitsError as exc:
