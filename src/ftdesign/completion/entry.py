@@ -124,7 +124,10 @@ def task_completion(arm: Arm, path: TaskPath, *, trajectory: ArrayLike | None = 
                            samples=samples, locked_samples=locked_samples)
     w = arm.weights
     if place:
-        return _placed(arm, path, track, w, starts=8 if starts is None else starts, seed=seed,
+        from .placement import PLACEMENT_STARTS
+
+        return _placed(arm, path, track, w,
+                       starts=PLACEMENT_STARTS if starts is None else starts, seed=seed,
                        budget=place_budget, backend=backend, progress=progress)
     if trajectory is None:
         return replace(plan_trajectory(track, path, w, progress=progress, backend=backend),

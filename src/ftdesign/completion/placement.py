@@ -45,6 +45,9 @@ SPATIAL_PLACEMENT_BUDGET = 24
 #: Random starts of a spatial placement search when none are given.
 SPATIAL_PLACEMENT_STARTS = 4
 
+#: Random starts of a planar placement search when none are given.
+PLACEMENT_STARTS = 8
+
 #: A spatial search stops once its coarse P_lower is this close to 1 (none can be higher).
 ATOL_PLACEMENT_CEILING = 1e-12
 
@@ -152,7 +155,8 @@ def placed_path(path: TaskPath, centre: NDArray[np.float64], rotation: float) ->
 
 
 def place_path(arm: Arm, path: TaskPath, *, solve: Callable[[TaskPath, int], float],
-               samples: int, starts: int = 8, seed: int = 0, budget: int | None = None,
+               samples: int, starts: int = PLACEMENT_STARTS, seed: int = 0,
+               budget: int | None = None,
                progress: Callable[[int, int], None] = no_progress) -> Placement:
     """Search the placement of ``path`` that maximizes ``solve(path, samples)``.
 
