@@ -3,8 +3,9 @@
 The peer is :mod:`ftdesign.completion.reference`, a straightforward waypoint-by-waypoint
 implementation in plain Python (two circles intersected per locked configuration, the
 post-lock search walked one waypoint at a time). Every timed answer is checked against it
-first: the same S_i(k) on the evaluated trajectory, and for the plan the same rewards on a
-subset of its samples. The reference's plan time is extrapolated from the subset (it would
+first: the same S_i(k) on the evaluated trajectory, and for the plan the same S (the plan's
+own route, with its forward and backward walks) and the same statuses on a subset of its
+samples. The reference's plan time is extrapolated from the subset (it would
 take hours).
 
 Run::
@@ -30,7 +31,7 @@ from ftdesign.completion import (
     plan_trajectory,
 )
 from ftdesign.completion import reference as ref
-from ftdesign.completion.planar import prefailure_samples, track_after_lock
+from ftdesign.completion.planar import can_finish, prefailure_samples, track_after_lock
 
 LENGTHS = np.array([1.0, 0.8, 0.5])
 LIMITS = np.radians([[-170.0, 170.0], [-150.0, 150.0], [-150.0, 150.0]])
@@ -100,24 +101,24 @@ def main() -> None:
     assert np.array_equal(ev_np.recoverable, ev.recoverable)
     assert abs(ev.probability - plan.probability) < 1e-12
 
-    # the plan's rewards: the reference on a seeded subset of samples, extrapolated
+    # the plan's rewards: S at every sample the plan scores (can_finish, the plan's own
+    # route), checked against the reference on a seeded subset, whose time is extrapolated
+    samples, valid = prefailure_samples(track, X)
+    kk_all, ss_all = np.nonzero(valid[:-1])
+    nodes_all = samples[kk_all, ss_all]
+    ours_all = np.stack([can_finish(track, X, i, nodes_all, kk_all) for i in range(3)], axis=1)
     rng = np.random.default_rng(0)
-    ks = rng.integers(0, path.size - 1, args.reference_nodes)
-    nodes, kk = [], []
-    for k in ks:
-        qs, ok = prefailure_samples(track, X[k])
-        idx = np.flatnonzero(ok)
-        nodes.append(qs[rng.choice(idx)])
-        kk.append(k)
-    nodes, kk = np.array(nodes), np.array(kk)
+    pick = rng.choice(kk_all.size, args.reference_nodes, replace=False)
+    nodes, kk = nodes_all[pick], kk_all[pick]
     t0 = time.perf_counter()
     ref_status = np.array([[ref.can_finish(LENGTHS, limits, track.max_step, X, nodes[b], i,
                                            int(kk[b]))[0] for i in range(3)]
                            for b in range(len(kk))])
     t_ref_nodes = time.perf_counter() - t0
+    assert np.array_equal(ours_all[pick], ref_status == 0), "S disagrees with the reference"
     ours = np.stack([track_after_lock(track, X, i, nodes, kk)[0] for i in range(3)], axis=1)
     assert np.array_equal(ours, ref_status), "post-lock search disagrees with the reference"
-    total_nodes = sum(int(prefailure_samples(track, x)[1].sum()) for x in X[:-1])
+    total_nodes = plan.settings["scored_samples"]
     t_ref_plan = t_ref_nodes / len(kk) * total_nodes
 
     print(f"planar 3R, K = {path.size} waypoints, {args.samples} samples per waypoint "

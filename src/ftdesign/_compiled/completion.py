@@ -184,79 +184,106 @@ def track_after_lock(lengths: NDArray[np.float64], lower: NDArray[np.float64],
     return status, first
 
 
-@njit(cache=True, nogil=True)
-def _edge_masks_kernel(samples, valid, nbr, limited, max_step, step_tol, into,
-                       out_of):  # pragma: no cover - compiled
-    K, S, _ = samples.shape
+@njit(cache=True, nogil=True, inline="always")
+def _edge_layer(k, samples, valid, nbr, limited, max_step, step_tol,
+                into):  # pragma: no cover - compiled
+    S = samples.shape[1]
     W = nbr.shape[1]
-    for k in range(K):
-        for s in range(S):
-            if not valid[k, s]:
-                continue
-            for w in range(W):
-                p = nbr[s, w]
-                if k >= 1 and valid[k - 1, p] and _step_fine(
-                        samples[k, s], samples[k - 1, p], limited, max_step, step_tol):
-                    into[k, s, w] = True
-                if k <= K - 2 and valid[k + 1, p] and _step_fine(
-                        samples[k + 1, p], samples[k, s], limited, max_step, step_tol):
-                    out_of[k, s, w] = True
+    for s in range(S):
+        if not valid[k, s]:
+            continue
+        for w in range(W):
+            p = nbr[s, w]
+            if valid[k - 1, p] and _step_fine(samples[k, s], samples[k - 1, p], limited,
+                                              max_step, step_tol):
+                into[k, s, w] = True
+
+
+@njit(cache=True, nogil=True)
+def _edge_masks_serial(samples, valid, nbr, limited, max_step, step_tol,
+                       into):  # pragma: no cover - compiled
+    for k in range(1, samples.shape[0]):
+        _edge_layer(k, samples, valid, nbr, limited, max_step, step_tol, into)
+
+
+@njit(cache=True, nogil=True, parallel=True)
+def _edge_masks_parallel(samples, valid, nbr, limited, max_step, step_tol,
+                         into):  # pragma: no cover - compiled
+    for k in prange(1, samples.shape[0]):
+        _edge_layer(k, samples, valid, nbr, limited, max_step, step_tol, into)
 
 
 def edge_masks(samples: NDArray[np.float64], valid: NDArray[np.bool_], nbr: NDArray[np.intp],
                limited: NDArray[np.bool_], max_step: float, step_tol: float
-               ) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+               ) -> NDArray[np.bool_]:
     """The step tests of the layered graph, once: ``into[k, s, w]`` when sample
-    ``nbr[s, w]`` of waypoint ``k - 1`` may step to sample ``s`` of waypoint ``k``, and
-    ``out_of[k, s, w]`` when ``s`` of ``k`` may step to ``nbr[s, w]`` of ``k + 1``."""
+    ``nbr[s, w]`` of waypoint ``k - 1`` may step to sample ``s`` of waypoint ``k`` (a step
+    test is symmetric, so the same table serves the reverse pass)."""
     K, S, _ = samples.shape
     into = np.zeros((K, S, nbr.shape[1]), dtype=np.bool_)
-    out_of = np.zeros_like(into)
-    _edge_masks_kernel(np.ascontiguousarray(samples), np.ascontiguousarray(valid),
-                       np.ascontiguousarray(nbr), limited, float(max_step), float(step_tol),
-                       into, out_of)
-    return into, out_of
+    args = (np.ascontiguousarray(samples), np.ascontiguousarray(valid),
+            np.ascontiguousarray(nbr), limited, float(max_step), float(step_tol), into)
+    with kernel_threads(K * S) as parallel:
+        (_edge_masks_parallel if parallel else _edge_masks_serial)(*args)
+    return into
 
 
 @njit(cache=True, nogil=True)
-def _masked_paths_kernel(valid, reward, nbr, mask, reverse, V, parent):  # pragma: no cover
+def _masked_paths_kernel(valid, reward, nbr, into, reverse, V, parent):  # pragma: no cover
     K, S = valid.shape
     W = nbr.shape[1]
-    for step in range(K):
-        k = K - 1 - step if reverse else step
-        if step == 0:
+    first = K - 1 if reverse else 0
+    for s in range(S):
+        V[first, s] = reward[first, s] if valid[first, s] else -np.inf
+    if not reverse:
+        for k in range(1, K):
             for s in range(S):
-                V[k, s] = reward[k, s] if valid[k, s] else -np.inf
-            continue
-        prev = k + 1 if reverse else k - 1
-        for s in range(S):
-            V[k, s] = -np.inf
-            if not valid[k, s]:
+                if not valid[k, s]:
+                    continue
+                best = -np.inf
+                arg = -1
+                for w in range(W):
+                    if into[k, s, w]:
+                        p = nbr[s, w]
+                        if V[k - 1, p] > best:
+                            best = V[k - 1, p]
+                            arg = p
+                if arg >= 0:
+                    V[k, s] = reward[k, s] + best
+                    parent[k, s] = arg
+        return
+    best_next = np.empty(S)
+    for k in range(K - 2, -1, -1):
+        # push each sample's value at k + 1 back along its edges
+        best_next[:] = -np.inf
+        for p in range(S):
+            v = V[k + 1, p]
+            if v == -np.inf:
                 continue
-            best = -np.inf
-            arg = -1
             for w in range(W):
-                if mask[k, s, w]:
-                    p = nbr[s, w]
-                    if V[prev, p] > best:
-                        best = V[prev, p]
-                        arg = p
-            if arg >= 0:
-                V[k, s] = reward[k, s] + best
-                parent[k, s] = arg
+                if into[k + 1, p, w]:
+                    s = nbr[p, w]
+                    if v > best_next[s]:
+                        best_next[s] = v
+                        parent[k, s] = p
+        for s in range(S):
+            if valid[k, s] and best_next[s] > -np.inf:
+                V[k, s] = reward[k, s] + best_next[s]
+            else:
+                parent[k, s] = -1
 
 
 def masked_paths(valid: NDArray[np.bool_], reward: NDArray[np.float64], nbr: NDArray[np.intp],
-                 mask: NDArray[np.bool_], reverse: bool
+                 into: NDArray[np.bool_], reverse: bool
                  ) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
     """Largest reward sums through the layers of samples on the edges of
-    :func:`edge_masks` (``into`` forwards, ``out_of`` in reverse): ``(K, S)`` values
-    (``-inf`` where no path arrives) and best predecessors, as the numpy route of
-    :func:`ftdesign.completion.plan.plan_trajectory`."""
+    :func:`edge_masks`: ``(K, S)`` values (``-inf`` where no path arrives, or none leaves
+    in reverse) and each sample's best predecessor (best successor in reverse), as the
+    numpy route of :func:`ftdesign.completion.plan.plan_trajectory`."""
     K, S = valid.shape
     V = np.full((K, S), -np.inf)
     parent = np.full((K, S), -1, dtype=np.intp)
     _masked_paths_kernel(np.ascontiguousarray(valid), np.ascontiguousarray(reward,
                                                                             dtype=np.float64),
-                         np.ascontiguousarray(nbr), mask, bool(reverse), V, parent)
+                         np.ascontiguousarray(nbr), into, bool(reverse), V, parent)
     return V, parent

@@ -26,6 +26,7 @@ from .planar import (
     _represent,
     _steps_ok,
     _wrap,
+    can_finish,
     forward_points,
     prefailure_samples,
     track_after_lock,
@@ -201,7 +202,7 @@ def _best_paths(track, samples, valid, reward, nbr, reverse=False, backend="auto
 
         masks = compiled.edge_masks(samples, valid, nbr, limited, track.max_step,
                                     ATOL_COMPLETION_STEP)
-        return compiled.masked_paths(valid, reward, nbr, masks[1 if reverse else 0], reverse)
+        return compiled.masked_paths(valid, reward, nbr, masks, reverse)
     order = range(K - 1, -1, -1) if reverse else range(K)
     V = np.full((K, S), -np.inf)
     parent = np.full((K, S), -1, dtype=np.intp)
@@ -255,9 +256,7 @@ def plan_trajectory(track: PlanarTracking, path: TaskPath, weights: ArrayLike, *
     w = np.asarray(weights, dtype=float)
     X = path.waypoints
     K, n = path.size, track.n
-    pairs = [prefailure_samples(track, x) for x in X]
-    samples = np.stack([p[0] for p in pairs])
-    valid = np.stack([p[1] for p in pairs])
+    samples, valid = prefailure_samples(track, X)
     graph = _Layers(track, samples, valid, backend)
     zero = np.zeros(valid.shape)
     fwd, _ = graph.paths(zero, valid)
@@ -268,8 +267,12 @@ def plan_trajectory(track: PlanarTracking, path: TaskPath, weights: ArrayLike, *
         raise ValueError(f"no trajectory through {track.samples} self-motion samples reaches "
                          f"waypoint {broken + 1} from the start inside the limits within a "
                          f"step of {np.degrees(track.max_step):.4g} deg")
-    chosen, value = _branch_and_bound(track, path, samples, alive, w, graph, progress,
-                                      backend)
+    if K == 1:
+        chosen, value = np.array([int(np.argmax(alive[0]))]), 1.0
+    else:
+        reward = _exact_rewards(track, path, samples, alive, w, progress, backend)
+        V, parent = graph.paths(reward, alive)
+        chosen, value = _backtrack(V, parent), V[-1].max()
     rep = samples[np.arange(K), chosen]
     limited = (track.upper_pre - track.lower_pre) < TWO_PI
     S, first, why = _recoverable(track, path, rep, backend)
@@ -278,16 +281,8 @@ def plan_trajectory(track: PlanarTracking, path: TaskPath, weights: ArrayLike, *
                           path.segment_weights, track.max_step, samples=track.samples,
                           locked_samples=None if n == 3 else track.locked_samples,
                           settings={"plan_value": float(np.clip(value, 0.0, 1.0)) if K > 1
-                                    else 1.0})
-
-
-#: Horizon (waypoints walked) of the branch and bound's first round; the second walks to
-#: the end. (More rounds, growing fourfold, repeated the early waypoints of every search
-#: and cost 2.7 times as much on the benchmark's seam.)
-HORIZON_START = 8
-
-#: Values closer than this count as equal in the branch and bound.
-ATOL_PLAN_VALUE = 1e-12
+                                    else 1.0,
+                                    "scored_samples": int(alive[:-1].sum())})
 
 
 class _Layers:
@@ -312,8 +307,7 @@ class _Layers:
                                reverse=reverse, backend=self.backend)
         from .._compiled import completion as compiled
 
-        return compiled.masked_paths(valid, reward, self.nbr, self.masks[1 if reverse else 0],
-                                     reverse)
+        return compiled.masked_paths(valid, reward, self.nbr, self.masks, reverse)
 
 
 def _backtrack(V, parent):
@@ -326,54 +320,17 @@ def _backtrack(V, parent):
     return chosen
 
 
-def _branch_and_bound(track, path, samples, alive, w, graph, progress, backend):
-    """The samples of the trajectory with the largest P, and that P.
-
-    A sample's reward needs S_i at it, a search over the rest of the path. A search cut
-    after h waypoints decides a lost lock exactly (it failed within them) and gives an upper
-    bound otherwise (it survived them). With these bounds, the best path through each sample
-    (forward plus backward values) bounds every trajectory through it; a sample whose bound
-    cannot beat the best trajectory evaluated exactly so far is searched no further. The
-    second round walks to the end, so the answer is the exact optimum over the samples.
-    """
+def _exact_rewards(track, path, samples, alive, w, progress, backend):
+    """Every live sample's reward ``tau_k sum_i w_i S_i(k, s)``, ``(K, S)``, with S_i from
+    a search to the end of the path (exact for a 3R arm)."""
     X, tau = path.waypoints, path.segment_weights
-    K = path.size
-    if K == 1:
-        return np.array([int(np.argmax(alive[0]))]), 1.0
     kk, ss = np.nonzero(alive[:-1])
     todo = [i for i in range(track.n) if w[i] > 0]
-    upper = np.ones((track.n, kk.size), dtype=bool)
-    exact = np.zeros(kk.size, dtype=bool)
-    searched = np.ones(kk.size, dtype=bool)
-    best, best_value = None, -np.inf
-    horizon, rounds = HORIZON_START, 2
-    for r in range(rounds + 1):
-        progress(min(r, rounds), rounds)
-        idx = np.flatnonzero(searched & ~exact)
-        for i in todo:
-            sub = idx[upper[i, idx]]
-            if sub.size:
-                st, _ = track_after_lock(track, X, i, samples[kk[sub], ss[sub]], kk[sub],
-                                         horizon=horizon, backend=backend)
-                upper[i, sub] = st == 0
-        exact[idx] |= kk[idx] + horizon >= K - 1
-        reward = np.zeros(alive.shape)
-        reward[kk, ss] = tau[kk] * (w[todo] @ upper[todo])
-        V, parent = graph.paths(reward, alive)
-        chosen = _backtrack(V, parent)
-        on = alive[:-1][np.arange(K - 1), chosen[:-1]]
-        value = V[-1].max()
-        if on.all():  # the path's own value with exact S (it is a lower bound)
-            q = samples[np.arange(K), chosen]
-            S, _, _ = _recoverable(track, path, q, backend)
-            exact_value = _probability(S, path, w)
-            if exact_value > best_value:
-                best, best_value = chosen, exact_value
-        if value <= best_value + ATOL_PLAN_VALUE or horizon >= K:
-            break
-        back, _ = graph.paths(reward, alive, reverse=True)
-        through = V + back - reward
-        searched = through[kk, ss] > best_value + ATOL_PLAN_VALUE
-        horizon = K
-    progress(rounds, rounds)
-    return best, best_value
+    score = np.zeros(kk.size)
+    for done, i in enumerate(todo):
+        progress(done, len(todo))
+        score += w[i] * can_finish(track, X, i, samples[kk, ss], kk, backend=backend)
+    progress(len(todo), len(todo))
+    reward = np.zeros(alive.shape)
+    reward[kk, ss] = tau[kk] * score
+    return reward

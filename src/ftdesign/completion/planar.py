@@ -236,20 +236,40 @@ def prefailure_samples(track: PlanarTracking, point: ArrayLike
                        ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
     """The healthy arm's self-motion samples at ``point``, inside the pre-failure limits.
 
+    Parameters
+    ----------
+    track : PlanarTracking
+    point : array_like, shape (2,) or (K, 2)
+        One waypoint, or several (the samples of each, stacked).
+
     Returns
     -------
-    q : ndarray, shape (S, n)
+    q : ndarray, shape (S, n) or (K, S, n)
         Held joint angles (see the module notes), ``S = 2 * samples`` (rounded to the grid).
-    valid : ndarray, shape (S,)
+    valid : ndarray, shape (S,) or (K, S)
         Whether the sample reaches the point inside the pre-failure limits.
+
+    Examples
+    --------
+    >>> t = PlanarTracking(np.ones(3), -np.full(3, np.inf), np.full(3, np.inf),
+    ...                    -np.full(3, np.inf), np.full(3, np.inf), np.pi, samples=8)
+    >>> q, ok = prefailure_samples(t, [[1.5, 0.0], [0.0, 2.0]])
+    >>> q.shape, bool(ok.all())
+    ((2, 16, 3), True)
     """
     n = track.n
+    X = np.asarray(point, dtype=float)
+    pts = X.reshape(-1, 2)
+    B = pts.shape[0]
     tails = tail_grid(_grid_counts(track.samples, n - 2))
-    th, ok = _chain_ik(np.zeros((1, 2)), np.zeros(1), track.lengths[None], np.asarray(
-        point, dtype=float), tails)
-    q = th[0].reshape(-1, n)
+    th, ok = _chain_ik(np.zeros((B, 2)), np.zeros(B), np.broadcast_to(track.lengths, (B, n)),
+                       pts, tails)
+    q = th.reshape(B, -1, n)
     rep, inside = _represent(q, track.lower_pre, track.upper_pre)
-    return rep, ok[0].reshape(-1) & inside.all(-1)
+    valid = ok.reshape(B, -1) & inside.all(-1)
+    if X.ndim == 1:
+        return rep[0], valid[0]
+    return rep, valid
 
 
 def _grid_counts(samples: int, dims: int) -> tuple[int, ...]:
@@ -324,12 +344,20 @@ def track_after_lock(track: PlanarTracking, points: NDArray[np.float64], i: int,
     # the work is the waypoints each lock may walk, not the number of locks
     if resolve_backend(backend, batch=B * (points.shape[0] - int(k.min()))) == "numba":
         from .._compiled import completion as compiled
+        from .._compiled import completion_3r
 
         # interleave early and late locks, so that the threads' shares cost alike
         order = np.argsort(np.arange(B) % 64, kind="stable")
-        st, ff = compiled.track_after_lock(
-            track.lengths, track.lower, track.upper, track.max_step, points, i, q0[order],
-            k[order], tails, ATOL_COMPLETION_COS, ATOL_COMPLETION_STEP, horizon)
+        if completion_3r.applies(track.lengths, track.lower, track.upper, track.max_step,
+                                 ATOL_COMPLETION_STEP):
+            st, ff = completion_3r.track_after_lock(
+                track.lengths, track.lower, track.upper, track.max_step, points, i,
+                q0[order], k[order], ATOL_COMPLETION_COS, ATOL_COMPLETION_STEP, horizon)
+        else:
+            st, ff = compiled.track_after_lock(
+                track.lengths, track.lower, track.upper, track.max_step, points, i,
+                q0[order], k[order], tails, ATOL_COMPLETION_COS, ATOL_COMPLETION_STEP,
+                horizon)
         status[order], first[order] = st, ff
         return status, first
     P = 2 * tails.shape[0]
@@ -341,6 +369,46 @@ def track_after_lock(track: PlanarTracking, points: NDArray[np.float64], i: int,
                               points.shape[0] if horizon is None else int(horizon))
         status[idx], first[idx] = st, ff
     return status, first
+
+
+def can_finish(track: PlanarTracking, points: NDArray[np.float64], i: int, q0: ArrayLike,
+               k: ArrayLike, *, backend: str = "auto") -> NDArray[np.bool_]:
+    """S only: whether the arm, at ``q0`` on waypoint ``k`` when joint ``i`` locks, can
+    finish; the decisions of :func:`track_after_lock`, without the reasons.
+
+    On the compiled route a 3R arm's locks each take the cheaper of a forward and a
+    backward walk (:func:`ftdesign._compiled.completion_3r.can_finish`), which decide
+    alike; elsewhere this is ``track_after_lock(...)[0] == 0``.
+
+    Parameters
+    ----------
+    track : PlanarTracking
+    points : ndarray, shape (K, 2)
+    i : int
+        The locked joint, 0-based.
+    q0 : array_like, shape (B, n)
+    k : array_like, shape (B,)
+    backend : {"auto", "numba", "numpy"}
+
+    Returns
+    -------
+    ndarray of bool, shape (B,)
+    """
+    q0 = np.asarray(q0, dtype=float).reshape(-1, track.n)
+    k = np.asarray(k, dtype=np.intp).reshape(-1)
+    B = q0.shape[0]
+    if B and resolve_backend(backend, batch=B * (points.shape[0] - int(k.min()))) == "numba":
+        from .._compiled import completion_3r
+
+        if completion_3r.applies(track.lengths, track.lower, track.upper, track.max_step,
+                                 ATOL_COMPLETION_STEP):
+            order = np.argsort(np.arange(B) % 64, kind="stable")
+            out = np.empty(B, dtype=bool)
+            out[order] = completion_3r.can_finish(
+                track.lengths, track.lower, track.upper, track.max_step, points, i,
+                q0[order], k[order], ATOL_COMPLETION_COS, ATOL_COMPLETION_STEP)
+            return out
+    return track_after_lock(track, points, i, q0, k, backend=backend)[0] == 0
 
 
 def _track_batch(track, points, i, q0, k, tails, horizon):
