@@ -298,9 +298,10 @@ def _plan_value_by_brute_force(t, path, w):
 
 @settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.integers(0, 10_000), st.sampled_from([4.0, 8.0, 20.0, 180.0]))
-def test_branch_and_bound_finds_the_exact_optimum(seed, step_deg):
-    """The plan prunes samples that cannot beat the best trajectory found; its value is the
-    optimum of scoring every sample fully, on both routes."""
+def test_the_plan_is_the_optimum_of_scoring_every_sample_fully(seed, step_deg):
+    """The plan (on the compiled route: the unit-vector kernel, each lock walked forwards or
+    backwards) has the value of the numpy route's post-lock search run on every sample,
+    then one dynamic programme."""
     rng = np.random.default_rng(seed)
     t, path, w = _random_case(seed, K=40, step_deg=step_deg, samples=60)
     w = rng.dirichlet(np.ones(3))

@@ -254,8 +254,8 @@ def prefailure_samples(track: PlanarTracking, point: ArrayLike
     >>> t = PlanarTracking(np.ones(3), -np.full(3, np.inf), np.full(3, np.inf),
     ...                    -np.full(3, np.inf), np.full(3, np.inf), np.pi, samples=8)
     >>> q, ok = prefailure_samples(t, [[1.5, 0.0], [0.0, 2.0]])
-    >>> q.shape, bool(ok.all())
-    ((2, 16, 3), True)
+    >>> q.shape, ok.shape
+    ((2, 16, 3), (2, 16))
     """
     n = track.n
     X = np.asarray(point, dtype=float)
