@@ -326,10 +326,11 @@ def _exact_rewards(track, path, samples, alive, w, progress, backend):
     X, tau = path.waypoints, path.segment_weights
     kk, ss = np.nonzero(alive[:-1])
     todo = [i for i in range(track.n) if w[i] > 0]
+    q0 = samples[kk, ss]
     score = np.zeros(kk.size)
     for done, i in enumerate(todo):
         progress(done, len(todo))
-        score += w[i] * can_finish(track, X, i, samples[kk, ss], kk, backend=backend)
+        score += w[i] * can_finish(track, X, i, q0, kk, backend=backend)
     progress(len(todo), len(todo))
     reward = np.zeros(alive.shape)
     reward[kk, ss] = tau[kk] * score

@@ -298,6 +298,12 @@ def _locked_configs(track: PlanarTracking, i: int, chain, target, tails):
     return rep, ok, ok & inside.all(-1)
 
 
+def _interleaved(B: int) -> NDArray[np.intp]:
+    """An order of ``B`` locks that interleaves early and late ones, so that the compiled
+    kernels' threads (each a contiguous share) get shares that cost alike."""
+    return np.argsort(np.arange(B) % 64, kind="stable")
+
+
 def track_after_lock(track: PlanarTracking, points: NDArray[np.float64], i: int,
                      q0: ArrayLike, k: ArrayLike, *, horizon: int | None = None,
                      backend: str = "auto") -> tuple[NDArray[np.int8], NDArray[np.intp]]:
@@ -346,8 +352,7 @@ def track_after_lock(track: PlanarTracking, points: NDArray[np.float64], i: int,
         from .._compiled import completion as compiled
         from .._compiled import completion_3r
 
-        # interleave early and late locks, so that the threads' shares cost alike
-        order = np.argsort(np.arange(B) % 64, kind="stable")
+        order = _interleaved(B)
         if completion_3r.applies(track.lengths, track.lower, track.upper, track.max_step,
                                  ATOL_COMPLETION_STEP):
             st, ff = completion_3r.track_after_lock(
@@ -402,7 +407,7 @@ def can_finish(track: PlanarTracking, points: NDArray[np.float64], i: int, q0: A
 
         if completion_3r.applies(track.lengths, track.lower, track.upper, track.max_step,
                                  ATOL_COMPLETION_STEP):
-            order = np.argsort(np.arange(B) % 64, kind="stable")
+            order = _interleaved(B)
             out = np.empty(B, dtype=bool)
             out[order] = completion_3r.can_finish(
                 track.lengths, track.lower, track.upper, track.max_step, points, i,
