@@ -44,12 +44,18 @@ def seam(K: int) -> np.ndarray:
     return np.stack([2.0 - 2.5 * s, 0.3 + 1.2 * np.sin(np.pi * s)], axis=1)
 
 
-def best_of(fn, repeat: int):
+def timed(fn, repeat: int):
+    """Every run's wall time and the last answer."""
     times, out = [], None
     for _ in range(repeat):
         t0 = time.perf_counter()
         out = fn()
         times.append(time.perf_counter() - t0)
+    return times, out
+
+
+def best_of(fn, repeat: int):
+    times, out = timed(fn, repeat)
     return min(times), out
 
 
@@ -84,7 +90,8 @@ def main() -> None:
     plan_trajectory(check_tracking(LENGTHS, physical_limits=LIMITS,
                                    max_step=np.radians(20.0), samples=36), small, WEIGHTS)
 
-    t_plan, plan = best_of(lambda: plan_trajectory(track, path, WEIGHTS), 1)
+    plan_times, plan = timed(lambda: plan_trajectory(track, path, WEIGHTS), 3)
+    t_plan = min(plan_times)
     q = plan.trajectory
     t_eval, ev = best_of(lambda: evaluate_trajectory(track, path, q, WEIGHTS), 3)
     t_np, ev_np = best_of(lambda: evaluate_trajectory(track, path, q, WEIGHTS,
@@ -126,7 +133,9 @@ def main() -> None:
     print(f"  evaluate: {t_eval:.3f} s (numpy route {t_np:.2f} s); reference "
           f"{t_ref_eval:.1f} s -> {t_ref_eval / t_eval:.0f}x (same S_i(k) on all "
           f"{3 * (path.size - 1)} locks); P = {ev.probability:.4f}")
-    print(f"  plan:     {t_plan:.2f} s over {total_nodes} samples x 3 joints; reference "
+    print(f"  plan:     {t_plan:.2f} s (best of 3: "
+          f"{', '.join(f'{t:.2f}' for t in plan_times)} s) over {total_nodes} samples x 3 "
+          f"joints; reference "
           f"{t_ref_plan:.0f} s (extrapolated from {len(kk)} samples, {t_ref_nodes:.1f} s, same "
           f"statuses) -> {t_ref_plan / t_plan:.0f}x; planned P = {plan.probability:.4f}")
 

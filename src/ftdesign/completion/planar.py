@@ -301,7 +301,7 @@ def _locked_configs(track: PlanarTracking, i: int, chain, target, tails):
 def _interleaved(B: int) -> NDArray[np.intp]:
     """An order of ``B`` locks that interleaves early and late ones, so that the compiled
     kernels' threads (each a contiguous share) get shares that cost alike."""
-    return np.argsort(np.arange(B) % 64, kind="stable")
+    return np.concatenate([np.arange(r, B, 64, dtype=np.intp) for r in range(64)])
 
 
 def track_after_lock(track: PlanarTracking, points: NDArray[np.float64], i: int,
