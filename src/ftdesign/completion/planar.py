@@ -304,6 +304,15 @@ def _interleaved(B: int) -> NDArray[np.intp]:
     return np.concatenate([np.arange(r, B, 64, dtype=np.intp) for r in range(64)])
 
 
+def _unit_vectors_apply(track: PlanarTracking) -> bool:
+    """Whether the compiled unit-vector kernel of 3R arms decides this arm's locks
+    (:func:`ftdesign._compiled.completion_3r.applies`)."""
+    from .._compiled import completion_3r
+
+    return completion_3r.applies(track.lengths, track.lower, track.upper, track.max_step,
+                                 ATOL_COMPLETION_STEP)
+
+
 def track_after_lock(track: PlanarTracking, points: NDArray[np.float64], i: int,
                      q0: ArrayLike, k: ArrayLike, *, horizon: int | None = None,
                      backend: str = "auto") -> tuple[NDArray[np.int8], NDArray[np.intp]]:
@@ -353,8 +362,7 @@ def track_after_lock(track: PlanarTracking, points: NDArray[np.float64], i: int,
         from .._compiled import completion_3r
 
         order = _interleaved(B)
-        if completion_3r.applies(track.lengths, track.lower, track.upper, track.max_step,
-                                 ATOL_COMPLETION_STEP):
+        if _unit_vectors_apply(track):
             st, ff = completion_3r.track_after_lock(
                 track.lengths, track.lower, track.upper, track.max_step, points, i,
                 q0[order], k[order], ATOL_COMPLETION_COS, ATOL_COMPLETION_STEP, horizon)
@@ -405,8 +413,7 @@ def can_finish(track: PlanarTracking, points: NDArray[np.float64], i: int, q0: A
     if B and resolve_backend(backend, batch=B * (points.shape[0] - int(k.min()))) == "numba":
         from .._compiled import completion_3r
 
-        if completion_3r.applies(track.lengths, track.lower, track.upper, track.max_step,
-                                 ATOL_COMPLETION_STEP):
+        if _unit_vectors_apply(track):
             order = _interleaved(B)
             out = np.empty(B, dtype=bool)
             out[order] = completion_3r.can_finish(
