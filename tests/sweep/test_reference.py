@@ -226,6 +226,30 @@ def test_numba_and_numpy_backends_agree(lengths):
     assert np.max(np.abs(a[fin] - b[fin]), initial=0.0) <= BACKEND_ATOL
 
 
+@pytest.mark.parametrize("lengths", [(0.4, 0.6, 0.0), (0.5, 0.0, 0.5), (0.3, 0.3, 0.4, 0.0),
+                                     (0.3, 0.3, 0.4)])
+def test_equal_samples_are_evaluated_once_to_the_same_maxima(lengths, monkeypatch):
+    """A zero link makes the samples of a manifold equal (to the bit, or a few variants of
+    rounding); the compiled route keeps one of each, and its maxima are those of all."""
+    pytest.importorskip("numba", reason="needs pip install ftdesign[fast]")
+    import ftdesign.sweep.kernel as kernel
+
+    pts = workspace_points(lengths, 400)
+    cases = eq30_cases(len(lengths))
+    ms = manifold_samples(lengths, 180)
+    prep = kernel._prepared(ms)
+    _, _, fixed, arrays = prep.stacked()
+    keep = kernel._distinct_samples(prep.rho2, fixed, *arrays)
+    if len(lengths) == 3 and lengths[-1] == 0.0:  # the samples differ only by link 3
+        assert keep is not None and keep.size <= 4
+    if 0.0 not in lengths:
+        assert keep is None
+    once = point_maxima(ms, pts, cases, backend="numba")
+    monkeypatch.setattr(kernel, "_distinct_samples", lambda *a: None)
+    every = point_maxima(ms, pts, cases, backend="numba")
+    np.testing.assert_array_equal(once, every)
+
+
 @given(st.floats(0.05, 0.9), st.floats(0.05, 0.9), st.floats(0.0, 2 * np.pi))
 def test_maxima_invariant_under_base_rotation(a, b, angle):
     if a + b >= 0.95:

@@ -242,6 +242,22 @@ def _prepared(ms: ManifoldSamples) -> _Prepared:
     return prep
 
 
+def _distinct_samples(rho2: NDArray, *constants: NDArray) -> NDArray[np.intp] | None:
+    """The first of each group of samples whose constants are equal to the bit, or ``None``
+    when the samples' distances differ (then no two samples are the same).
+
+    A zero last link (or second link) makes every sample the same arm, up to rounding; its
+    360 samples are then a handful of distinct ones. The largest value over a group is the
+    value of any of its members, so the maxima are those of all samples, to the bit.
+    """
+    if rho2.size < 2 or rho2[0] != rho2[-1]:
+        return None
+    rows = np.ascontiguousarray(np.column_stack([rho2, *(c.T for c in constants)]))
+    keys = rows.view(np.dtype((np.void, rows.itemsize * rows.shape[1]))).ravel()
+    first = np.sort(np.unique(keys, return_index=True)[1])
+    return first if first.size < rho2.size else None
+
+
 def point_maxima(
     ms: ManifoldSamples,
     points: ArrayLike,
@@ -300,11 +316,17 @@ def point_maxima(
         maxima_loop = load_kernels("sweep").maxima_loop
 
         mode, mult, fixed, (trQ, detQ, e1, e2, e3) = prep.stacked()
+        rho, rho2, inv_rho2 = prep.rho, prep.rho2, prep.inv_rho2
+        keep = _distinct_samples(rho2, fixed, trQ, detQ, e1, e2, e3)
+        if keep is not None:
+            rho, rho2, inv_rho2 = rho[keep], rho2[keep], inv_rho2[keep]
+            fixed, trQ, detQ, e1, e2, e3 = (np.ascontiguousarray(x[:, keep])
+                                            for x in (fixed, trQ, detQ, e1, e2, e3))
         pad = RTOL_REACH_PAD * (prep.la + prep.rho[0])
-        k_lo = np.searchsorted(r, np.abs(prep.la - prep.rho) - pad, side="left")
-        k_hi = np.searchsorted(r, prep.la + prep.rho + pad, side="right")
+        k_lo = np.searchsorted(r, np.abs(prep.la - rho) - pad, side="left")
+        k_hi = np.searchsorted(r, prep.la + rho + pad, side="right")
         one_branch = int(np.sum((mode == QUADRATIC) | (mode == LINEAR))) <= 1
-        maxima_loop(r2, k_lo, k_hi, prep.la, prep.rho2, prep.inv_rho2, mode, mult, fixed,
+        maxima_loop(r2, k_lo, k_hi, prep.la, rho2, inv_rho2, mode, mult, fixed,
                     trQ, detQ, e1, e2, e3, np.ascontiguousarray(cases.weights), one_branch,
                     out)
         return out
