@@ -329,3 +329,50 @@ def test_compiled_sample_values_equal_the_numpy_route_to_the_last_bit(design, se
     a = points_sample_values(ms, pick, cases, backend="numpy")
     b = points_sample_values(ms, pick, cases, backend="numba")
     assert np.array_equal(a, b)
+
+
+@given(_designs(), st.lists(st.sampled_from([0.0, 0.5, 1.0, 3.0]), min_size=5, max_size=5))
+def test_compiled_objective_maxima_equal_the_table_reduction_to_the_last_bit(design, lam):
+    # the compiled route finds both objectives' maxima without the whole table (a pruned
+    # pass, then exact evaluation of the points that can still hold the "same" maximum);
+    # points, values and the first-index tie rule must be those of reducing the table
+    pytest.importorskip("numba", reason="needs pip install ftdesign[fast]")
+    from ftdesign.sweep.kernel import design_maxima
+
+    ms, pts, cases = _built(design)
+    lam = lam[:len(cases)]
+    if sum(lam) == 0.0:
+        lam[0] = 1.0
+    cases = FailureCases(weights=cases.weights, case_weights=np.array(lam),
+                         labels=cases.labels)
+    a = design_maxima(ms, pts, cases, backend="numpy")
+    b = design_maxima(ms, pts, cases, backend="numba")
+    assert (a is None) == (b is None)
+    if a is None:
+        return
+    assert a.same_point == b.same_point
+    assert list(a.any_points) == list(b.any_points)
+    np.testing.assert_array_equal(a.same_values, b.same_values)
+    np.testing.assert_array_equal(a.any_values, b.any_values)
+
+
+def test_objective_maxima_at_paper_resolution_equal_the_table_reduction():
+    # full size: 5000 points, 1 degree, the eq. (30) cases (where plateaus of near-equal
+    # maxima are common), on designs of the grid's interior and edges
+    pytest.importorskip("numba", reason="needs pip install ftdesign[fast]")
+    from ftdesign.sweep.kernel import design_maxima
+
+    cases = eq30_cases(3)
+    for lengths in [(0.3, 0.3, 0.4), (0.46, 0.14, 0.4), (0.1, 0.1, 0.8), (0.02, 0.9, 0.08),
+                    (0.5, 0.0, 0.5)]:
+        ms = manifold_samples(lengths, 360, mirror=True)
+        pts = workspace_points(lengths, 5000)
+        G = point_maxima(ms, pts, cases, backend="numba")
+        b = design_maxima(ms, pts, cases, backend="numba")
+        total = cases.case_weights[0] * G[0]
+        for c in range(1, len(cases)):
+            total = total + cases.case_weights[c] * G[c]
+        assert b.same_point == int(np.argmax(total))
+        np.testing.assert_array_equal(b.same_values, G[:, b.same_point])
+        assert list(b.any_points) == [int(np.argmax(g)) for g in G]
+        np.testing.assert_array_equal(b.any_values, G.max(axis=1))

@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["maxima_loop", "sample_values_loop"]
+__all__ = ["maxima_loop", "objective_loop", "sample_values_loop"]
 
 
 @njit(cache=True, nogil=True)
@@ -200,9 +200,11 @@ def _sample_order(J, stride):  # pragma: no cover - compiled
 
 @njit(cache=True, nogil=True)
 def _need_where_unbounded(need, bit, bound, m, lip, bm, acc0, acc1, base, wc, sigb, row0,
-                          row1, one_branch, nvar, fa, fb, zeros):  # pragma: no cover
+                          row1, one_branch, nvar, fa, fb, zeros, thr,
+                          ub):  # pragma: no cover - compiled
     """``need[t] |= bit`` unless (value at block ``t``'s middle + ``lip * bound[t]``) is at
-    most ``bm[t]``, the smallest running maximum of the case in block ``t``.
+    most ``bm[t]``, the smallest running maximum of the case in block ``t``, or below
+    ``thr``; a bound below ``thr`` (and above ``bm[t]``) raises ``ub[t]`` to it.
 
     A bound, not an answer: the order of the sum does not matter (a margin covers
     rounding), so one branch-free loop serves every case of at most two terms."""
@@ -213,12 +215,22 @@ def _need_where_unbounded(need, bit, bound, m, lip, bm, acc0, acc1, base, wc, si
         sb = sigb[0, fb] if nvar == 2 else zeros
         for t in range(m):
             v = base + wa * sa[t] + wb * sb[t] + lip * bound[t] + 1e-12
-            need[t] = need[t] | (0 if v <= bm[t] else bit)
+            if v <= bm[t]:
+                continue
+            if v < thr:
+                ub[t] = v if v > ub[t] else ub[t]
+                continue
+            need[t] = need[t] | bit
         return
     _case_values(acc0, acc1, base, wc, sigb, row0, row1, one_branch, m)
     for t in range(m):
         v = acc0[t] + lip * bound[t] + 1e-12
-        need[t] = need[t] | (0 if v <= bm[t] else bit)
+        if v <= bm[t]:
+            continue
+        if v < thr:
+            ub[t] = v if v > ub[t] else ub[t]
+            continue
+        need[t] = need[t] | bit
 
 
 #: Points per block of the bound that skips a sample for a whole block (see maxima_loop).
@@ -227,7 +239,7 @@ BLOCK = 16
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, detQ, e1, e2,
-                e3, weights, one_branch, out):  # pragma: no cover - compiled
+                e3, weights, one_branch, out, prune, thr, ubb):  # pragma: no cover - compiled
     """``out[c, k]``: the largest value of case ``c`` over the samples reaching point ``k``.
 
     Exact skipping: in the frame of link ``a + 1`` a sample's configurations are the angle
@@ -241,6 +253,15 @@ def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, 
     that case's maxima there; the block is evaluated only for the other cases and their
     failures, and skipped when none is left. Maxima are exact, so the answer is the
     one of evaluating every pair, to the last bit, whatever the order of the samples.
+
+    With ``prune``, only the largest value of each case over all points is asked for
+    (:func:`objective_loop`): ``thr[c]`` (``(C,)``, written; ``-inf`` without ``prune``)
+    keeps the largest value of case ``c`` met so far, and a sample is also skipped for a
+    block where its bound is below it. ``out[c, k]`` is then exact at every point where
+    the case takes its largest value, and a lower bound elsewhere; ``ubb[c, b]``
+    (``(C, max(K // BLOCK, 1))``, written) bounds the values skipped that way in full
+    block ``b``, so that ``max(out[c, k], ubb[c, k // BLOCK])`` is at least the exact
+    value at every point of a full block.
     """
     K = r2.size
     J = rho2.size
@@ -294,6 +315,8 @@ def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, 
                 nvar[c] += 1
                 lip[c] += weights[c, f] * 2.0 * la * np.sqrt(mult[f])
     out[:, :] = -np.inf
+    thr[:] = -np.inf  # without prune it stays so, and no bound is ever below it
+    ubb[:, :] = -np.inf
     order = _sample_order(J, 16)
     # cases as bits of a mask (one bit for all of them when there are too many)
     percase = C <= 62
@@ -336,7 +359,7 @@ def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, 
                                       blockmin[c, b0:b1], acc0, acc1,
                                       _fixed_base(weights[c], mode, sig_fixed, j),
                                       weights[c], sigb, row0, row1, one_branch, nvar[c],
-                                      fa[c], fb[c], zeros)
+                                      fa[c], fb[c], zeros, thr[c], ubb[c, b0:b1])
         # evaluate runs of points with the same cases left to update (partial blocks and
         # blocks without a bound: every case), each for those cases' failures only
         s = lo
@@ -381,6 +404,11 @@ def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, 
                     for i in range(size):
                         v = acc0[i]
                         ov[i] = v if v > ov[i] else ov[i]
+                if prune:  # the case's largest value so far
+                    top = thr[c]
+                    for i in range(size):
+                        top = ov[i] if ov[i] > top else top
+                    thr[c] = top
                 # the running minima of the full blocks this run touched
                 bm = blockmin[c]
                 oc = out[c]
@@ -393,6 +421,10 @@ def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, 
     for c in range(C):
         for k in range(K):
             out[c, k] = 0.5 * out[c, k]
+        if prune:
+            thr[c] = 0.5 * thr[c]
+            for b in range(ubb.shape[1]):
+                ubb[c, b] = 0.5 * ubb[c, b]
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -464,3 +496,106 @@ def sample_values_loop(r2, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, detQ,
                             v = w * sig[b, f] if first else v + w * sig[b, f]
                             first = False
                     out[c, p, b, j] = 0.5 * v
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _total(lam, G, k):  # pragma: no cover - compiled
+    """``sum_c lam[c] G[c, k]``, summed in the order of
+    :func:`ftdesign.sweep.kernel.weighted_total`."""
+    t = lam[0] * G[0, k]
+    for c in range(1, lam.size):
+        t = t + lam[c] * G[c, k]
+    return t
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _exact_at(idx, count, r2, r, lo_key, hi_key, la, rho2, inv_rho2, mode, mult, sig_fixed,
+              trQ, detQ, e1, e2, e3, weights, one_branch):  # pragma: no cover - compiled
+    """:func:`maxima_loop` at the points ``idx[:count]`` (ascending) only: ``(C, count)``.
+
+    A point's maxima do not depend on the other points: the same samples reach it (the
+    same test of ``g^2``) and give it the same values."""
+    sub = idx[:count]
+    r2s = r2[sub]
+    rs = r[sub]
+    k_lo = np.searchsorted(rs, lo_key)
+    k_hi = np.searchsorted(rs, hi_key, side="right")
+    C = weights.shape[0]
+    G = np.empty((C, count))
+    thr = np.empty(C)
+    ubb = np.empty((C, max(count // BLOCK, 1)))
+    maxima_loop(r2s, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, detQ, e1,
+                e2, e3, weights, one_branch, G, False, thr, ubb)
+    return G
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def objective_loop(r2, r, k_lo, k_hi, lo_key, hi_key, la, rho2, inv_rho2, mode, mult,
+                   sig_fixed, trQ, detQ, e1, e2, e3, weights, one_branch, lam, any_k, any_v,
+                   same_v):  # pragma: no cover - compiled
+    """The two objectives' maxima of Section IV without the whole table ``G[c, k]``.
+
+    ``any_k[c]``, ``any_v[c]``: the first point of case ``c``'s largest value and that
+    value (``argmax`` and ``max`` of ``G[c]``); ``same_v``: ``G[:, k]`` at the returned
+    ``k``, the first point of the largest ``sum_c lam[c] G[c, k]`` over the points every
+    case reaches; ``-1`` when none does. The answers are those of the whole table, to
+    the bit (``lam >= 0``, and the weights, as in :func:`maxima_loop`).
+
+    One pruned pass (:func:`maxima_loop` with ``prune``) gives each case's largest value
+    and, at every point, an upper bound ``U[c, k]`` of ``G[c, k]``. The weighted sum of the
+    bounds bounds the sum at every point (rounding is monotone). The point of the largest
+    bound is evaluated exactly; its sum ``S`` is reached, so only the points whose bound
+    is at least ``S`` can hold the largest sum, and those are evaluated exactly.
+    """
+    K = r2.size
+    C = weights.shape[0]
+    B = BLOCK
+    nb = K // B
+    out = np.empty((C, K))
+    thr = np.empty(C)
+    ubb = np.empty((C, max(nb, 1)))
+    maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, detQ, e1,
+                e2, e3, weights, one_branch, out, True, thr, ubb)
+    for c in range(C):
+        best = 0
+        for k in range(1, K):
+            if out[c, k] > out[c, best]:
+                best = k
+        any_k[c] = best
+        any_v[c] = out[c, best]
+    if not any_v[0] > -np.inf:
+        return -1
+    # upper bounds of every case at every point, and of the weighted sum
+    for c in range(C):
+        for k in range(nb * B):
+            u = ubb[c, k // B]
+            out[c, k] = u if u > out[c, k] else out[c, k]
+    top = -1
+    bound = np.full(K, -np.inf)
+    for k in range(K):
+        if out[0, k] > -np.inf:  # reached: then every case's bound is finite
+            bound[k] = _total(lam, out, k)
+            if top < 0 or bound[k] > bound[top]:
+                top = k
+    idx = np.empty(K, dtype=np.int64)
+    idx[0] = top
+    G = _exact_at(idx, 1, r2, r, lo_key, hi_key, la, rho2, inv_rho2, mode, mult, sig_fixed,
+                  trQ, detQ, e1, e2, e3, weights, one_branch)
+    floor = _total(lam, G, 0)
+    count = 0
+    for k in range(K):
+        if bound[k] >= floor:
+            idx[count] = k
+            count += 1
+    G = _exact_at(idx, count, r2, r, lo_key, hi_key, la, rho2, inv_rho2, mode, mult,
+                  sig_fixed, trQ, detQ, e1, e2, e3, weights, one_branch)
+    best = 0
+    value = _total(lam, G, 0)
+    for i in range(1, count):
+        t = _total(lam, G, i)
+        if t > value:
+            best = i
+            value = t
+    for c in range(C):
+        same_v[c] = G[c, best]
+    return idx[best]

@@ -11,9 +11,11 @@ gives a table ``G[c, k]``; the two variants of Section IV are reductions of it:
 - ``"any"``: each case at its own location, ``F = sum_c lambda_c max_k G[c, k]``. Its
   components (each maximized on its own) are the panels of Fig. 5.
 
-Both are computed in one pass. Designs are split into chunks of consecutive grid designs;
-chunks run through any :class:`concurrent.futures.Executor` (see
-:mod:`ftdesign.executor`) and can be checkpointed (:mod:`ftdesign.sweep.checkpoint`).
+Both are computed in one pass, without the whole table where the compiled route runs
+(:func:`ftdesign.sweep.kernel.design_maxima`: the same maxima, to the bit). Designs are
+split into chunks of consecutive grid designs; chunks run through any
+:class:`concurrent.futures.Executor` (see :mod:`ftdesign.executor`) and can be
+checkpointed (:mod:`ftdesign.sweep.checkpoint`).
 A chunk's answer depends only on the spec and the chunk, never on the worker or the order.
 """
 
@@ -36,7 +38,7 @@ from ..progress import ProgressCallback, no_progress
 from ..tolerances import ATOL_JOINT_LIMIT, TIE_RTOL, TIE_RTOL_MAX, VALUE_ATOL
 from .cases import FailureCases, eq30_cases
 from .checkpoint import Checkpoint, check_chunk
-from .kernel import point_maxima, points_sample_values
+from .kernel import design_maxima, points_sample_values, weighted_total
 from .manifold import configurations_from_samples, manifold_samples, wrap_angle
 from .planar import SAMPLINGS, design_count, design_grid, workspace_points
 from .result import FIELDS, VARIANTS, SweepResult
@@ -231,24 +233,23 @@ def evaluate_design(
     ms = manifold_samples(lengths, spec.manifold_samples, mirror=limits is None,
                           limits=limits)
     pts = workspace_points(lengths, spec.points, spec.sampling, spec.seed)
-    G = point_maxima(ms, pts, cases, limits=limits, backend=spec.backend)
+    best = design_maxima(ms, pts, cases, limits=limits, backend=spec.backend)
     lam = cases.case_weights
     out: dict[str, NDArray[np.float64]] = {"link_lengths": lengths}
-    reachable = np.all(np.isfinite(G), axis=0)
-    if not np.any(reachable):
+    if best is None:
         for v in VARIANTS:
             out[f"{v}_objective"] = np.array(np.nan)
             out[f"{v}_components"] = np.full(C, np.nan)
             out[f"{v}_configurations"] = np.full((C, n), np.nan)
             out[f"{v}_locations"] = np.full((C, 2), np.nan)
         return out
-    total = np.where(reachable, lam @ np.where(reachable, G, 0.0), -np.inf)
-    k_same = int(np.argmax(total))
-    k_any = [int(np.argmax(G[c])) for c in range(C)]
+    k_same = best.same_point
+    k_any = [int(k) for k in best.any_points]
 
-    def configurations(groups: list[list[int]]) -> list[NDArray[np.float64]]:
-        """For each group ``ks``, the configuration reaching each case's maximum, case ``c``
-        at point ``ks[c]``.
+    def configurations(groups: list[tuple[list[int], NDArray[np.float64]]]
+                       ) -> list[NDArray[np.float64]]:
+        """For each group ``(ks, values)``, the configuration reaching each case's maximum,
+        case ``c`` at point ``ks[c]`` (where its maximum is ``values[c]``).
 
         The first case takes its exact maximum (the first such sample); every other case
         takes, among its samples within the tie tolerance of its maximum, the one closest
@@ -257,28 +258,28 @@ def evaluate_design(
         """
         if ms.degenerate:
             return [np.stack([_one_link_configuration(pts[k], n, ms.first, limits)
-                              for k in ks]) for ks in groups]
-        uniq = sorted({k for ks in groups for k in ks})
+                              for k in ks]) for ks, _ in groups]
+        uniq = sorted({k for ks, _ in groups for k in ks})
         vals = points_sample_values(ms, pts[uniq], cases, limits=limits,
                                     backend=spec.backend)  # (C, P, 2, J)
         at = {k: i for i, k in enumerate(uniq)}
         tol_rel = min(TIE_RTOL * (2 * np.pi / spec.manifold_samples) ** 2, TIE_RTOL_MAX)
         picks = []
-        for ks in groups:
+        for ks, values in groups:
             for c, k in enumerate(ks):
                 v = vals[c, at[k]]
-                best = float(v.max())
-                if abs(best - G[c, k]) > VALUE_ATOL:  # pragma: no cover - consistency
-                    raise RuntimeError(f"recovered value {best} differs from maximum "
-                                       f"{G[c, k]}")
+                top = float(v.max())
+                if abs(top - values[c]) > VALUE_ATOL:  # pragma: no cover - consistency
+                    raise RuntimeError(f"recovered value {top} differs from maximum "
+                                       f"{values[c]}")
                 # the first case: its exact maximum; the others: near ties
-                b, j = np.nonzero(v >= (best if c == 0 else best - tol_rel * abs(best)))
+                b, j = np.nonzero(v >= (top if c == 0 else top - tol_rel * abs(top)))
                 picks.append((np.full(b.size, k), j, b))
         kk, jj, bb = (np.concatenate(x) for x in zip(*picks, strict=True))
         q_all = configurations_from_samples(ms, pts[kk], jj, bb)
         ends = np.cumsum([0] + [p[0].size for p in picks])
         result = []
-        for g, ks in enumerate(groups):
+        for g, (ks, _) in enumerate(groups):
             base = g * len(ks)
             first = q_all[ends[base]]
             rows = [first]
@@ -292,13 +293,14 @@ def evaluate_design(
             result.append(np.stack(rows))
         return result
 
-    q_same, q_any = configurations([[k_same] * C, k_any])
-    out["same_objective"] = np.array(total[k_same])
-    out["same_components"] = G[:, k_same].copy()
+    q_same, q_any = configurations([([k_same] * C, best.same_values),
+                                    (k_any, best.any_values)])
+    out["same_objective"] = np.array(weighted_total(lam, best.same_values))
+    out["same_components"] = best.same_values.copy()
     out["same_configurations"] = q_same
     out["same_locations"] = np.tile(pts[k_same], (C, 1))
-    comp_any = np.array([G[c, k] for c, k in enumerate(k_any)])
-    out["any_objective"] = np.array(lam @ comp_any)
+    comp_any = best.any_values.copy()
+    out["any_objective"] = np.array(weighted_total(lam, comp_any))
     out["any_components"] = comp_any
     out["any_configurations"] = q_any
     out["any_locations"] = pts[k_any]

@@ -22,6 +22,8 @@ reach the point. The work is a grid (point x sample x elbow branch) evaluated in
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -30,8 +32,8 @@ from ..tolerances import ATOL_JOINT_LIMIT, RTOL_BRANCHLESS, RTOL_REACH_PAD
 from .cases import FailureCases
 from .manifold import ManifoldSamples, configurations_from_samples
 
-__all__ = ["point_maxima", "sample_values", "points_sample_values", "one_link_reach",
-           "BLOCK_ELEMENTS"]
+__all__ = ["point_maxima", "design_maxima", "DesignMaxima", "weighted_total",
+           "sample_values", "points_sample_values", "one_link_reach", "BLOCK_ELEMENTS"]
 
 #: How sigma_min after a failure is computed from the sample constants: a constant of the
 #: sample (no column equals x), a quadratic form for det G, or (one column left besides
@@ -258,6 +260,134 @@ def _distinct_samples(rho2: NDArray, *constants: NDArray) -> NDArray[np.intp] | 
     return first if first.size < rho2.size else None
 
 
+class _LoopArguments(NamedTuple):
+    """What the compiled loops take of one design and its radius-sorted points."""
+
+    k_lo: NDArray[np.intp]
+    k_hi: NDArray[np.intp]
+    lo_key: NDArray[np.float64]  # the radii bounding each sample's reach, padded
+    hi_key: NDArray[np.float64]
+    samples: tuple  # la, rho2, inv_rho2, mode, mult, fixed, trQ, detQ, e1, e2, e3
+    weights: NDArray[np.float64]
+    one_branch: bool
+
+
+def _loop_arguments(prep: _Prepared, r2: NDArray, r: NDArray,
+                    cases: FailureCases) -> _LoopArguments:
+    """The samples' constants (equal samples once) and each sample's band of points."""
+    mode, mult, fixed, (trQ, detQ, e1, e2, e3) = prep.stacked()
+    rho, rho2, inv_rho2 = prep.rho, prep.rho2, prep.inv_rho2
+    keep = _distinct_samples(rho2, fixed, trQ, detQ, e1, e2, e3)
+    if keep is not None:
+        rho, rho2, inv_rho2 = rho[keep], rho2[keep], inv_rho2[keep]
+        fixed, trQ, detQ, e1, e2, e3 = (np.ascontiguousarray(x[:, keep])
+                                        for x in (fixed, trQ, detQ, e1, e2, e3))
+    pad = RTOL_REACH_PAD * (prep.la + prep.rho[0])
+    lo_key = np.abs(prep.la - rho) - pad
+    hi_key = prep.la + rho + pad
+    k_lo = np.searchsorted(r, lo_key, side="left")
+    k_hi = np.searchsorted(r, hi_key, side="right")
+    one_branch = int(np.sum((mode == QUADRATIC) | (mode == LINEAR))) <= 1
+    return _LoopArguments(k_lo, k_hi, lo_key, hi_key,
+                          (prep.la, rho2, inv_rho2, mode, mult, fixed, trQ, detQ, e1, e2, e3),
+                          np.ascontiguousarray(cases.weights), one_branch)
+
+
+def weighted_total(lam: NDArray[np.float64], G: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``sum_c lam[c] G[c]``, summed case by case in order (one rounding order for every
+    route, so that they agree to the bit).
+
+    Parameters
+    ----------
+    lam : ndarray, shape (c,)
+    G : ndarray, shape (c, ...)
+
+    Examples
+    --------
+    >>> float(weighted_total(np.array([1.0, 2.0]), np.array([0.5, 0.25])))
+    1.0
+    """
+    total = lam[0] * G[0]
+    for c in range(1, len(lam)):
+        total = total + lam[c] * G[c]
+    return total
+
+
+class DesignMaxima(NamedTuple):
+    """The largest values of Section IV's two objectives over one design's points.
+
+    ``same_*``: the first point of the largest ``sum_c lambda_c G[c, k]`` over the points
+    every case reaches, and ``G[:, k]`` there; ``any_*``: per case, the first point of its
+    largest value and that value.
+    """
+
+    same_point: int
+    same_values: NDArray[np.float64]  # (c,)
+    any_points: NDArray[np.intp]  # (c,)
+    any_values: NDArray[np.float64]  # (c,)
+
+
+def design_maxima(ms: ManifoldSamples, points: ArrayLike, cases: FailureCases, *,
+                  limits: ArrayLike | None = None,
+                  backend: str = "auto") -> DesignMaxima | None:
+    """The maxima of both objectives, as :func:`point_maxima`'s table gives them.
+
+    The compiled route finds them without the whole table (see
+    :func:`ftdesign._compiled.sweep.objective_loop`), to the bit; the numpy route (and any
+    route under limits) reduces the table.
+
+    Parameters
+    ----------
+    ms, points, cases, limits, backend
+        As for :func:`point_maxima`.
+
+    Returns
+    -------
+    DesignMaxima or None
+        ``None`` when no point is reached by every case.
+
+    Examples
+    --------
+    >>> from ftdesign.sweep.cases import eq30_cases
+    >>> from ftdesign.sweep.manifold import manifold_samples
+    >>> from ftdesign.sweep.planar import workspace_points
+    >>> ms = manifold_samples([0.3, 0.3, 0.4], samples=90)
+    >>> m = design_maxima(ms, workspace_points([0.3, 0.3, 0.4], 200), eq30_cases(3))
+    >>> m.same_values.shape, m.any_points.shape
+    ((4,), (4,))
+    """
+    pts = np.asarray(points, dtype=float)
+    K, C = len(pts), len(cases)
+    lam = np.asarray(cases.case_weights, dtype=float)
+    compiled = (limits is None and not ms.degenerate and len(ms) > 0 and K > 0
+                and bool(np.all(lam >= 0.0))
+                and resolve_backend(backend, batch=K * len(ms)) == "numba")
+    if not compiled:
+        G = point_maxima(ms, pts, cases, limits=limits, backend=backend)
+        reachable = np.all(np.isfinite(G), axis=0)
+        if not np.any(reachable):
+            return None
+        total = np.where(reachable, weighted_total(lam, np.where(reachable, G, 0.0)),
+                         -np.inf)
+        k = int(np.argmax(total))
+        ks = np.array([int(np.argmax(G[c])) for c in range(C)], dtype=np.intp)
+        return DesignMaxima(k, G[:, k].copy(), ks, G[np.arange(C), ks])
+    r2 = _radius2(pts)
+    r = np.sqrt(r2)
+    if np.any(np.diff(r2) < 0):
+        raise ValueError("points must be sorted by increasing radius")
+    a = _loop_arguments(_prepared(ms), r2, r, cases)
+    any_k = np.empty(C, dtype=np.int64)
+    any_v = np.empty(C)
+    same_v = np.empty(C)
+    k = load_kernels("sweep").objective_loop(
+        r2, r, a.k_lo, a.k_hi, a.lo_key, a.hi_key, *a.samples, a.weights, a.one_branch,
+        lam, any_k, any_v, same_v)
+    if k < 0:
+        return None
+    return DesignMaxima(int(k), same_v, any_k.astype(np.intp), any_v)
+
+
 def point_maxima(
     ms: ManifoldSamples,
     points: ArrayLike,
@@ -313,22 +443,10 @@ def point_maxima(
     if np.any(np.diff(r2) < 0):
         raise ValueError("points must be sorted by increasing radius")
     if lim is None and resolve_backend(backend, batch=K * len(ms)) == "numba":
-        maxima_loop = load_kernels("sweep").maxima_loop
-
-        mode, mult, fixed, (trQ, detQ, e1, e2, e3) = prep.stacked()
-        rho, rho2, inv_rho2 = prep.rho, prep.rho2, prep.inv_rho2
-        keep = _distinct_samples(rho2, fixed, trQ, detQ, e1, e2, e3)
-        if keep is not None:
-            rho, rho2, inv_rho2 = rho[keep], rho2[keep], inv_rho2[keep]
-            fixed, trQ, detQ, e1, e2, e3 = (np.ascontiguousarray(x[:, keep])
-                                            for x in (fixed, trQ, detQ, e1, e2, e3))
-        pad = RTOL_REACH_PAD * (prep.la + prep.rho[0])
-        k_lo = np.searchsorted(r, np.abs(prep.la - rho) - pad, side="left")
-        k_hi = np.searchsorted(r, prep.la + rho + pad, side="right")
-        one_branch = int(np.sum((mode == QUADRATIC) | (mode == LINEAR))) <= 1
-        maxima_loop(r2, k_lo, k_hi, prep.la, rho2, inv_rho2, mode, mult, fixed,
-                    trQ, detQ, e1, e2, e3, np.ascontiguousarray(cases.weights), one_branch,
-                    out)
+        kernels = load_kernels("sweep")
+        a = _loop_arguments(prep, r2, r, cases)
+        kernels.maxima_loop(r2, a.k_lo, a.k_hi, *a.samples, a.weights, a.one_branch, out,
+                            False, np.empty(C), np.empty((C, max(K // kernels.BLOCK, 1))))
         return out
     la = prep.la
     neg_rho = -prep.rho  # ascending, for searchsorted
