@@ -236,6 +236,11 @@ def _need_where_unbounded(need, bit, bound, m, lip, bm, acc0, acc1, base, wc, si
 #: Points per block of the bound that skips a sample for a whole block (see maxima_loop).
 BLOCK = 16
 
+#: Every FIRST_PASS-th sample is evaluated at every point it reaches before any is skipped
+#: (the running maxima the bounds are compared with); 32 measured about 5% faster than 16
+#: and 64 on the paper-resolution sweep.
+FIRST_PASS = 32
+
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, detQ, e1, e2,
@@ -317,12 +322,12 @@ def maxima_loop(r2, k_lo, k_hi, la, rho2, inv_rho2, mode, mult, sig_fixed, trQ, 
     out[:, :] = -np.inf
     thr[:] = -np.inf  # without prune it stays so, and no bound is ever below it
     ubb[:, :] = -np.inf
-    order = _sample_order(J, 16)
+    order = _sample_order(J, FIRST_PASS)
     # cases as bits of a mask (one bit for all of them when there are too many)
     percase = C <= 62
     every = (1 << C) - 1 if percase else 1
     run_used = np.zeros(n, dtype=np.bool_)
-    first_pass = (J + 15) // 16
+    first_pass = (J + FIRST_PASS - 1) // FIRST_PASS
     for jj in range(J):
         j = order[jj]
         rj = rho2[j]
