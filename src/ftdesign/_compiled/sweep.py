@@ -207,7 +207,9 @@ def _need_where_unbounded(need, bit, bound, m, lip, bm, acc0, acc1, base, wc, si
     ``thr``; a bound below ``thr`` (and above ``bm[t]``) raises ``ub[t]`` to it.
 
     A bound, not an answer: the order of the sum does not matter (a margin covers
-    rounding), so one branch-free loop serves every case of at most two terms."""
+    rounding), so one branch-free loop serves every case of at most two terms. The test
+    is written out in both loops: as a helper (inlined or not) it doubled the sweep's
+    kernel time."""
     if one_branch and nvar <= 2:
         wa = wc[fa] if nvar >= 1 else 0.0
         wb = wc[fb] if nvar == 2 else 0.0
