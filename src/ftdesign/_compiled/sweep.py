@@ -1,4 +1,6 @@
-"""Compiled (numba) loop of :func:`ftdesign.sweep.kernel.point_maxima`.
+"""Compiled (numba) loops of :func:`ftdesign.sweep.kernel.point_maxima` (the table of
+point maxima) and :func:`ftdesign.sweep.kernel.design_maxima` (only the objectives' maxima,
+:func:`objective_loop`).
 
 The arithmetic is that of the numpy route in :mod:`ftdesign.sweep.kernel`, in loops whose
 innermost index is the point, so that LLVM can vectorize them. For every manifold sample
